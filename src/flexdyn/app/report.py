@@ -1,0 +1,166 @@
+"""The HTML report: one page per vehicle plus an index, self-contained (inline SVG).
+
+The report is built in a temporary folder beside the target and moved into
+place only when complete; an analysis that fails shows its error in its own
+section and the rest of the page is kept.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import os
+import shutil
+import tempfile
+import time
+import traceback
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from flexdyn._version import __version__
+from flexdyn.app.html import esc, note, table
+from flexdyn.app.sections import SECTIONS
+from flexdyn.app.vehicle import EMBEDDED_VEHICLES, Vehicle, embedded_path, load_vehicle
+
+__all__ = ["render_vehicle", "write_report"]
+
+CSS = """
+body { font-family: system-ui, sans-serif; max-width: 1180px; margin: 2em auto; color: #222;
+       line-height: 1.45; padding: 0 1em; }
+h1 { border-bottom: 2px solid #345; padding-bottom: .2em; }
+h2 { margin-top: 2em; color: #234; border-bottom: 1px solid #ccd; }
+table.data { border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }
+table.data td, table.data th { border: 1px solid #bbc; padding: 3px 8px; text-align: right; }
+table.data th { background: #eef; } table.data td:first-child { text-align: left; }
+caption { caption-side: top; font-weight: bold; text-align: left; padding-bottom: .3em; }
+figure.plot { margin: 1em 0; } figure.plot svg { max-width: 100%; height: auto; }
+figcaption { font-size: .9em; color: #555; }
+p.note { background: #f3f6fa; border-left: 4px solid #69c; padding: .5em .8em; }
+p.warning { background: #fff8e6; border-left: 4px solid #e90; padding: .5em .8em; }
+div.error { background: #fdecec; border-left: 4px solid #c33; padding: .5em .8em; }
+footer { margin-top: 3em; font-size: .85em; color: #666; }
+"""
+
+
+def _page(title: str, body: str) -> str:
+    stamp = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    return (
+        "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
+        f"<title>{esc(title)}</title><style>{CSS}</style></head><body>"
+        f"<h1>{esc(title)}</h1>{body}"
+        f"<footer>flexdyn {esc(__version__)} &middot; generated {esc(stamp)}</footer>"
+        "</body></html>\n"
+    )
+
+
+def render_vehicle(v: Vehicle) -> tuple[str, list[dict[str, Any]]]:
+    """The HTML page of one vehicle and the status of each of its sections."""
+    status: list[dict[str, Any]] = []
+    parts = [f"<p>Source: {esc(v.source)}<br>Vehicle file: <code>{esc(v.path)}</code></p>"]
+    params = [
+        ["sensor kind", v.sensor_kind],
+        ["sensor stations (m)", ", ".join(f"{x:g}" for x in v.stations_m)],
+    ]
+    if v.nose_station_m is not None:
+        params.append(["nose station (m)", f"{v.nose_station_m:g}"])
+    m = v.modes
+    params.append(
+        ["modes", f"{m.n_modes} at {m.n_stations} stations, {m.span_m[0]:g} to {m.span_m[1]:g} m"]
+    )
+    if m.omega_rad_s is not None:
+        params.append(["bending frequencies (rad/s)", ", ".join(f"{w:g}" for w in m.omega_rad_s)])
+    if m.damping_ratio is not None:
+        params.append(["damping ratios", ", ".join(f"{z:g}" for z in m.damping_ratio)])
+    if v.autopilot is not None:
+        for key, val in v.autopilot.to_dict().items():
+            params.append(
+                [
+                    f"autopilot {key} (SI)",
+                    ", ".join(f"{x:g}" for x in val) if isinstance(val, list) else f"{val:g}",
+                ]
+            )
+    parts.append("<h2 id='parameters'>Parameters</h2>" + table(["quantity", "value"], params))
+    for name in v.analyses:
+        if name not in SECTIONS:
+            continue
+        title, build = SECTIONS[name]
+        t0 = time.perf_counter()
+        try:
+            body = build(v)
+            ok, err = True, None
+        except Exception as exc:  # one failing analysis must not lose the others
+            body = (
+                "<div class='error'><b>This analysis failed:</b> "
+                f"{esc(type(exc).__name__)}: {esc(exc)}"
+                f"<pre>{esc(traceback.format_exc(limit=3))}</pre></div>"
+            )
+            ok, err = False, f"{type(exc).__name__}: {exc}"
+        status.append(
+            {
+                "analysis": name,
+                "ok": ok,
+                "error": err,
+                "seconds": round(time.perf_counter() - t0, 3),
+            }
+        )
+        parts.append(f"<h2 id='{esc(name)}'>{esc(title)}</h2>{body}")
+    return _page(v.title, "\n".join(parts)), status
+
+
+def write_report(
+    vehicle_paths: Sequence[str | os.PathLike[str]] | None, out_dir: str | os.PathLike[str]
+) -> dict[str, Any]:
+    """Write the report of each vehicle (default: the embedded ones) to ``out_dir``.
+
+    Returns
+    -------
+    dict
+        ``index`` (path), ``pages`` (per vehicle: name, file, sections with
+        their status), ``seconds``.
+    """
+    t0 = time.perf_counter()
+    if vehicle_paths:
+        vehicles = [load_vehicle(p) for p in vehicle_paths]
+    else:
+        vehicles = [load_vehicle(embedded_path(n)) for n in EMBEDDED_VEHICLES]
+    out = Path(out_dir).resolve()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    tmp.chmod(0o755)
+    pages: list[dict[str, Any]] = []
+    try:
+        for v in vehicles:
+            html, status = render_vehicle(v)
+            fname = f"{v.name}.html"
+            (tmp / fname).write_text(html, encoding="utf-8")
+            pages.append({"name": v.name, "title": v.title, "file": fname, "sections": status})
+        rows = "".join(
+            f"<li><a href='{esc(p['file'])}'>{esc(p['title'])}</a> &mdash; "
+            + ", ".join(
+                esc(s["analysis"]) + ("" if s["ok"] else " (failed)") for s in p["sections"]
+            )
+            + "</li>"
+            for p in pages
+        )
+        body = (
+            "<p>One page per vehicle; every figure is embedded, so this folder can be "
+            "mailed or opened offline.</p>" + f"<ul>{rows}</ul>"
+        )
+        body += note(
+            "Parameters marked as reconstructed or assumed in the vehicle files are "
+            "shown as used; see each page's sources."
+        )
+        (tmp / "index.html").write_text(_page("flexdyn analysis report", body), encoding="utf-8")
+        if out.exists():
+            old = out.with_name(f".{out.name}.old")
+            if old.exists():
+                shutil.rmtree(old)
+            out.rename(old)
+            tmp.rename(out)
+            shutil.rmtree(old)
+        else:
+            tmp.rename(out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return {"index": str(out / "index.html"), "pages": pages, "seconds": time.perf_counter() - t0}

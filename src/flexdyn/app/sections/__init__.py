@@ -1,0 +1,15 @@
+"""Report sections, one module per analysis; each builder takes a Vehicle and returns HTML."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from flexdyn.app.sections.blending import blending_section
+from flexdyn.app.vehicle import Vehicle
+
+__all__ = ["SECTIONS"]
+
+#: analysis name -> (section title, builder)
+SECTIONS: dict[str, tuple[str, Callable[[Vehicle], str]]] = {
+    "blending": ("Rigid-body extraction by sensor blending", blending_section),
+}

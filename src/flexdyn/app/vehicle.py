@@ -1,0 +1,361 @@
+"""Vehicle files: TOML descriptions of a vehicle, read and validated once, converted to SI.
+
+The format is documented in ``docs/vehicle-files.md``. Every dimensional value
+may carry its unit (``"19.3 m"``, ``"4.5 lbf"``, ``"0.8025 s"``); a bare number
+is taken as SI. Errors name the file, the key, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from flexdyn.app.units import quantity_to_si
+from flexdyn.control.autopilot import PitchLoopParameters
+from flexdyn.exceptions import InputError
+from flexdyn.structures.modal import ModalModel
+
+__all__ = [
+    "ANALYSES",
+    "EMBEDDED_VEHICLES",
+    "Vehicle",
+    "embedded_path",
+    "load_vehicle",
+]
+
+#: Analyses a vehicle file may ask for in ``[vehicle] analyses``.
+ANALYSES = ("blending", "modal_errors", "autopilot")
+
+#: Names of the vehicles shipped inside the package (``flexdyn/data``).
+EMBEDDED_VEHICLES = ("booster",)
+
+SENSOR_KINDS = ("attitude", "rate", "accel")
+
+
+@dataclass(frozen=True, eq=False)
+class Vehicle:
+    """A vehicle as read from its file, every value in SI.
+
+    Attributes
+    ----------
+    name, title : str
+        Short identifier and a human title.
+    path : str
+        The file it was read from (``"<embedded:NAME>"`` for embedded vehicles).
+    modes : ModalModel
+        Bending modes (from the table named in ``[structure]``).
+    sensor_kind : {"attitude", "rate", "accel"}
+        Kind of the blended sensors.
+    stations_m : tuple of float
+        Sensor stations, m.
+    nose_station_m : float or None
+        Reference station of the display-error coefficients, m.
+    x_cg_m : float or None
+        Centre-of-gravity station, m (accelerometer translation channel).
+    autopilot : PitchLoopParameters or None
+        Pitch-loop parameters, if the file has an ``[autopilot]`` section.
+    analyses : tuple of str
+        The analyses that apply to this vehicle.
+    source : str
+        Where the numbers come from.
+    """
+
+    name: str
+    title: str
+    path: str
+    modes: ModalModel
+    sensor_kind: str
+    stations_m: tuple[float, ...]
+    nose_station_m: float | None = None
+    x_cg_m: float | None = None
+    autopilot: PitchLoopParameters | None = None
+    analyses: tuple[str, ...] = ()
+    source: str = ""
+    raw: Mapping[str, Any] = field(default_factory=dict, repr=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The parsed vehicle, SI units, JSON-ready."""
+        return {
+            "name": self.name,
+            "title": self.title,
+            "path": self.path,
+            "source": self.source,
+            "analyses": list(self.analyses),
+            "structure": self.modes.to_dict(),
+            "sensors": {
+                "kind": self.sensor_kind,
+                "stations_m": list(self.stations_m),
+                "nose_station_m": self.nose_station_m,
+                "x_cg_m": self.x_cg_m,
+            },
+            "autopilot": None if self.autopilot is None else self.autopilot.to_dict(),
+        }
+
+
+def embedded_path(name: str) -> Path:
+    """Path of an embedded vehicle file (``"booster"``, ...)."""
+    if name not in EMBEDDED_VEHICLES:
+        raise InputError(f"no embedded vehicle {name!r}; choose one of {list(EMBEDDED_VEHICLES)}")
+    return Path(str(resources.files("flexdyn").joinpath("data").joinpath(f"{name}.toml")))
+
+
+def load_vehicle(path: str | os.PathLike[str] | None = None) -> Vehicle:
+    """Read and validate a vehicle file.
+
+    Parameters
+    ----------
+    path : path-like, optional
+        The TOML file. Default: the embedded booster of NASA TN D-3109.
+
+    Returns
+    -------
+    Vehicle
+
+    Raises
+    ------
+    InputError
+        If the file cannot be read or parsed, or a value is missing, of the
+        wrong type, unit or range. The message names the file and the key.
+
+    Examples
+    --------
+    >>> v = load_vehicle()
+    >>> v.name, v.stations_m, v.modes.n_modes
+    ('booster', (19.3, 48.1, 69.7), 2)
+    """
+    p = embedded_path("booster") if path is None else Path(path)
+    label = str(p) if path is not None else "<embedded:booster>"
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"{label}: cannot read the vehicle file ({exc.strerror})") from exc
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{label}: not valid TOML ({exc})") from exc
+    r = _Reader(label, p.parent)
+    return r.vehicle(doc)
+
+
+class _Reader:
+    """Reads one file's tables, naming ``file: [table] key`` in every error."""
+
+    def __init__(self, label: str, folder: Path) -> None:
+        self.label = label
+        self.folder = folder
+
+    def where(self, table: str, key: str) -> str:
+        return f"{self.label}: [{table}] {key}"
+
+    def table(self, doc: Mapping[str, Any], name: str, *, required: bool = True) -> dict[str, Any]:
+        t = doc.get(name)
+        if t is None:
+            if required:
+                raise InputError(f"{self.label}: the [{name}] table is missing")
+            return {}
+        if not isinstance(t, dict):
+            raise InputError(f"{self.label}: [{name}] must be a table, got {t!r}")
+        return t
+
+    def get(self, t: Mapping[str, Any], table: str, key: str, default: Any = ...) -> Any:
+        if key in t:
+            return t[key]
+        if default is ...:
+            raise InputError(f"{self.where(table, key)} is missing")
+        return default
+
+    def text(self, t: Mapping[str, Any], table: str, key: str, default: Any = ...) -> str:
+        v = self.get(t, table, key, default)
+        if not isinstance(v, str):
+            raise InputError(f"{self.where(table, key)} must be a string, got {v!r}")
+        return v
+
+    def qty(
+        self,
+        t: Mapping[str, Any],
+        table: str,
+        key: str,
+        dim: str,
+        *,
+        default: Any = ...,
+        positive: bool = False,
+        nonnegative: bool = False,
+    ) -> Any:
+        v = self.get(t, table, key, default)
+        if v is None:
+            return None
+        x = quantity_to_si(v, dim, where=self.where(table, key))
+        self._range(x, v, table, key, positive, nonnegative)
+        return x
+
+    def qtys(
+        self,
+        t: Mapping[str, Any],
+        table: str,
+        key: str,
+        dim: str,
+        *,
+        default: Any = ...,
+        n: int | None = None,
+        positive: bool = False,
+        nonnegative: bool = False,
+    ) -> tuple[float, ...] | None:
+        v = self.get(t, table, key, default)
+        if v is None:
+            return None
+        if not isinstance(v, list):
+            raise InputError(f"{self.where(table, key)} must be a list, got {v!r}")
+        if n is not None and len(v) != n:
+            raise InputError(
+                f"{self.where(table, key)} must have {n} entries (one per mode), got {len(v)}"
+            )
+        out = []
+        for k, item in enumerate(v):
+            x = quantity_to_si(item, dim, where=f"{self.where(table, key)}[{k}]")
+            self._range(x, item, table, f"{key}[{k}]", positive, nonnegative)
+            out.append(x)
+        return tuple(out)
+
+    def _range(
+        self, x: float, v: Any, table: str, key: str, positive: bool, nonnegative: bool
+    ) -> None:
+        if positive and not x > 0:
+            raise InputError(f"{self.where(table, key)} = {v!r}: must be positive")
+        if nonnegative and not x >= 0:
+            raise InputError(f"{self.where(table, key)} = {v!r}: must be zero or positive")
+
+    # ------------------------------------------------------------------ sections
+    def vehicle(self, doc: Mapping[str, Any]) -> Vehicle:
+        known = {"vehicle", "structure", "sensors", "autopilot"}
+        for key in doc:
+            if key not in known:
+                raise InputError(f"{self.label}: unknown table [{key}]; allowed: {sorted(known)}")
+        head = self.table(doc, "vehicle")
+        name = self.text(head, "vehicle", "name")
+        analyses = self.get(head, "vehicle", "analyses", list(ANALYSES))
+        if not isinstance(analyses, list) or any(a not in ANALYSES for a in analyses):
+            raise InputError(
+                f"{self.where('vehicle', 'analyses')} = {analyses!r}: each entry must be one of "
+                f"{list(ANALYSES)}"
+            )
+        modes = self.structure(self.table(doc, "structure"))
+        sensors = self.table(doc, "sensors")
+        kind = self.text(sensors, "sensors", "kind", "attitude")
+        if kind not in SENSOR_KINDS:
+            raise InputError(
+                f"{self.where('sensors', 'kind')} = {kind!r}: allowed {list(SENSOR_KINDS)}"
+            )
+        stations = self.qtys(sensors, "sensors", "stations", "[length]")
+        assert stations is not None
+        lo, hi = modes.span_m
+        for k, x in enumerate(stations):
+            if not lo <= x <= hi:
+                raise InputError(
+                    f"{self.where('sensors', f'stations[{k}]')} = {x} m is outside the mode "
+                    f"table's span [{lo}, {hi}] m"
+                )
+        nose = self.qty(sensors, "sensors", "nose_station", "[length]", default=None)
+        x_cg = self.qty(sensors, "sensors", "x_cg", "[length]", default=None)
+        ap_table = self.table(doc, "autopilot", required=False)
+        autopilot = self.autopilot(ap_table, modes) if ap_table else None
+        return Vehicle(
+            name=name,
+            title=self.text(head, "vehicle", "title", name),
+            path=self.label,
+            modes=modes,
+            sensor_kind=kind,
+            stations_m=stations,
+            nose_station_m=nose,
+            x_cg_m=x_cg,
+            autopilot=autopilot,
+            analyses=tuple(analyses),
+            source=self.text(head, "vehicle", "source", ""),
+            raw=doc,
+        )
+
+    def structure(self, t: Mapping[str, Any]) -> ModalModel:
+        kind = self.text(t, "structure", "type", "modal-table")
+        if kind != "modal-table":
+            raise InputError(f"{self.where('structure', 'type')} = {kind!r}: allowed 'modal-table'")
+        csv_name = self.text(t, "structure", "modes_csv")
+        csv_path = (self.folder / csv_name) if not Path(csv_name).is_absolute() else Path(csv_name)
+        try:
+            model = ModalModel.from_csv(csv_path)
+        except InputError as exc:
+            raise InputError(f"{self.where('structure', 'modes_csv')}: {exc}") from exc
+        n = model.n_modes
+        omega = self.qtys(
+            t, "structure", "frequencies", "1/[time]", default=None, n=n, positive=True
+        )
+        zeta = self.qtys(t, "structure", "damping_ratio", "", default=None, n=n, nonnegative=True)
+        names = self.get(t, "structure", "names", None)
+        if names is not None and (
+            not isinstance(names, list)
+            or len(names) != n
+            or not all(isinstance(s, str) for s in names)
+        ):
+            raise InputError(f"{self.where('structure', 'names')} must be a list of {n} strings")
+        return ModalModel.from_arrays(
+            model.x_m,
+            shapes=model.shapes,
+            slopes=model.slopes,
+            omega_rad_s=omega,
+            damping_ratio=zeta,
+            names=tuple(names) if names else model.names,
+        )
+
+    def autopilot(self, t: Mapping[str, Any], modes: ModalModel) -> PitchLoopParameters:
+        n = modes.n_modes
+        if modes.omega_rad_s is None:
+            raise InputError(
+                f"{self.label}: [autopilot] needs the bending frequencies; give "
+                "[structure] frequencies"
+            )
+        zeta = modes.damping_ratio if modes.damping_ratio is not None else np.zeros(n)
+        a = "autopilot"
+        allowed = {
+            "control_effectiveness",
+            "force_coefficients",
+            "inertia_coefficients",
+            "filter_break",
+            "servo_break",
+            "attitude_gain",
+            "rate_ratio",
+        }
+        for key in t:
+            if key not in allowed:
+                raise InputError(f"{self.where(a, key)}: unknown key; allowed: {sorted(allowed)}")
+        force = self.qtys(t, a, "force_coefficients", "1/[time]**2", n=n)
+        inertia = self.qtys(t, a, "inertia_coefficients", "", n=n)
+        assert force is not None and inertia is not None
+        return PitchLoopParameters(
+            control_effectiveness=self.qty(
+                t, a, "control_effectiveness", "1/[time]**2", positive=True
+            ),
+            force_coefficients=force,
+            inertia_coefficients=inertia,
+            omega_rad_s=tuple(float(w) for w in modes.omega_rad_s),
+            damping_ratio=tuple(float(z) for z in zeta),
+            filter_break_rad_s=self.qty(t, a, "filter_break", "1/[time]", positive=True),
+            servo_break_rad_s=self.qty(t, a, "servo_break", "1/[time]", positive=True),
+            attitude_gain=self.qty(t, a, "attitude_gain", "", positive=True),
+            rate_ratio_s=self.qty(t, a, "rate_ratio", "[time]", nonnegative=True),
+        )
+
+
+def parse_stations(values: Sequence[str], *, where: str) -> tuple[float, ...]:
+    """Parse CLI station options (``"19.3"``, ``"63.3ft"``) to metres."""
+    out = []
+    for v in values:
+        try:
+            out.append(float(v))
+        except ValueError:
+            out.append(quantity_to_si(v, "[length]", where=where))
+    return tuple(out)

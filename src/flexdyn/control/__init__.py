@@ -1,0 +1,1 @@
+"""How the vehicle is acted on: autopilots, feedback laws, filters."""

@@ -1,0 +1,294 @@
+"""Launch-vehicle pitch autopilot with bending modes (NASA TN D-3109, section 11)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+import control
+from flexdyn.control.frequency import (
+    FrequencyResponse,
+    Margins,
+    frequency_grid,
+    loop_margins,
+    ss_frequency_response,
+)
+from flexdyn.control.rootlocus import RootLocus, root_locus
+from flexdyn.exceptions import InputError
+
+__all__ = ["PitchLoop", "PitchLoopParameters"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+
+@dataclass(frozen=True)
+class PitchLoopParameters:
+    """Parameters of the pitch loop (Table III of NASA TN D-3109), SI units.
+
+    Attributes
+    ----------
+    control_effectiveness : float
+        ``K_p1``, 1/s^2: rigid body ``A(s) = K_p1/s^2`` (pitch acceleration per rad of deflection).
+    force_coefficients : tuple of float
+        ``K_j1``, 1/s^2, per mode: thrust (generalised-force) numerator term of ``D_j``.
+    inertia_coefficients : tuple of float
+        ``K_j2``, dimensionless, per mode: engine-inertia numerator term of ``D_j``.
+    omega_rad_s : tuple of float
+        Bending frequencies ``omega_j``, rad/s.
+    damping_ratio : tuple of float
+        Structural damping ratios ``zeta_j``.
+    filter_break_rad_s : float
+        ``omega_F``: filter ``F(s) = omega_F/(s + omega_F)``, rad/s.
+    servo_break_rad_s : float
+        ``omega_S``: servo ``S(s) = omega_S/(s + omega_S)``, rad/s.
+    attitude_gain : float
+        ``K_theta``, rad of deflection per rad of attitude error.
+    rate_ratio_s : float
+        ``K_R``, s: the controller is ``K_theta (1 + K_R s)``.
+    """
+
+    control_effectiveness: float
+    force_coefficients: tuple[float, ...]
+    inertia_coefficients: tuple[float, ...]
+    omega_rad_s: tuple[float, ...]
+    damping_ratio: tuple[float, ...]
+    filter_break_rad_s: float
+    servo_break_rad_s: float
+    attitude_gain: float
+    rate_ratio_s: float
+
+    @property
+    def n_modes(self) -> int:
+        """Number of bending modes."""
+        return len(self.omega_rad_s)
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready parameters (SI)."""
+        return {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(self).items()}
+
+
+@dataclass(frozen=True, eq=False)
+class PitchLoop:
+    """The pitch autopilot loop closed on blended attitude and rate (NASA TN D-3109, §11).
+
+    ::
+
+        L(s) = x K_theta (1 + K_R s) F(s) S(s) [A(s) + sum_j a_j D_j(s)]
+        A(s) = K_p1 / s^2,   D_j(s) = (K_j1 + K_j2 s^2) / (s^2 + 2 zeta_j w_j s + w_j^2)
+
+    The error coefficients ``a_j`` (:mod:`flexdyn.sensing.modal_errors`) are
+    the only route by which bending reaches the feedback; with exact modal
+    data they vanish and the bending poles stay where they are.
+
+    The loop is assembled in state space, one block per element (modal form).
+    States, in order: filter output, servo output (the engine deflection
+    ``delta``), rigid attitude, rigid rate, then ``eta_j, eta_j'`` per mode.
+
+    Parameters
+    ----------
+    params : PitchLoopParameters
+    error_coefficients : tuple of float
+        ``a_j`` per mode (default zeros).
+    gain : float
+        Root-locus gain multiplier ``x`` (1 = nominal).
+
+    Examples
+    --------
+    >>> from flexdyn.app.vehicle import load_vehicle
+    >>> loop = PitchLoop(load_vehicle().autopilot)
+    >>> bool(loop.is_stable())
+    True
+    """
+
+    params: PitchLoopParameters
+    error_coefficients: tuple[float, ...] = ()
+    gain: float = 1.0
+
+    def __post_init__(self) -> None:
+        n = self.params.n_modes
+        a = tuple(float(v) for v in self.error_coefficients) or (0.0,) * n
+        if len(a) != n:
+            raise InputError(
+                f"error_coefficients must have {n} entries (one per mode), got {len(a)}"
+            )
+        if not np.isfinite(self.gain) or self.gain < 0:
+            raise InputError(f"gain must be a finite number >= 0, got {self.gain}")
+        object.__setattr__(self, "error_coefficients", a)
+
+    def with_(
+        self, *, error_coefficients: Sequence[float] | None = None, gain: float | None = None
+    ) -> PitchLoop:
+        """A copy with other error coefficients or gain."""
+        return PitchLoop(
+            self.params,
+            tuple(error_coefficients)
+            if error_coefficients is not None
+            else self.error_coefficients,
+            self.gain if gain is None else float(gain),
+        )
+
+    # ---------------------------------------------------------------- matrices
+    @cached_property
+    def state_names(self) -> tuple[str, ...]:
+        """Names of the states of :meth:`matrices`."""
+        names = ["filter", "servo (delta)", "theta", "theta_dot"]
+        for j in range(self.params.n_modes):
+            names += [f"eta{j + 1}", f"eta{j + 1}_dot"]
+        return tuple(names)
+
+    @cached_property
+    def _abc(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        p = self.params
+        n = 4 + 2 * p.n_modes
+        a = np.zeros((n, n))
+        b = np.zeros(n)
+        c = np.zeros(n)
+        wf, ws, kt, kr = p.filter_break_rad_s, p.servo_break_rad_s, p.attitude_gain, p.rate_ratio_s
+        a[0, 0], b[0] = -wf, wf  # filter:  f' = wF (e - f)
+        a[1, 0] = ws * kt * (1.0 - kr * wf)  # servo:   delta' = wS (u - delta),
+        a[1, 1], b[1] = -ws, ws * kt * kr * wf  #   u = K_theta (f + K_R f')
+        a[2, 3] = 1.0  # rigid:   theta'' = K_p1 delta
+        a[3, 1] = p.control_effectiveness
+        c[2] = 1.0
+        for j in range(p.n_modes):
+            k = 4 + 2 * j
+            w, z = p.omega_rad_s[j], p.damping_ratio[j]
+            k1, k2, aj = (
+                p.force_coefficients[j],
+                p.inertia_coefficients[j],
+                self.error_coefficients[j],
+            )
+            a[k, k + 1] = 1.0  # eta'' + 2 z w eta' + w^2 eta = delta
+            a[k + 1, k], a[k + 1, k + 1], a[k + 1, 1] = -(w**2), -2.0 * z * w, 1.0
+            c[k] = aj * (k1 - k2 * w**2)  # D_j = K_j2 + (K_j1 - K_j2 w^2 - 2 z w K_j2 s)/den
+            c[k + 1] = -aj * 2.0 * z * w * k2
+            c[1] += aj * k2
+        return a, b, self.gain * c
+
+    def matrices(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Open-loop ``(A, B, C)`` from attitude error to the processed feedback (``D = 0``)."""
+        a, b, c = self._abc
+        return a.copy(), b.copy(), c.copy()
+
+    def open_loop(self) -> control.StateSpace:
+        """``L(s)`` (including the gain ``x``) as a python-control ``StateSpace``."""
+        a, b, c = self._abc
+        return control.ss(
+            a,
+            b[:, None],
+            c[None, :],
+            0.0,
+            inputs="e",
+            outputs="theta_F",
+            states=list(self.state_names),
+        )
+
+    def closed_loop(self) -> control.StateSpace:
+        """Closed loop from attitude command to (rigid attitude, processed feedback)."""
+        a, b, c = self._abc
+        acl = a - np.outer(b, c)
+        cout = np.vstack([np.eye(a.shape[0])[2], c])
+        return control.ss(
+            acl,
+            b[:, None],
+            cout,
+            np.zeros((2, 1)),
+            inputs="theta_c",
+            outputs=["theta_p", "theta_F"],
+            states=list(self.state_names),
+        )
+
+    def closed_loop_poles(self) -> ComplexArray:
+        """Closed-loop roots (eigenvalues), sorted by frequency then real part, rad/s."""
+        a, b, c = self._abc
+        ev = np.linalg.eigvals(a - np.outer(b, c)).astype(complex)
+        return ev[np.lexsort((ev.real, np.round(np.abs(ev.imag), 12)))]
+
+    def is_stable(self) -> bool:
+        """True when every closed-loop root has a negative real part."""
+        return bool(np.all(self.closed_loop_poles().real < 0))
+
+    def open_loop_poles(self) -> tuple[ComplexArray, tuple[str, ...]]:
+        """Open-loop poles with the block each comes from (for branch labels)."""
+        p = self.params
+        poles = [-p.filter_break_rad_s, -p.servo_break_rad_s, 0.0, 0.0]
+        names = ["filter", "servo", "rigid", "rigid"]
+        for j in range(p.n_modes):
+            w, z = p.omega_rad_s[j], p.damping_ratio[j]
+            r = -z * w + 1j * w * np.sqrt(max(1.0 - z**2, 0.0))
+            poles += [r, np.conj(r)]
+            names += [f"bending {j + 1}"] * 2
+        return np.asarray(poles, dtype=complex), tuple(names)
+
+    # ---------------------------------------------------------------- frequency domain
+    def response(self, omega_rad_s: ArrayLike) -> ComplexArray:
+        """``L(j w)`` at frequencies of any shape, rad/s."""
+        a, b, c = self._abc
+        return ss_frequency_response(a, b, c, 0.0, omega_rad_s)
+
+    def frequency_grid(self, *, w_min: float = 1e-2, w_max: float = 1e3) -> FloatArray:
+        """Log grid plus dense points around each lightly damped bending pole, rad/s."""
+        poles, _ = self.open_loop_poles()
+        return frequency_grid(poles, w_min=w_min, w_max=w_max)
+
+    def frequency_response(self, omega_rad_s: ArrayLike | None = None) -> FrequencyResponse:
+        """Bode and Nichols data of ``L`` (default grid: :meth:`frequency_grid`)."""
+        w = self.frequency_grid() if omega_rad_s is None else np.asarray(omega_rad_s, float)
+        return FrequencyResponse(omega_rad_s=w, response=self.response(w))
+
+    def margins(self) -> Margins:
+        """Gain and phase margins at every crossing of ``L(jw)``."""
+        return loop_margins(self.response, self.frequency_grid(w_min=1e-3, w_max=1e4))
+
+    # ---------------------------------------------------------------- root locus
+    def root_locus(self, *, x_max: float = 50.0, gains: ArrayLike | None = None) -> RootLocus:
+        """Closed-loop roots versus the gain multiplier (the loop's own ``gain`` is the unit)."""
+        a, b, c = self._abc
+        poles, names = self.open_loop_poles()
+        return root_locus(a, b, c, gains=gains, x_max=x_max, labels=names, label_poles=poles)
+
+    def bending_damping_estimate(self) -> FloatArray:
+        """First-order real parts of the bending roots (theory §11.4), rad/s, per mode.
+
+        ``Re s_j ~ -zeta_j w_j + a_j N_j w_j Im T0(j w_j) / (2 K_p1)`` with
+        ``N_j = K_j1 - K_j2 w_j^2`` and ``T0`` the rigid loop's complementary
+        sensitivity: positive ``a_j`` adds damping when ``Im T0 < 0``.
+        """
+        rigid = self.with_(error_coefficients=(0.0,) * self.params.n_modes)
+        p = self.params
+        w = np.asarray(p.omega_rad_s)
+        l0 = rigid.response(w)
+        t0 = l0 / (1.0 + l0)
+        n_j = np.asarray(p.force_coefficients) - np.asarray(p.inertia_coefficients) * w**2
+        a = np.asarray(self.error_coefficients)
+        zeta = np.asarray(p.damping_ratio)
+        return np.asarray(-zeta * w + a * n_j * w * t0.imag / (2.0 * p.control_effectiveness))
+
+    def stability_thresholds(self) -> FloatArray:
+        """First-order ``a_j`` below which mode ``j`` is unstable (theory §11.4), per mode."""
+        p = self.params
+        w = np.asarray(p.omega_rad_s)
+        rigid = self.with_(error_coefficients=(0.0,) * p.n_modes)
+        l0 = rigid.response(w)
+        t0 = l0 / (1.0 + l0)
+        n_j = np.asarray(p.force_coefficients) - np.asarray(p.inertia_coefficients) * w**2
+        zeta = np.asarray(p.damping_ratio)
+        return np.asarray(2.0 * zeta * p.control_effectiveness / (n_j * t0.imag))
+
+    def rigid_body_mode(self) -> tuple[float, float]:
+        """Natural frequency (rad/s) and damping ratio of the closed-loop rigid-body pair."""
+        rigid = self.with_(error_coefficients=(0.0,) * self.params.n_modes)
+        a, b, c = rigid._abc
+        keep = [0, 1, 2, 3]
+        ev = np.linalg.eigvals((a - np.outer(b, c))[np.ix_(keep, keep)])
+        osc = ev[ev.imag > 1e-9]
+        if not osc.size:
+            raise InputError("the rigid-body loop has no oscillatory pair at this gain")
+        r = osc[np.argmin(np.abs(osc))]
+        wn = float(abs(r))
+        return wn, float(-r.real / wn)

@@ -1,0 +1,1 @@
+"""Numerical building blocks with no physics in them (lowest layer)."""

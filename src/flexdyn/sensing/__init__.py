@@ -1,0 +1,1 @@
+"""How the motion is seen: sensor blending, modal-data errors, sensor placement."""

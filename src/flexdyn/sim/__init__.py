@@ -1,0 +1,1 @@
+"""Time-domain studies: synthesized sensor signals and sampled-data simulation."""

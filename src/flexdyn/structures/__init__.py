@@ -1,0 +1,1 @@
+"""What flexes: modal models, beams, membranes, whole vehicles."""
