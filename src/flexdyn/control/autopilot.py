@@ -6,10 +6,10 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from functools import cached_property
 
+import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-import control
 from flexdyn.control.frequency import (
     FrequencyResponse,
     Margins,
