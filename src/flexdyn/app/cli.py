@@ -10,12 +10,18 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Callable, Sequence
-from pathlib import Path
+from collections.abc import Sequence
 from typing import Any
 
 from flexdyn._version import __version__
-from flexdyn.exceptions import FlexdynError, InputError
+from flexdyn.app.commands import (
+    _cmd_autopilot,
+    _cmd_blend,
+    _cmd_check,
+    _cmd_errors,
+    _cmd_report,
+)
+from flexdyn.exceptions import FlexdynError
 
 __all__ = ["main"]
 
@@ -24,6 +30,8 @@ EPILOG = """examples:
   flexdyn blend --json                   processing functions at the report's stations
   flexdyn blend --sensors 19.3 48.1 69.7 --kind rate
   flexdyn blend modes.csv --sensors 10 40 70 --modes 1 2
+  flexdyn errors --levels -50:50:10 --json      grouped table, Monte Carlo, worst case
+  flexdyn autopilot --slope-errors psi11=-0.1,psi12=-0.1 --plot locus.png
   flexdyn report --out report            the HTML report of every embedded vehicle
 """
 
@@ -69,6 +77,49 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_blend)
 
     p = sub.add_parser(
+        "errors",
+        help="modal-data error analysis: grouped table, Monte Carlo, worst case",
+        epilog="example: flexdyn errors --levels -50:50:10 --csv table.csv --json",
+    )
+    p.add_argument("vehicle", nargs="?", help="vehicle file or mode table (.csv)")
+    p.add_argument("--sensors", nargs="+", metavar="X", help="gyro stations (m, or with unit)")
+    p.add_argument("--nose", metavar="X", help="reference (nose) station")
+    p.add_argument(
+        "--levels",
+        default="-50:50:10",
+        metavar="START:STOP:STEP",
+        help="percentage errors (0 is left out; default -50:50:10)",
+    )
+    p.add_argument("--samples", type=int, default=100_000, help="Monte Carlo samples")
+    p.add_argument(
+        "--spread",
+        type=float,
+        default=0.5,
+        help="Monte Carlo and worst-case error half-width, fraction (default 0.5)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="Monte Carlo seed")
+    p.add_argument("--csv", metavar="FILE", help="write the grouped table as CSV")
+    _common(p, plot=True)
+    p.set_defaults(run=_cmd_errors)
+
+    p = sub.add_parser(
+        "autopilot",
+        help="pitch loop with bending: poles, margins, root locus",
+        epilog="example: flexdyn autopilot --slope-errors psi11=-0.1,psi12=-0.1 --gain 2 --json",
+    )
+    p.add_argument("vehicle", nargs="?", help="vehicle file with an [autopilot] table")
+    p.add_argument(
+        "--slope-errors",
+        default="",
+        metavar="psiIJ=F,...",
+        help="fractional errors of the slopes used for the weights (psi11=-0.1: 10 %% low)",
+    )
+    p.add_argument("--gain", type=float, default=1.0, help="multiplier of the nominal loop gain")
+    p.add_argument("--x-max", type=float, default=50.0, help="largest root-locus gain multiplier")
+    _common(p, plot=True)
+    p.set_defaults(run=_cmd_autopilot)
+
+    p = sub.add_parser(
         "report",
         help="write the HTML report of every analysis for each vehicle",
         epilog="example: flexdyn report --out report",
@@ -108,82 +159,3 @@ def _jsonable(obj: Any) -> Any:
     if hasattr(obj, "to_dict"):
         return obj.to_dict()
     raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
-
-
-Command = Callable[[argparse.Namespace], tuple[dict[str, Any], str]]
-
-
-# ---------------------------------------------------------------------- commands
-def _cmd_check(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    from flexdyn.app.vehicle import load_vehicle
-
-    v = load_vehicle(args.vehicle)
-    d = v.to_dict()
-    lines = [f"{v.title}", f"  file: {v.path}", f"  analyses: {', '.join(v.analyses)}"]
-    m = v.modes
-    lines.append(
-        f"  structure: {m.n_modes} modes at {m.n_stations} stations, "
-        f"{m.span_m[0]:g}..{m.span_m[1]:g} m"
-    )
-    if m.omega_rad_s is not None:
-        lines.append("  frequencies: " + ", ".join(f"{w:g} rad/s" for w in m.omega_rad_s))
-    if m.damping_ratio is not None:
-        lines.append("  damping ratios: " + ", ".join(f"{z:g}" for z in m.damping_ratio))
-    lines.append(f"  sensors: {v.sensor_kind} at " + ", ".join(f"{x:g} m" for x in v.stations_m))
-    if v.nose_station_m is not None:
-        lines.append(f"  nose station: {v.nose_station_m:g} m")
-    if v.autopilot is not None:
-        lines.append("  autopilot (SI):")
-        for k, val in v.autopilot.to_dict().items():
-            lines.append(f"    {k} = {val}")
-    return d, "\n".join(lines)
-
-
-def _cmd_blend(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    from flexdyn.app.vehicle import load_vehicle, parse_stations
-    from flexdyn.sensing.blending import Blender
-    from flexdyn.structures.modal import ModalModel
-
-    src = args.vehicle
-    x_cg = None
-    if src is not None and Path(src).suffix.lower() == ".csv":
-        model = ModalModel.from_csv(src)
-        stations: tuple[float, ...] | None = None
-        kind = "attitude"
-    else:
-        v = load_vehicle(src)
-        model, stations, kind, x_cg = v.modes, v.stations_m, v.sensor_kind, v.x_cg_m
-    if args.sensors:
-        stations = parse_stations(args.sensors, where="--sensors")
-    if stations is None:
-        raise InputError("a mode table has no sensor stations: give --sensors X [X ...]")
-    kind = args.kind or kind
-    if args.x_cg is not None:
-        x_cg = parse_stations([args.x_cg], where="--x-cg")[0]
-    if kind == "accel":
-        if x_cg is None:
-            raise InputError("accelerometer blending needs the centre of gravity: give --x-cg X")
-        b = Blender.accelerometers(model, stations, x_cg_m=x_cg, modes=args.modes)
-    elif kind == "rate":
-        b = Blender.rate(model, stations, modes=args.modes)
-    else:
-        b = Blender.attitude(model, stations, modes=args.modes)
-    d = b.to_dict()
-    width = max(len(c) for c in b.channels)
-    lines = [
-        f"{kind} sensors at "
-        + ", ".join(f"{x:g} m" for x in b.stations_m)
-        + f" rejecting {', '.join(b.mode_names)}",
-        f"condition number {b.condition_number:.4g}, noise-variance gain {b.noise_gain:.4g}",
-    ]
-    for name, row in zip(b.channels, b.rows, strict=True):
-        lines.append(f"  {name:<{width}}  " + "  ".join(f"{w:+.6f}" for w in row))
-    return d, "\n".join(lines)
-
-
-def _cmd_report(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    from flexdyn.app.report import write_report
-
-    summary = write_report(args.vehicles or None, args.out)
-    text = f"report written to {summary['index']} ({summary['seconds']:.1f} s)"
-    return summary, text

@@ -11,6 +11,7 @@ import io
 import os
 import re
 from pathlib import Path
+from typing import cast
 
 import matplotlib
 
@@ -18,11 +19,21 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from flexdyn.control.rootlocus import RootLocus
+from flexdyn.sensing.modal_errors import GroupedTable
 from flexdyn.sim.extraction import ExtractionComparison
 
-__all__ = ["plot_extraction", "save", "to_svg"]
+__all__ = [
+    "plot_error_table",
+    "plot_extraction",
+    "plot_root_locus",
+    "plot_sign_cases",
+    "save",
+    "to_svg",
+]
 
 
 def save(fig: Figure, path: str | os.PathLike[str]) -> Path:
@@ -76,6 +87,85 @@ def plot_extraction(result: ExtractionComparison) -> Figure:
         "Rigid-attitude extraction, gyros at "
         + ", ".join(f"{x:g}" for x in result.stations_m)
         + " m"
+    )
+    fig.tight_layout()
+    return fig
+
+
+def plot_error_table(table: GroupedTable) -> Figure:
+    """Heat map of the grouped display-error table: groups down, levels across, one panel per mode."""
+    n = table.n_modes
+    fig, axes = plt.subplots(
+        1, n, figsize=(4.2 * n + 1.5, 0.16 * len(table.groups) + 2.2), sharey=True
+    )
+    axes = np.atleast_1d(axes)
+    vmax = float(np.max(np.abs(table.display)))
+    labels = [g.label for g in table.groups]
+    image = None
+    for j, ax in enumerate(axes):
+        image = ax.imshow(
+            table.display[:, :, j],
+            aspect="auto",
+            cmap="RdBu_r",
+            vmin=-vmax,
+            vmax=vmax,
+            interpolation="nearest",
+        )
+        ax.set_xticks(range(table.levels_percent.size))
+        ax.set_xticklabels([f"{v:+g}" for v in table.levels_percent], fontsize=7, rotation=90)
+        ax.set_xlabel("slope error (%)")
+        ax.set_title(f"mode {j + 1}")
+    axes[0].set_yticks(range(len(labels)))
+    axes[0].set_yticklabels(labels, fontsize=6)
+    if image is not None:
+        fig.colorbar(image, ax=list(axes), shrink=0.8, label="dphi_p (rad/rad)")
+    g, lv, j, val = table.worst()
+    fig.suptitle(
+        "Display error per unit nose bending, dphi_p (rad/rad), for groups of slopes at a common "
+        f"error\nlargest |dphi_p| = {abs(val):.4f} ({g.label}, {lv:+g} %, mode {j + 1})",
+        fontsize=10,
+    )
+    return fig
+
+
+def plot_root_locus(
+    locus: RootLocus, *, title: str = "", ax: Axes | None = None, window: float | None = 14.0
+) -> Figure:
+    """Root locus, one colour per block of the loop; crossings marked; the unit-gain roots dotted."""
+    fig = cast(Figure, ax.figure) if ax is not None else plt.figure(figsize=(6.4, 5.2))
+    ax = ax if ax is not None else fig.add_subplot(1, 1, 1)
+    colours = {"rigid": "C0", "bending 1": "C3", "bending 2": "C2", "filter": "C1", "servo": "C4"}
+    seen = set()
+    for k, lab in enumerate(locus.labels):
+        r = locus.roots[:, k]
+        ax.plot(
+            r.real, r.imag, color=colours.get(lab, "k"), lw=1.2, label=None if lab in seen else lab
+        )
+        ax.plot(r.real[0], r.imag[0], "x", color=colours.get(lab, "k"), ms=7)
+        seen.add(lab)
+    i1 = int(np.argmin(np.abs(locus.gains - 1.0)))
+    ax.plot(locus.roots[i1].real, locus.roots[i1].imag, "k.", ms=6, label="gain x1")
+    for c in locus.crossings:
+        ax.plot(0, c.omega_rad_s, "k^" if c.direction == "unstable" else "kv", ms=6)
+    ax.axvline(0.0, color="grey", lw=0.8)
+    if window is not None:
+        ax.set_xlim(-1.2, 1.2)
+        ax.set_ylim(-0.5, window)
+    ax.set_xlabel("real (1/s)")
+    ax.set_ylabel("imaginary (rad/s)")
+    ax.set_title(title or "root locus", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="lower left")
+    return fig
+
+
+def plot_sign_cases(loci: list[tuple[str, RootLocus]]) -> Figure:
+    """Bending-mode root loci for the four sign combinations of (a1, a2), side by side."""
+    fig, axes = plt.subplots(2, 2, figsize=(11, 9))
+    for ax, (title, locus) in zip(axes.ravel(), loci, strict=False):
+        plot_root_locus(locus, title=title, ax=ax)
+    fig.suptitle(
+        f"Bending branches of the pitch-loop root locus, gain 0 to {locus.gains[-1]:g} x nominal"
     )
     fig.tight_layout()
     return fig

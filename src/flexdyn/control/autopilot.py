@@ -168,7 +168,7 @@ class PitchLoop:
             c[k] = aj * (k1 - k2 * w**2)  # D_j = K_j2 + (K_j1 - K_j2 w^2 - 2 z w K_j2 s)/den
             c[k + 1] = -aj * 2.0 * z * w * k2
             c[1] += aj * k2
-        return a, b, self.gain * c
+        return a, self.gain * b, c  # the gain multiplier sits in the forward path
 
     def matrices(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Open-loop ``(A, B, C)`` from attitude error to the processed feedback (``D = 0``)."""

@@ -32,6 +32,7 @@ from flexdyn.sensing.processing import gyro_processing
 
 __all__ = [
     "DEFAULT_LEVELS_PERCENT",
+    "REPORT_GROUPS",
     "ErrorCoefficients",
     "GroupedTable",
     "SlopeGroup",
@@ -44,6 +45,35 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+#: The 24 groups of the report's Tables II and IV, in print order (one of them,
+#: psi22 psi32, is equivalent to psi12 alone; theory §9, caveat 2).
+REPORT_GROUPS = (
+    "psi11",
+    "psi12",
+    "psi21",
+    "psi22",
+    "psi31",
+    "psi32",
+    "psi11 psi12",
+    "psi11 psi22",
+    "psi11 psi32",
+    "psi31 psi12",
+    "psi21 psi22",
+    "psi21 psi32",
+    "psi31 psi22",
+    "psi22 psi32",
+    "psi31 psi32",
+    "psi11 psi21 psi12",
+    "psi11 psi12 psi22",
+    "psi11 psi31 psi12",
+    "psi11 psi12 psi32",
+    "psi11 psi21 psi22",
+    "psi11 psi21 psi32",
+    "psi11 psi31 psi22",
+    "psi11 psi22 psi32",
+    "psi11 psi31 psi32",
+)
 
 #: The report's error levels: -50 to +50 % in steps of 10, without 0.
 DEFAULT_LEVELS_PERCENT = (-50.0, -40.0, -30.0, -20.0, -10.0, 10.0, 20.0, 30.0, 40.0, 50.0)

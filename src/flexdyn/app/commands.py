@@ -1,0 +1,266 @@
+"""What each ``flexdyn`` command does: parse its options, call the public API, format results.
+
+Each ``_cmd_*`` returns ``(json_dict, text)``; :mod:`flexdyn.app.cli` prints one of them.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from flexdyn.app.vehicle import Vehicle, load_vehicle, parse_stations
+from flexdyn.exceptions import InputError
+from flexdyn.structures.modal import ModalModel
+
+__all__ = ["_cmd_autopilot", "_cmd_blend", "_cmd_check", "_cmd_errors", "_cmd_report"]
+
+
+def _model_and_layout(
+    src: str | None,
+) -> tuple[ModalModel, tuple[float, ...] | None, str, float | None, Vehicle | None]:
+    """A vehicle file or a bare mode table: model, stations, sensor kind, x_cg, vehicle."""
+    if src is not None and Path(src).suffix.lower() == ".csv":
+        return ModalModel.from_csv(src), None, "attitude", None, None
+    v = load_vehicle(src)
+    return v.modes, v.stations_m, v.sensor_kind, v.x_cg_m, v
+
+
+def _write_text(path: str, text: str) -> None:
+    target = Path(path)
+    tmp = target.with_name(target.name + ".part")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"cannot write {path} ({exc.strerror})") from exc
+    tmp.replace(target)
+
+
+def _save_plot(fig: Any, path: str) -> None:
+    from flexdyn.app.plots import save
+
+    try:
+        save(fig, path)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot write the figure {path} ({exc})") from exc
+
+
+def parse_levels(text: str) -> np.ndarray:
+    """``"-50:50:10"`` -> the percentage levels, 0 left out; or a comma list ``"-10,10"``."""
+    try:
+        if ":" in text:
+            start, stop, step = (float(t) for t in text.split(":"))
+            if step <= 0 or stop < start:
+                raise ValueError
+            levels = np.arange(start, stop + 0.5 * step, step)
+        else:
+            levels = np.array([float(t) for t in text.split(",") if t.strip()])
+    except ValueError as exc:
+        raise InputError(
+            f"--levels {text!r}: write START:STOP:STEP (e.g. -50:50:10) or a list"
+        ) from exc
+    levels = levels[np.abs(levels) > 1e-12]
+    if levels.size == 0 or np.any(levels <= -100):
+        raise InputError(f"--levels {text!r}: need at least one non-zero level above -100 %")
+    return levels
+
+
+# ---------------------------------------------------------------------- commands
+def _cmd_check(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    v = load_vehicle(args.vehicle)
+    d = v.to_dict()
+    lines = [f"{v.title}", f"  file: {v.path}", f"  analyses: {', '.join(v.analyses)}"]
+    m = v.modes
+    lines.append(
+        f"  structure: {m.n_modes} modes at {m.n_stations} stations, "
+        f"{m.span_m[0]:g}..{m.span_m[1]:g} m"
+    )
+    if m.omega_rad_s is not None:
+        lines.append("  frequencies: " + ", ".join(f"{w:g} rad/s" for w in m.omega_rad_s))
+    if m.damping_ratio is not None:
+        lines.append("  damping ratios: " + ", ".join(f"{z:g}" for z in m.damping_ratio))
+    lines.append(f"  sensors: {v.sensor_kind} at " + ", ".join(f"{x:g} m" for x in v.stations_m))
+    if v.nose_station_m is not None:
+        lines.append(f"  nose station: {v.nose_station_m:g} m")
+    if v.autopilot is not None:
+        lines.append("  autopilot (SI):")
+        for k, val in v.autopilot.to_dict().items():
+            lines.append(f"    {k} = {val}")
+    return d, "\n".join(lines)
+
+
+def _cmd_blend(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn.sensing.blending import Blender
+
+    model, stations, kind, x_cg, _ = _model_and_layout(args.vehicle)
+    if args.sensors:
+        stations = parse_stations(args.sensors, where="--sensors")
+    if stations is None:
+        raise InputError("a mode table has no sensor stations: give --sensors X [X ...]")
+    kind = args.kind or kind
+    if args.x_cg is not None:
+        x_cg = parse_stations([args.x_cg], where="--x-cg")[0]
+    if kind == "accel":
+        if x_cg is None:
+            raise InputError("accelerometer blending needs the centre of gravity: give --x-cg X")
+        b = Blender.accelerometers(model, stations, x_cg_m=x_cg, modes=args.modes)
+    elif kind == "rate":
+        b = Blender.rate(model, stations, modes=args.modes)
+    else:
+        b = Blender.attitude(model, stations, modes=args.modes)
+    d = b.to_dict()
+    width = max(len(c) for c in b.channels)
+    lines = [
+        f"{kind} sensors at "
+        + ", ".join(f"{x:g} m" for x in b.stations_m)
+        + f" rejecting {', '.join(b.mode_names)}",
+        f"condition number {b.condition_number:.4g}, noise-variance gain {b.noise_gain:.4g}",
+    ]
+    for name, row in zip(b.channels, b.rows, strict=True):
+        lines.append(f"  {name:<{width}}  " + "  ".join(f"{w:+.6f}" for w in row))
+    return d, "\n".join(lines)
+
+
+def _cmd_report(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn.app.report import write_report
+
+    summary = write_report(args.vehicles or None, args.out)
+    text = f"report written to {summary['index']} ({summary['seconds']:.1f} s)"
+    return summary, text
+
+
+def _cmd_errors(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn.sensing.error_bounds import monte_carlo, worst_case
+    from flexdyn.sensing.modal_errors import grouped_table, independent_groups
+
+    model, stations, _, _, v = _model_and_layout(args.vehicle)
+    if args.sensors:
+        stations = parse_stations(args.sensors, where="--sensors")
+    if stations is None:
+        raise InputError("a mode table has no sensor stations: give --sensors X [X ...]")
+    nose = v.nose_station_m if v is not None else None
+    if args.nose is not None:
+        nose = parse_stations([args.nose], where="--nose")[0]
+    if nose is None:
+        nose = model.span_m[1]
+    if not 0 < args.spread < 1:
+        raise InputError(f"--spread {args.spread}: must be a fraction between 0 and 1")
+    if args.samples < 1:
+        raise InputError("--samples must be at least 1")
+    levels = parse_levels(args.levels)
+    psi = model.slopes_at(np.asarray(stations))
+    psi_n = model.slopes_at(nose)
+    from flexdyn.sensing.blending import Blender
+
+    Blender.attitude(model, stations)  # names a singular layout before anything else
+    table = grouped_table(psi, psi_n, levels_percent=levels)
+    reps, _ = independent_groups(*psi.shape)
+    mc = monte_carlo(psi, psi_n, n_samples=args.samples, spread=args.spread, seed=args.seed)
+    wc = worst_case(psi, psi_n, lower=-args.spread, upper=args.spread)
+    g, lv, j, _ = table.worst()
+    mcd: dict[str, Any] = {**mc.to_dict(), "distribution": "uniform", "spread": args.spread}
+    d = table.to_dict()
+    d.update(
+        stations=list(stations),
+        nose_station_m=nose,
+        independent_groups=[r.label for r in reps],
+        monte_carlo=mcd,
+        worst_case=wc.to_dict(),
+    )
+    if args.csv:
+        _write_text(args.csv, table.to_csv())
+    if args.plot:
+        from flexdyn.app.plots import plot_error_table
+
+        _save_plot(plot_error_table(table), args.plot)
+    pct = 100 * args.spread
+    lines = [
+        f"gyros at {', '.join(f'{x:g}' for x in stations)} m, nose at {nose:g} m",
+        f"{len(table.groups)} slope groups x {levels.size} levels; {len(reps)} independent; "
+        f"equivalence n% <-> N% checked to {table.equivalence_deviation:.1e}",
+        f"largest display error (same-sign groups): {table.max_display:.4f} rad/rad "
+        f"({g.label} at {lv:+g} %, mode {j + 1})",
+        f"Monte Carlo, {args.samples:,} uniform errors within +-{pct:g} %: display bound median "
+        f"{mcd['display_bound_median']:.4f}, 95 % {mcd['display_bound_p95']:.4f}, "
+        f"99 % {mcd['display_bound_p99']:.4f}",
+    ]
+    if np.isfinite(wc.bound):
+        lines.append(
+            f"exact worst case over the +-{pct:g} % box: {wc.bound:.4f} (vertex enumeration)"
+        )
+    else:
+        lines.append(
+            f"exact worst case over the +-{pct:g} % box: unbounded (the box contains a singular "
+            f"layout; worst vertex {wc.vertex_max:.3g})"
+        )
+    return d, "\n".join(lines)
+
+
+def _cmd_autopilot(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn.control.autopilot import PitchLoop
+    from flexdyn.control.bending_stability import bending_branches
+    from flexdyn.sensing.modal_errors import error_coefficients, parse_slope_errors
+
+    v = load_vehicle(args.vehicle)
+    if v.autopilot is None:
+        raise InputError(f"{v.path}: the vehicle has no [autopilot] table")
+    if not np.isfinite(args.gain) or args.gain < 0:
+        raise InputError(f"--gain {args.gain}: must be a number >= 0")
+    psi = v.modes.slopes_at(np.asarray(v.stations_m))
+    err = parse_slope_errors(args.slope_errors, *psi.shape)
+    a = error_coefficients(psi, psi * (1.0 + err)).a
+    loop = PitchLoop(v.autopilot, tuple(float(x) for x in a), gain=args.gain)
+    poles = loop.closed_loop_poles()
+    margins = loop.margins()
+    locus = loop.root_locus(
+        x_max=args.x_max / max(args.gain, 1e-12) if args.gain > 0 else args.x_max
+    )
+    branches = bending_branches(locus)
+    stable = loop.is_stable()
+    d: dict[str, Any] = {
+        "vehicle": v.name,
+        "gain": args.gain,
+        "slope_errors": err.tolist(),
+        "error_coefficients": a.tolist(),
+        "closed_loop_poles": [[float(z.real), float(z.imag)] for z in poles],
+        "stable": stable,
+        "margins": margins.to_dict(),
+        "bending_branches": [b.to_dict() for b in branches],
+        "first_order_real_parts": loop.bending_damping_estimate().tolist(),
+    }
+    if args.plot:
+        from flexdyn.app.plots import plot_root_locus
+
+        _save_plot(plot_root_locus(locus, title=f"a = {np.round(a, 5).tolist()}"), args.plot)
+    lines = [
+        f"error coefficients a = {', '.join(f'{x:+.6f}' for x in a)}; gain x{args.gain:g}",
+        "closed-loop poles (rad/s): "
+        + ", ".join(f"{z.real:.4f}{z.imag:+.4f}j" for z in poles if z.imag >= 0),
+        f"stable: {'yes' if stable else 'NO'}",
+        _margin_text(margins),
+    ]
+    lines += [
+        f"bending {b.mode}: Re = {b.real_at_nominal:+.4f} at nominal gain, {b.verdict}"
+        for b in branches
+    ]
+    return d, "\n".join(lines)
+
+
+def _margin_text(m: Any) -> str:
+    """Smallest gain-increase margin and smallest phase margin with their frequencies."""
+    parts = []
+    up = [(g, w) for g, w in zip(m.gain_margins, m.phase_crossover_rad_s, strict=True) if g > 1]
+    if up:
+        g, w = min(up)
+        parts.append(f"gain margin {g:.4g} at {w:.4g} rad/s")
+    else:
+        parts.append("gain margin infinite")
+    if m.phase_margins_deg.size:
+        k = int(np.argmin(np.abs(m.phase_margins_deg)))
+        parts.append(
+            f"phase margin {m.phase_margins_deg[k]:.4g} deg at {m.gain_crossover_rad_s[k]:.4g} rad/s"
+        )
+    n = m.gain_margins.size + m.phase_margins_deg.size
+    return "; ".join(parts) + f" ({n} crossings in all, --json lists each)"
