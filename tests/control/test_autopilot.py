@@ -49,7 +49,10 @@ def test_exact_data_gives_rigid_loop_plus_uncoupled_bending(params):
     poly = np.polyadd(poly, [k * p.rate_ratio_s, k])
     rigid = np.roots(poly)
     bending = np.concatenate(
-        [np.roots([1, 2 * z * w, w**2]) for w, z in zip(p.omega_rad_s, p.damping_ratio, strict=True)]
+        [
+            np.roots([1, 2 * z * w, w**2])
+            for w, z in zip(p.omega_rad_s, p.damping_ratio, strict=True)
+        ]
     )
     poles = PitchLoop(p).closed_loop_poles()
     assert _match(np.concatenate([rigid, bending]), poles) < 1e-9
@@ -71,11 +74,18 @@ def test_open_and_closed_loop_objects(params):
     w = np.array([0.5, 3.0, 5.039, 12.0])
     ref = _tf_loop(params, (0.002, -0.001), 2.0)(1j * w)
     np.testing.assert_allclose(loop.response(w), ref, rtol=1e-10)
-    np.testing.assert_allclose(loop.open_loop()(1j * w)[0, 0] if loop.open_loop().ninputs > 1 else
-                               loop.open_loop()(1j * w), ref, rtol=1e-10)
+    np.testing.assert_allclose(
+        loop.open_loop()(1j * w)[0, 0]
+        if loop.open_loop().ninputs > 1
+        else loop.open_loop()(1j * w),
+        ref,
+        rtol=1e-10,
+    )
     cl = loop.closed_loop()
     assert cl.noutputs == 2 and cl.nstates == 8
-    np.testing.assert_allclose(np.sort_complex(cl.poles()), np.sort_complex(loop.closed_loop_poles()), atol=1e-9)
+    np.testing.assert_allclose(
+        np.sort_complex(cl.poles()), np.sort_complex(loop.closed_loop_poles()), atol=1e-9
+    )
     # unit DC gain from command to rigid attitude (type-2 loop)
     assert control.dcgain(cl)[0] == pytest.approx(1.0, rel=1e-9)
 
@@ -197,7 +207,9 @@ def test_bending_classification_four_sign_cases(booster, params):
         verdicts[signs] = {b.mode: b for b in bending_branches(loop.root_locus(x_max=50))}
     assert np.isinf(verdicts["(+,+)"][1].first_unstable_gain)
     assert np.isinf(verdicts["(+,+)"][2].first_unstable_gain)
-    assert verdicts["(-,+)"][1].first_unstable_gain < 5 and np.isinf(verdicts["(-,+)"][2].first_unstable_gain)
+    assert verdicts["(-,+)"][1].first_unstable_gain < 5 and np.isinf(
+        verdicts["(-,+)"][2].first_unstable_gain
+    )
     assert verdicts["(-,-)"][1].first_unstable_gain < verdicts["(-,-)"][2].first_unstable_gain
 
 

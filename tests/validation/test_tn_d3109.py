@@ -22,8 +22,10 @@ def fine_table(booster):
     levels = levels[levels != 0]
     groups = [SlopeGroup.parse(g) for g in REPORT_GROUPS]
     table = grouped_table(
-        m.slopes_at(booster.stations_m), m.slopes_at(booster.nose_station_m),
-        levels_percent=levels, groups=groups,
+        m.slopes_at(booster.stations_m),
+        m.slopes_at(booster.nose_station_m),
+        levels_percent=levels,
+        groups=groups,
     )
     return table, batch_stability(booster.autopilot, table.a)
 
@@ -36,7 +38,10 @@ def test_ten_percent_errors_never_destabilise(fine_table):
     cols = [lv.index(-10.0), lv.index(10.0)]
     assert st.stable[:, cols].all()
     worst = np.unravel_index(int(np.argmax(st.max_real[:, cols])), (len(table.groups), 2))
-    assert table.groups[worst[0]].label == "psi31 psi12" and table.levels_percent[cols[worst[1]]] == -10
+    assert (
+        table.groups[worst[0]].label == "psi31 psi12"
+        and table.levels_percent[cols[worst[1]]] == -10
+    )
     assert st.max_real[:, cols].max() == pytest.approx(-0.008, abs=5e-4)
 
 
@@ -84,7 +89,9 @@ def test_group_sign_verdicts(fine_table):
 
 def test_positive_coefficient_stabilises(booster):
     """§11.4: a_j > 0 adds damping, a_j < 0 removes it (rule from Im T0 < 0)."""
-    st = batch_stability(booster.autopilot, np.array([[0.003, 0.0], [-0.003, 0.0], [0.0, 0.01], [0.0, -0.01]]))
+    st = batch_stability(
+        booster.autopilot, np.array([[0.003, 0.0], [-0.003, 0.0], [0.0, 0.01], [0.0, -0.01]])
+    )
     base = [-0.005 * 5.039, -0.005 * 11.99]
     assert st.mode_real[0, 0] < base[0] < st.mode_real[1, 0]
     assert st.mode_real[2, 1] < base[1] < st.mode_real[3, 1]

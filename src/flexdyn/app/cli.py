@@ -13,6 +13,8 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
+
 from flexdyn._version import __version__
 from flexdyn.app.commands import (
     _cmd_autopilot,
@@ -134,6 +136,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code (0 ok, 2 user error)."""
     parser = build_parser()
+    argv = _join_negative_values(list(sys.argv[1:] if argv is None else argv))
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse: --help/--version (0) or a usage error (2)
@@ -147,10 +150,52 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"flexdyn {args.command}: error: {exc}", file=sys.stderr)
         return 2
     if args.json:
-        print(json.dumps(result, indent=2, default=_jsonable))
+        print(json.dumps(_finite(result), indent=2, default=_jsonable, allow_nan=False))
     elif not args.quiet and text:
         print(text)
     return 0
+
+
+#: Options whose value may start with a minus sign (``--levels -50:50:10``, ``--gain -1``).
+_VALUE_OPTIONS = frozenset({"--levels", "--gain", "--x-cg", "--nose", "--slope-errors", "--x-max"})
+
+
+def _join_negative_values(argv: list[str]) -> list[str]:
+    """Turn ``--levels -50:50:10`` into ``--levels=-50:50:10`` (argparse takes it for an option)."""
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        tok = argv[i]
+        nxt = argv[i + 1] if i + 1 < len(argv) else ""
+        if (
+            tok in _VALUE_OPTIONS
+            and len(nxt) > 1
+            and nxt[0] == "-"
+            and (nxt[1].isdigit() or nxt[1] == ".")
+        ):
+            out.append(f"{tok}={nxt}")
+            i += 2
+            continue
+        out.append(tok)
+        i += 1
+    return out
+
+
+def _finite(obj: Any) -> Any:
+    """Replace NaN and infinities by None: JSON has no such numbers (documented per field)."""
+    if isinstance(obj, float):
+        return obj if np.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_finite(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _finite(obj.tolist())
+    if isinstance(obj, np.floating):
+        return _finite(float(obj))
+    if isinstance(obj, np.integer | np.bool_):
+        return obj.item()
+    return obj
 
 
 def _jsonable(obj: Any) -> Any:

@@ -177,10 +177,9 @@ def root_locus(
             raise InputError("root-locus gains must be >= 0")
     scale = max(1.0, float(np.max(np.abs(np.linalg.eigvals(am)))))
     eig = closed_loop_eigenvalues(am, bv, cv, g)
+    bad = _bad_intervals(eig[:-1], eig[1:], move_fraction, scale)
     for _ in range(60):
-        ordered = _track(eig)
-        bad = _too_far(ordered, move_fraction, 1e-9 * scale)
-        bad &= np.diff(g) > 1e-9 * g[-1]  # a branch point (double root) is left at that width
+        bad &= np.diff(g) > 1e-9 * g[-1]  # stop halving at this width
         if not np.any(bad):
             break
         if g.size + bad.sum() > max_gains:
@@ -188,11 +187,17 @@ def root_locus(
                 f"root locus needs more than {max_gains} gains to track its branches; "
                 "raise max_gains or lower x_max"
             )
-        mids = 0.5 * (g[:-1] + g[1:])[bad]
-        g = np.concatenate([g, mids])
-        eig = np.concatenate([eig, closed_loop_eigenvalues(am, bv, cv, mids)])
-        order = np.argsort(g)
-        g, eig = g[order], eig[order]
+        idx = np.flatnonzero(bad)
+        mids = 0.5 * (g[idx] + g[idx + 1])
+        em = closed_loop_eigenvalues(am, bv, cv, mids)
+        # each halved interval becomes two, judged once each; the others keep their verdict
+        left = _bad_intervals(eig[idx], em, move_fraction, scale)
+        right = _bad_intervals(em, eig[idx + 1], move_fraction, scale)
+        g = np.insert(g, idx + 1, mids)
+        eig = np.insert(eig, idx + 1, em, axis=0)
+        flags = np.insert(bad, idx + 1, right)
+        flags[idx + np.arange(idx.size)] = left
+        bad = flags
     else:  # pragma: no cover - safety net
         raise ConvergenceError("root locus refinement did not settle")
     ordered = _track(eig)
@@ -212,14 +217,29 @@ def _track(eig: ComplexArray) -> ComplexArray:
     return out
 
 
-def _too_far(ordered: ComplexArray, fraction: float, floor: float) -> NDArray[np.bool_]:
-    step = np.abs(np.diff(ordered, axis=0))
-    dist = np.abs(ordered[:, :, None] - ordered[:, None, :])
-    n = ordered.shape[1]
-    dist[:, np.arange(n), np.arange(n)] = np.inf
-    sep = dist.min(axis=2)
-    sep = np.maximum(sep[:-1], sep[1:])  # near a branch point the later separation counts
-    return np.asarray(np.any(step > np.maximum(fraction * sep, floor), axis=1))
+def _bad_intervals(
+    e0: ComplexArray, e1: ComplexArray, fraction: float, scale: float
+) -> NDArray[np.bool_]:
+    """Intervals across which some root moves too far to be tracked safely.
+
+    A root may move at most ``fraction`` of its distance to the nearest other
+    root. Intervals that touch a multiple root (a branch point, where the roots
+    leaving it are interchangeable) are accepted.
+    """
+    out = np.zeros(e0.shape[0], dtype=bool)
+    n = e0.shape[1]
+    off = ~np.eye(n, dtype=bool)
+    floor, branch = 1e-9 * scale, 1e-6 * scale
+    for k in range(e0.shape[0]):  # one small assignment per interval, each judged once
+        cost = np.abs(e0[k][:, None] - e1[k][None, :])
+        rows, cols = linear_sum_assignment(cost)
+        step = cost[rows, cols]
+        sep0 = np.min(np.where(off, np.abs(e0[k][:, None] - e0[k][None, :]), np.inf), axis=1)
+        sep1 = np.min(np.where(off, np.abs(e1[k][:, None] - e1[k][None, :]), np.inf), axis=1)
+        if min(sep0.min(), sep1.min()) < branch:
+            continue
+        out[k] = bool(np.any(step > np.maximum(fraction * np.maximum(sep0, sep1[cols]), floor)))
+    return out
 
 
 def _labels(

@@ -219,6 +219,7 @@ class WorstCase:
         """JSON-ready result."""
         return {
             "bound": self.bound,
+            "bounded": bool(np.isfinite(self.bound)),
             "errors": self.errors.tolist(),
             "mode": self.mode + 1,
             "a": self.a.tolist(),
