@@ -12,9 +12,15 @@ from flexdyn.app.cli import main
 from flexdyn.app.report import write_report
 
 
-def test_report_writes_index_and_pages(tmp_path):
-    out = tmp_path / "rep"
-    summary = write_report(None, out)
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """One report of the embedded vehicles, shared by the read-only tests."""
+    out = tmp_path_factory.mktemp("report") / "rep"
+    return out, write_report(None, out)
+
+
+def test_report_writes_index_and_pages(built):
+    out, summary = built
     index = (out / "index.html").read_text()
     page = (out / "booster.html").read_text()
     assert "booster.html" in index
@@ -22,9 +28,23 @@ def test_report_writes_index_and_pages(tmp_path):
     assert not re.search(r"""(src|href)=["']https?:""", page)  # nothing loaded from outside
     assert "0.416401" in page  # the weights table
     assert all(s["ok"] for p in summary["pages"] for s in p["sections"])
-    # rewriting replaces the folder whole, leaving no temporary folders behind
+    assert {s["analysis"] for s in summary["pages"][0]["sections"]} == {
+        "blending",
+        "modal_errors",
+        "autopilot",
+    }
+
+
+def test_rewrite_replaces_whole_folder(tmp_path, monkeypatch):
+    """Rewriting replaces the folder whole and leaves no temporary folders behind."""
+    monkeypatch.setitem(sections.SECTIONS, "modal_errors", ("x", lambda v: "<p>x</p>"))
+    monkeypatch.setitem(sections.SECTIONS, "autopilot", ("y", lambda v: "<p>y</p>"))
+    out = tmp_path / "rep"
+    write_report(None, out)
+    (out / "stale.txt").write_text("old")
     write_report(None, out)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
+    assert not (out / "stale.txt").exists()
 
 
 def test_failing_analysis_is_shown_and_others_kept(tmp_path, monkeypatch):
@@ -32,14 +52,17 @@ def test_failing_analysis_is_shown_and_others_kept(tmp_path, monkeypatch):
         raise RuntimeError("deliberate failure")
 
     monkeypatch.setitem(sections.SECTIONS, "blending", ("Blending", broken))
+    monkeypatch.setitem(sections.SECTIONS, "modal_errors", ("x", lambda v: "<p>kept</p>"))
     summary = write_report(None, tmp_path / "rep")
     page = (tmp_path / "rep" / "booster.html").read_text()
-    assert "deliberate failure" in page and "Parameters" in page
+    assert "deliberate failure" in page and "Parameters" in page and "kept" in page
     status = {s["analysis"]: s for s in summary["pages"][0]["sections"]}
     assert status["blending"]["ok"] is False
 
 
-def test_report_cli_json(tmp_path, capsys):
+def test_report_cli_json(tmp_path, capsys, monkeypatch):
+    for name in ("blending", "modal_errors", "autopilot"):
+        monkeypatch.setitem(sections.SECTIONS, name, (name, lambda v: "<p>z</p>"))
     code = main(["report", "--out", str(tmp_path / "r"), "--json"])
     assert code == 0
     d = json.loads(capsys.readouterr().out)
@@ -54,8 +77,7 @@ def test_report_bad_vehicle(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("name", ["index.html", "booster.html"])
-def test_pages_are_complete_html(tmp_path, name):
-    write_report(None, tmp_path / "r")
-    text = (tmp_path / "r" / name).read_text()
+def test_pages_are_complete_html(built, name):
+    text = (built[0] / name).read_text()
     assert text.startswith("<!DOCTYPE html>") and text.rstrip().endswith("</html>")
     assert "flexdyn 0." in text and "generated" in text
