@@ -1,0 +1,650 @@
+"""Free-free beam finite elements of a launch vehicle -> :class:`~flexdyn.structures.modal.ModalModel`.
+
+Two-node elements with a lateral deflection ``w`` (+z) and a cross-section
+rotation ``theta`` (in the sense of ``dw/dx``) at each node. With no shear
+flexibility the element is the cubic-Hermite Euler-Bernoulli element (consistent
+mass; optional rotary inertia: Rayleigh beam); with a shear stiffness ``kGA`` it
+is the two-node Timoshenko element with interdependent interpolation
+(``phi = 12 EI / (kGA L^2)``; Friedman & Kosmatka 1993), whose stiffness is
+exact for a uniform element; its mass matrix is integrated exactly from the
+same shape functions (consistent mass). At ``phi = 0`` both reduce to the
+cubic-Hermite element.
+
+The matrices are assembled sparse (banded, 2 DOFs per node) and the lowest
+modes come from a shift-invert Lanczos solve, so 10^4 elements is routine.
+
+Sign convention of the output (NASA TN D-3109): the slope of the
+:class:`ModalModel` is the local nose-up rotation ``sigma = -theta``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import ArrayLike, NDArray
+from scipy.sparse.linalg import eigsh
+
+from flexdyn.exceptions import ConvergenceError, InputError
+from flexdyn.structures.modal import ModalModel
+
+__all__ = ["Beam", "BeamModes", "LumpedMass", "Spring"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class LumpedMass:
+    """A point mass (and rotary inertia) attached at a station.
+
+    Attributes
+    ----------
+    x_m : float
+        Station, m (snapped to the nearest node).
+    mass_kg : float
+    inertia_kg_m2 : float
+        Pitch moment of inertia about its own centre, kg m^2.
+    name : str
+    """
+
+    x_m: float
+    mass_kg: float
+    inertia_kg_m2: float = 0.0
+    name: str = ""
+
+
+@dataclass(frozen=True)
+class Spring:
+    """A translational and/or rotational spring, to ground or between two stations.
+
+    Attributes
+    ----------
+    x_m : float
+        First station, m.
+    k_n_m : float
+        Translational stiffness, N/m.
+    k_nm_rad : float
+        Rotational stiffness, N m/rad.
+    x2_m : float or None
+        Second station for an internal spring (None: grounded).
+    """
+
+    x_m: float
+    k_n_m: float = 0.0
+    k_nm_rad: float = 0.0
+    x2_m: float | None = None
+
+
+def _element_matrices(
+    length: FloatArray, m: FloatArray, ei: FloatArray, phi: FloatArray, rho_i: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Stiffness and mass of every element, shapes ``(n_elem, 4, 4)``; DOFs ``[w1, t1, w2, t2]``."""
+    L = length
+    p = phi
+    k = np.empty((L.size, 4, 4))
+    c = ei / ((1 + p) * L**3)
+    k[:, 0] = np.stack([12 + 0 * L, 6 * L, -12 + 0 * L, 6 * L], -1)
+    k[:, 1] = np.stack([6 * L, (4 + p) * L**2, -6 * L, (2 - p) * L**2], -1)
+    k[:, 2] = np.stack([-12 + 0 * L, -6 * L, 12 + 0 * L, -6 * L], -1)
+    k[:, 3] = np.stack([6 * L, (2 - p) * L**2, -6 * L, (4 + p) * L**2], -1)
+    k *= c[:, None, None]
+    # consistent mass from the same interdependent shape functions, integrated exactly
+    # (the integrands are polynomials of degree 6 in xi: 4 Gauss points suffice)
+    xg, wg = np.polynomial.legendre.leggauss(4)
+    xi = 0.5 * (xg + 1.0)
+    nw, nt = _shape_functions(xi[None, :], L[:, None], p[:, None])  # (n_elem, 4 pts, 4)
+    wts = 0.5 * wg[None, :] * L[:, None]  # dx = L dxi
+    mt = np.einsum("eg,egi,egj->eij", wts * m[:, None], nw, nw)
+    mr = np.einsum("eg,egi,egj->eij", wts * rho_i[:, None], nt, nt)
+    return k, mt + mr
+
+
+def _shape_functions(xi: FloatArray, L: FloatArray, p: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Deflection and rotation shape functions at ``xi in [0, 1]``, each ``(..., 4)``."""
+    d = 1 + p
+    nw = (
+        np.stack(
+            [
+                2 * xi**3 - 3 * xi**2 - p * xi + 1 + p,
+                (xi**3 - (2 + p / 2) * xi**2 + (1 + p / 2) * xi) * L,
+                -2 * xi**3 + 3 * xi**2 + p * xi,
+                (xi**3 - (1 - p / 2) * xi**2 - (p / 2) * xi) * L,
+            ],
+            -1,
+        )
+        / d[..., None]
+    )
+    nt = (
+        np.stack(
+            [
+                6 * (xi**2 - xi) / L,
+                3 * xi**2 - (4 + p) * xi + 1 + p,
+                -6 * (xi**2 - xi) / L,
+                3 * xi**2 - (2 - p) * xi,
+            ],
+            -1,
+        )
+        / d[..., None]
+    )
+    return nw, nt
+
+
+@dataclass(frozen=True, eq=False)
+class Beam:
+    """A beam discretised into elements between ``nodes_m``.
+
+    Element properties are constant per element. Build one with
+    :meth:`uniform` or :meth:`from_distribution`.
+
+    Attributes
+    ----------
+    nodes_m : ndarray, shape (n_elem + 1,)
+        Node stations, m, increasing.
+    mass_per_length : ndarray, shape (n_elem,)
+        kg/m.
+    ei : ndarray, shape (n_elem,)
+        Bending stiffness, N m^2.
+    kga : ndarray, shape (n_elem,) or None
+        Shear stiffness ``k G A``, N (None: no shear flexibility).
+    rotary_inertia : ndarray, shape (n_elem,) or None
+        Rotary inertia per length ``rho I``, kg m (None: none).
+    lumped : tuple of LumpedMass
+    springs : tuple of Spring
+    """
+
+    nodes_m: FloatArray
+    mass_per_length: FloatArray
+    ei: FloatArray
+    kga: FloatArray | None = None
+    rotary_inertia: FloatArray | None = None
+    lumped: tuple[LumpedMass, ...] = field(default=())
+    springs: tuple[Spring, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        x = np.asarray(self.nodes_m, dtype=float)
+        if x.ndim != 1 or x.size < 2 or np.any(np.diff(x) <= 0):
+            raise InputError("beam nodes must be at least 2 strictly increasing stations")
+        n = x.size - 1
+        for name in ("mass_per_length", "ei", "kga", "rotary_inertia"):
+            v = getattr(self, name)
+            if v is None:
+                continue
+            arr = np.broadcast_to(np.asarray(v, dtype=float), (n,)).copy()
+            if not np.all(np.isfinite(arr)):
+                raise InputError(f"beam {name} has non-finite values")
+            if name in ("ei", "kga") and np.any(arr <= 0):
+                raise InputError(f"beam {name} must be positive everywhere")
+            if name in ("mass_per_length", "rotary_inertia") and np.any(arr < 0):
+                raise InputError(f"beam {name} must be >= 0")
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+        x.setflags(write=False)
+        object.__setattr__(self, "nodes_m", x)
+        for lm in self.lumped:
+            self._check_station(lm.x_m, "lumped mass")
+            if lm.mass_kg < 0 or lm.inertia_kg_m2 < 0:
+                raise InputError(f"lumped mass at {lm.x_m} m must have mass and inertia >= 0")
+        for s in self.springs:
+            self._check_station(s.x_m, "spring")
+            if s.x2_m is not None:
+                self._check_station(s.x2_m, "spring")
+            if s.k_n_m < 0 or s.k_nm_rad < 0:
+                raise InputError(f"spring at {s.x_m} m must have stiffness >= 0")
+
+    def _check_station(self, x: float, what: str) -> None:
+        lo, hi = float(self.nodes_m[0]), float(self.nodes_m[-1])
+        if not lo - 1e-9 <= x <= hi + 1e-9:
+            raise InputError(f"{what} at {x} m is outside the beam [{lo}, {hi}] m")
+
+    # ---------------------------------------------------------------- constructors
+    @classmethod
+    def uniform(
+        cls,
+        *,
+        length_m: float,
+        n_elements: int,
+        mass_per_length: float,
+        ei: float,
+        kga: float | None = None,
+        rotary_inertia: float | None = None,
+        lumped: Sequence[LumpedMass] = (),
+        springs: Sequence[Spring] = (),
+    ) -> Beam:
+        """A uniform beam from 0 to ``length_m`` with ``n_elements`` equal elements."""
+        if n_elements < 1 or length_m <= 0:
+            raise InputError("need length_m > 0 and n_elements >= 1")
+        return cls(
+            nodes_m=np.linspace(0.0, length_m, n_elements + 1),
+            mass_per_length=np.full(n_elements, float(mass_per_length)),
+            ei=np.full(n_elements, float(ei)),
+            kga=None if kga is None else np.full(n_elements, float(kga)),
+            rotary_inertia=None
+            if rotary_inertia is None
+            else np.full(n_elements, float(rotary_inertia)),
+            lumped=tuple(lumped),
+            springs=tuple(springs),
+        )
+
+    @classmethod
+    def from_distribution(
+        cls,
+        x_m: ArrayLike,
+        *,
+        mass_per_length: ArrayLike,
+        ei: ArrayLike,
+        kga: ArrayLike | None = None,
+        rotary_inertia: ArrayLike | None = None,
+        n_elements: int = 200,
+        lumped: Sequence[LumpedMass] = (),
+        springs: Sequence[Spring] = (),
+    ) -> Beam:
+        """A beam from distributions tabulated at stations, meshed into ``n_elements``.
+
+        Properties are interpolated linearly at element mid-points; the
+        tabulated stations and the lumped-mass stations are kept as nodes.
+        """
+        x = np.asarray(x_m, dtype=float)
+        if x.ndim != 1 or x.size < 2 or np.any(np.diff(x) <= 0):
+            raise InputError("distribution stations must be at least 2 strictly increasing values")
+        base = np.linspace(x[0], x[-1], max(n_elements, 1) + 1)
+        extra = [lm.x_m for lm in lumped] + [s.x_m for s in springs]
+        nodes = np.unique(np.concatenate([base, x, extra]))
+        mid = 0.5 * (nodes[1:] + nodes[:-1])
+
+        def at(v: ArrayLike | None, name: str) -> FloatArray | None:
+            if v is None:
+                return None
+            arr = np.asarray(v, dtype=float)
+            if arr.shape != x.shape:
+                raise InputError(
+                    f"{name} must have one value per station ({x.size}), got {arr.shape}"
+                )
+            return np.interp(mid, x, arr)
+
+        return cls(
+            nodes_m=nodes,
+            mass_per_length=at(mass_per_length, "mass_per_length"),  # type: ignore[arg-type]
+            ei=at(ei, "ei"),  # type: ignore[arg-type]
+            kga=at(kga, "kga"),
+            rotary_inertia=at(rotary_inertia, "rotary_inertia"),
+            lumped=tuple(lumped),
+            springs=tuple(springs),
+        )
+
+    # ---------------------------------------------------------------- matrices
+    @property
+    def n_elements(self) -> int:
+        """Number of elements."""
+        return int(self.nodes_m.size - 1)
+
+    @cached_property
+    def _phi(self) -> FloatArray:
+        L = np.diff(self.nodes_m)
+        if self.kga is None:
+            return np.zeros_like(L)
+        return np.asarray(12.0 * self.ei / (self.kga * L**2))
+
+    def node_index(self, x_m: float) -> int:
+        """Index of the node nearest to ``x_m``."""
+        return int(np.argmin(np.abs(self.nodes_m - x_m)))
+
+    @cached_property
+    def matrices(self) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+        """Sparse stiffness and mass matrices ``(K, M)``, DOFs ``[w_0, theta_0, w_1, ...]``."""
+        L = np.diff(self.nodes_m)
+        rho_i = np.zeros_like(L) if self.rotary_inertia is None else self.rotary_inertia
+        ke, me = _element_matrices(L, self.mass_per_length, self.ei, self._phi, rho_i)
+        dofs = 2 * np.arange(self.n_elements)[:, None] + np.arange(4)[None, :]
+        rows = np.broadcast_to(dofs[:, :, None], ke.shape).ravel()
+        cols = np.broadcast_to(dofs[:, None, :], ke.shape).ravel()
+        n = 2 * (self.n_elements + 1)
+        k = sp.coo_matrix((ke.ravel(), (rows, cols)), shape=(n, n)).tolil()
+        m = sp.coo_matrix((me.ravel(), (rows, cols)), shape=(n, n)).tolil()
+        for lm in self.lumped:
+            i = self.node_index(lm.x_m)
+            m[2 * i, 2 * i] += lm.mass_kg
+            m[2 * i + 1, 2 * i + 1] += lm.inertia_kg_m2
+        for s in self.springs:
+            i = self.node_index(s.x_m)
+            j = None if s.x2_m is None else self.node_index(s.x2_m)
+            for off, kk in ((0, s.k_n_m), (1, s.k_nm_rad)):
+                if kk == 0:
+                    continue
+                a = 2 * i + off
+                k[a, a] += kk
+                if j is not None:
+                    b = 2 * j + off
+                    k[b, b] += kk
+                    k[a, b] -= kk
+                    k[b, a] -= kk
+        return k.tocsc(), m.tocsc()
+
+    @cached_property
+    def total_mass_kg(self) -> float:
+        """Distributed plus lumped mass, kg."""
+        return float(
+            np.sum(self.mass_per_length * np.diff(self.nodes_m))
+            + sum(lm.mass_kg for lm in self.lumped)
+        )
+
+    @cached_property
+    def cg_m(self) -> float:
+        """Centre-of-gravity station, m."""
+        x = self.nodes_m
+        mid = 0.5 * (x[1:] + x[:-1])
+        mom = np.sum(self.mass_per_length * np.diff(x) * mid) + sum(
+            lm.mass_kg * lm.x_m for lm in self.lumped
+        )
+        return float(mom / self.total_mass_kg)
+
+    def rigid_vectors(self) -> FloatArray:
+        """Rigid translation and pitch (about the cg) as DOF vectors, shape ``(2, n_dof)``."""
+        n = self.nodes_m.size
+        t = np.zeros(2 * n)
+        t[0::2] = 1.0
+        r = np.zeros(2 * n)
+        r[0::2] = self.nodes_m - self.cg_m
+        r[1::2] = 1.0
+        return np.stack([t, r])
+
+    # ---------------------------------------------------------------- modes
+    def modes(
+        self,
+        n_modes: int = 5,
+        *,
+        fixed: Sequence[tuple[Literal["w", "theta"], float]] = (),
+    ) -> BeamModes:
+        """The lowest elastic modes (rigid modes identified and separated).
+
+        Parameters
+        ----------
+        n_modes : int
+            Number of elastic modes.
+        fixed : sequence of ("w" | "theta", station)
+            Constrained DOFs (e.g. ``[("w", 0), ("w", L)]`` simply supported);
+            none for the free-free vehicle.
+
+        Returns
+        -------
+        BeamModes
+        """
+        if n_modes < 1:
+            raise InputError("n_modes must be at least 1")
+        k, m = self.matrices
+        n = k.shape[0]
+        keep = np.ones(n, dtype=bool)
+        for kind, x in fixed:
+            if kind not in ("w", "theta"):
+                raise InputError(f"fixed DOF kind must be 'w' or 'theta', got {kind!r}")
+            keep[2 * self.node_index(x) + (0 if kind == "w" else 1)] = False
+        kf, mf = k[keep][:, keep], m[keep][:, keep]
+        n_free = int(keep.sum())
+        admissible = self._rigid_basis(keep)
+        n_rigid = len(admissible)
+        if n_free <= 400:  # small: dense, all modes; rigid ones recognised by shape below
+            from scipy.linalg import eigh
+
+            w2, vec = eigh(kf.toarray(), mf.toarray())
+        else:
+            w2, vec = self._lanczos(
+                kf, mf, keep, admissible, min(n_modes + 2, n_free - n_rigid - 1)
+            )
+        order = np.argsort(w2)
+        w2, vec = w2[order], vec[:, order]
+        if admissible and n_free <= 400:
+            basis = np.stack(admissible, axis=1)
+            g = basis.T @ (mf @ basis)
+            proj = np.linalg.solve(g, basis.T @ (mf @ vec))
+            frac = np.einsum("ij,ij->j", proj, g @ proj) / np.einsum("ij,ij->j", vec, mf @ vec)
+            el = frac < 0.5
+        else:
+            el = np.ones(w2.size, dtype=bool)
+        if el.sum() < n_modes:
+            raise InputError(
+                f"the model has only {int(el.sum())} elastic modes; ask for fewer or refine the mesh"
+            )
+        full = np.zeros((n, vec.shape[1]))
+        full[keep] = vec
+        idx = np.flatnonzero(el)[:n_modes]
+        norms = np.sqrt(np.einsum("ij,ij->j", full[:, idx], m @ full[:, idx]))
+        full[:, idx] /= norms
+        if np.any(w2[idx] <= 0):
+            raise ConvergenceError(
+                "an elastic mode has a non-positive eigenvalue: either the supports leave a "
+                "mechanism, or the mesh is too fine for double precision (round-off of the "
+                "lowest mode grows like eps/(beta h)^4); use fewer elements"
+            )
+        return BeamModes(
+            beam=self,
+            omega_rad_s=np.sqrt(w2[idx]),
+            vectors=full[:, idx],
+            n_rigid=n_rigid,
+            keep=keep,
+        )
+
+    def _rigid_basis(self, keep: NDArray[np.bool_]) -> list[FloatArray]:
+        """Rigid motions (restricted to the free DOFs) that the constraints and springs allow.
+
+        A rigid motion ``a_T t + a_R r`` stores no strain energy in the elements
+        (exactly); it is admissible when every fixed DOF and every spring sees
+        no motion. The admissible combinations are the null space of those
+        conditions, found exactly from the 2 coefficients.
+        """
+        rig = self.rigid_vectors()  # (2, n_dof)
+        rows = [rig[:, d] for d in np.flatnonzero(~keep)]
+        for s_ in self.springs:
+            i = 2 * self.node_index(s_.x_m)
+            j = None if s_.x2_m is None else 2 * self.node_index(s_.x2_m)
+            for off, kk in ((0, s_.k_n_m), (1, s_.k_nm_rad)):
+                if kk > 0:
+                    rows.append(rig[:, i + off] - (0.0 if j is None else rig[:, j + off]))
+        if not rows:
+            null = np.eye(2)
+        else:
+            c = np.array(rows)
+            _, sv, vt = np.linalg.svd(c)
+            rank = int(np.sum(sv > 1e-10 * max(1.0, sv.max())))
+            null = vt[rank:].T
+        return [(null[:, q] @ rig)[keep] for q in range(null.shape[1])]
+
+    def _lanczos(
+        self,
+        kf: sp.csc_matrix,
+        mf: sp.csc_matrix,
+        keep: NDArray[np.bool_],
+        rigid: list[FloatArray],
+        n_want: int,
+    ) -> tuple[FloatArray, FloatArray]:
+        """Lowest elastic modes by Lanczos on the rigid-deflated flexibility.
+
+        With rigid modes, ``K`` is factored on a statically determinate support
+        (``w`` at the ends) and the iteration operator is ``P K_s^-1 P^T`` with
+        ``P = I - R (R^T M R)^-1 R^T M``: it annihilates rigid motion exactly and
+        its dominant eigenvalues ``1/lambda`` are the low elastic modes, free of
+        the round-off that a shift near the rigid modes picks up on fine meshes.
+        """
+        from scipy.sparse.linalg import LinearOperator, splu
+
+        n_free = kf.shape[0]
+        if not rigid:
+            try:
+                return eigsh(kf, k=n_want, M=mf, sigma=0.0, which="LM", tol=1e-12)  # type: ignore[no-any-return]
+            except Exception as exc:
+                raise ConvergenceError(f"beam eigen-solution did not converge ({exc})") from exc
+        free_index = np.cumsum(keep) - 1
+        support = [2 * 0, 2 * (self.nodes_m.size - 1)][: len(rigid)]
+        sup = [int(free_index[d]) for d in support if keep[d]]
+        if len(sup) != len(rigid):
+            raise InputError("cannot choose a statically determinate support for the rigid modes")
+        live = np.setdiff1d(np.arange(n_free), sup)
+        lu = splu(kf[live][:, live].tocsc())
+        basis = np.stack(rigid, axis=1)
+        mr = mf @ basis
+        g_inv = np.linalg.inv(basis.T @ mr)
+
+        def apply(b: FloatArray) -> FloatArray:
+            b = np.asarray(b, dtype=float).ravel()
+            pt = b - mr @ (g_inv @ (basis.T @ b))  # P^T b
+            y = np.zeros(n_free)
+            y[live] = lu.solve(pt[live])
+            return y - basis @ (g_inv @ (mr.T @ y))  # P y
+
+        op = LinearOperator((n_free, n_free), matvec=apply, dtype=float)
+        try:
+            w2, vec = eigsh(kf, k=n_want, M=mf, sigma=0.0, OPinv=op, which="LM", tol=1e-13)
+        except Exception as exc:
+            raise ConvergenceError(f"beam eigen-solution did not converge ({exc})") from exc
+        return w2, vec
+
+
+@dataclass(frozen=True, eq=False)
+class BeamModes:
+    """Elastic modes of a :class:`Beam` (unit generalised mass as computed).
+
+    Attributes
+    ----------
+    beam : Beam
+    omega_rad_s : ndarray, shape (n_modes,)
+    vectors : ndarray, shape (n_dof, n_modes)
+        DOF vectors ``[w_0, theta_0, ...]``, unit generalised mass, constrained DOFs zero.
+    n_rigid : int
+        Rigid (zero-frequency) modes found and removed (2 for a free-free beam).
+    keep : ndarray of bool, shape (n_dof,)
+        Unconstrained DOFs.
+
+    Notes
+    -----
+    Round-off: the strain energy of a smooth mode is a fourth difference of
+    nodal values, so the relative round-off of ``omega_j^2`` is about
+    ``24 eps / (beta_j h)^4`` (``beta_j^4 = omega_j^2 m / EI``, ``h`` the
+    smallest element): 1e-8 for the first mode of a uniform beam with 200
+    elements, 1e-4 with 10^4. :attr:`roundoff_estimate` gives it per mode;
+    the discretisation error falls like ``h^4``, so a few hundred elements per
+    mode of interest is the sweet spot.
+    """
+
+    beam: Beam
+    omega_rad_s: FloatArray
+    vectors: FloatArray
+    n_rigid: int
+    keep: NDArray[np.bool_]
+
+    @cached_property
+    def roundoff_estimate(self) -> FloatArray:
+        """Estimated relative round-off of each ``omega^2`` (see Notes)."""
+        b = self.beam
+        h = float(np.min(np.diff(b.nodes_m)))
+        ratio = float(np.median(b.mass_per_length / b.ei)) if np.any(b.mass_per_length > 0) else 0.0
+        beta = (self.omega_rad_s**2 * ratio) ** 0.25
+        with np.errstate(divide="ignore"):
+            return np.asarray(24 * np.finfo(float).eps / (beta * h) ** 4)
+
+    @property
+    def freq_hz(self) -> FloatArray:
+        """Frequencies, Hz."""
+        return np.asarray(self.omega_rad_s / (2 * np.pi))
+
+    @cached_property
+    def generalized_mass_kg(self) -> FloatArray:
+        """``phi^T M phi`` (1 for the computed normalisation)."""
+        m = self.beam.matrices[1]
+        return np.asarray(np.einsum("ij,ij->j", self.vectors, m @ self.vectors))
+
+    @property
+    def generalized_stiffness(self) -> FloatArray:
+        """``omega^2 M_j``, N/m (per unit generalised coordinate squared)."""
+        return np.asarray(self.omega_rad_s**2 * self.generalized_mass_kg)
+
+    def _interpolate(self, x_m: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        b = self.beam
+        x = np.asarray(x_m, dtype=float)
+        lo, hi = float(b.nodes_m[0]), float(b.nodes_m[-1])
+        if np.any((x < lo - 1e-9) | (x > hi + 1e-9)):
+            raise InputError(f"stations must lie on the beam [{lo}, {hi}] m")
+        e = np.clip(np.searchsorted(b.nodes_m, x, side="right") - 1, 0, b.n_elements - 1)
+        L = np.diff(b.nodes_m)[e]
+        xi = np.clip((x - b.nodes_m[e]) / L, 0.0, 1.0)
+        nw, nt = _shape_functions(xi, L, b._phi[e])
+        dof = 2 * e[..., None] + np.arange(4)
+        v = self.vectors[dof]  # (..., 4, n_modes)
+        return np.einsum("...k,...km->...m", nw, v), np.einsum("...k,...km->...m", nt, v)
+
+    def deflection(self, x_m: ArrayLike) -> FloatArray:
+        """Mode deflections at any stations (element shape functions), shape ``(..., n_modes)``."""
+        return self._interpolate(x_m)[0]
+
+    def rotation(self, x_m: ArrayLike) -> FloatArray:
+        """Cross-section rotations (sense of ``dw/dx``), shape ``(..., n_modes)``."""
+        return self._interpolate(x_m)[1]
+
+    def participation(self) -> tuple[FloatArray, FloatArray]:
+        """Participation factors and effective masses for translation of the constrained DOFs.
+
+        ``Gamma_j = phi_j^T M r / M_j``, ``m_eff,j = (phi_j^T M r)^2 / M_j`` with
+        ``r`` the unit rigid translation. For a free-free beam every elastic mode
+        is mass-orthogonal to ``r`` (zero effective mass: the rigid mode carries
+        it all); for a constrained beam the effective masses of all its modes sum
+        to the unconstrained mass.
+        """
+        m = self.beam.matrices[1]
+        r = self.beam.rigid_vectors()[0] * self.keep
+        l_j = self.vectors.T @ (m @ r)
+        mj = self.generalized_mass_kg
+        return np.asarray(l_j / mj), np.asarray(l_j**2 / mj)
+
+    def to_modal_model(
+        self,
+        stations_m: ArrayLike | None = None,
+        *,
+        normalization: Literal["mass", "station"] = "mass",
+        reference_station_m: float | None = None,
+        damping_ratio: float | ArrayLike | None = None,
+    ) -> ModalModel:
+        """The modes as a :class:`ModalModel` at the given stations (default: the nodes).
+
+        Parameters
+        ----------
+        stations_m : array_like, optional
+            Output stations, m.
+        normalization : {"mass", "station"}
+            Unit generalised mass (kg), or unit deflection at ``reference_station_m``
+            (as in the report's Table I); generalised masses scale to match.
+        reference_station_m : float, optional
+            For ``"station"`` normalisation (default: the first node).
+        damping_ratio : float or array_like, optional
+
+        Returns
+        -------
+        ModalModel
+            Slopes are the nose-up rotations ``sigma = -theta``.
+        """
+        x = self.beam.nodes_m if stations_m is None else np.asarray(stations_m, dtype=float)
+        w, t = self._interpolate(x)
+        mass = self.generalized_mass_kg.copy()
+        scale = np.ones(self.omega_rad_s.size)
+        if normalization == "station":
+            ref = float(
+                self.beam.nodes_m[0] if reference_station_m is None else reference_station_m
+            )
+            at_ref = self.deflection(ref)
+            if np.any(np.abs(at_ref) < 1e-9 * np.abs(w).max(axis=0)):
+                raise InputError(
+                    f"a mode has a node at the reference station {ref} m; choose another"
+                )
+            scale = 1.0 / at_ref
+        elif normalization != "mass":
+            raise InputError(f"normalization must be 'mass' or 'station', got {normalization!r}")
+        else:  # make the largest deflection of each mode positive at the first station
+            scale = np.where(w[0] < 0, -1.0, 1.0)
+        return ModalModel.from_arrays(
+            x,
+            shapes=w * scale,
+            slopes=-t * scale,
+            omega_rad_s=self.omega_rad_s,
+            generalized_mass_kg=mass * scale**2,
+            damping_ratio=damping_ratio,
+        )
