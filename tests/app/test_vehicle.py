@@ -101,7 +101,11 @@ def test_units_in_file_are_converted(tmp_path):
         ('name = "booster"', "", r"\[vehicle\] name is missing"),
         ('"blending", ', '"bleding", ', r"analyses = .*each entry must be one of"),
         ("[sensors]", "[sensor]", r"unknown table \[sensor\]"),
-        ('type = "modal-table"', 'type = "beam"', r"type = 'beam': allowed 'modal-table'"),
+        (
+            'type = "modal-table"',
+            'type = "shell"',
+            r"type = 'shell': allowed 'modal-table', 'beam'",
+        ),
     ],
 )
 def test_validation_errors_name_file_key_value(tmp_path, old, new, match):

@@ -92,7 +92,7 @@ def test_timoshenko_simply_supported_closed_form():
             rotary_inertia=rho_i,
         )
         omegas.append(b.modes(4, fixed=[("w", 0.0), ("w", length)]).omega_rad_s)
-    w60, w120, w240 = omegas
+    _, w120, w240 = omegas
     np.testing.assert_allclose(w240, exact, rtol=6e-5)
     rate = np.log2((w120 - exact) / (w240 - exact))
     assert np.all((rate > 1.9) & (rate < 2.1))
@@ -138,7 +138,7 @@ def test_effective_masses_sum_to_total():
     n_free = 2 * 31 - 2
     md = b.modes(n_free, fixed=[("w", 0.0), ("theta", 0.0)])
     _, eff = md.participation()
-    k, m = b.matrices
+    m = b.matrices[1]
     r = b.rigid_vectors()[0] * md.keep
     assert eff.sum() == pytest.approx(float(r @ m @ r), rel=1e-10)
     # free-free: elastic modes carry no effective mass in translation (the rigid mode has it all)

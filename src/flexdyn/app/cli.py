@@ -21,6 +21,8 @@ from flexdyn.app.commands import (
     _cmd_blend,
     _cmd_check,
     _cmd_errors,
+    _cmd_modes,
+    _cmd_place,
     _cmd_report,
 )
 from flexdyn.exceptions import FlexdynError
@@ -122,6 +124,41 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_autopilot)
 
     p = sub.add_parser(
+        "modes",
+        help="free-free beam modes: frequencies, generalised and effective masses",
+        epilog="example: flexdyn modes --n 5 --json --plot modes.png",
+    )
+    p.add_argument(
+        "vehicle",
+        nargs="?",
+        help="vehicle file with [structure] type = 'beam' "
+        "(default: the embedded Saturn-class beam)",
+    )
+    p.add_argument("--n", type=int, default=5, help="number of elastic modes")
+    _common(p, plot=True)
+    p.set_defaults(run=_cmd_modes)
+
+    p = sub.add_parser(
+        "place",
+        help="search sensor stations minimising a criterion",
+        epilog="example: flexdyn place --allowed 0.1:103.3:2.4 --criterion worst-error --top 5",
+    )
+    p.add_argument("vehicle", nargs="?", help="vehicle file or mode table (.csv)")
+    p.add_argument(
+        "--allowed",
+        metavar="START:STOP:STEP",
+        help="allowed stations (default: the tabulated stations)",
+    )
+    p.add_argument("--criterion", choices=["noise", "cond", "worst-error"], default="noise")
+    p.add_argument("--kind", choices=["attitude", "accel"], default="attitude")
+    p.add_argument("--top", type=int, default=10, help="layouts listed")
+    p.add_argument("--box", type=float, default=0.1, help="slope-error half-width for worst-error")
+    p.add_argument("--nose", metavar="X", help="reference (nose) station")
+    p.add_argument("--x-cg", metavar="X", help="centre of gravity for accelerometers")
+    _common(p)
+    p.set_defaults(run=_cmd_place)
+
+    p = sub.add_parser(
         "report",
         help="write the HTML report of every analysis for each vehicle",
         epilog="example: flexdyn report --out report",
@@ -157,7 +194,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 #: Options whose value may start with a minus sign (``--levels -50:50:10``, ``--gain -1``).
-_VALUE_OPTIONS = frozenset({"--levels", "--gain", "--x-cg", "--nose", "--slope-errors", "--x-max"})
+_VALUE_OPTIONS = frozenset(
+    {"--levels", "--gain", "--x-cg", "--nose", "--slope-errors", "--x-max", "--allowed"}
+)
 
 
 def _join_negative_values(argv: list[str]) -> list[str]:

@@ -15,7 +15,15 @@ from flexdyn.app.vehicle import Vehicle, load_vehicle, parse_stations
 from flexdyn.exceptions import InputError
 from flexdyn.structures.modal import ModalModel
 
-__all__ = ["_cmd_autopilot", "_cmd_blend", "_cmd_check", "_cmd_errors", "_cmd_report"]
+__all__ = [
+    "_cmd_autopilot",
+    "_cmd_blend",
+    "_cmd_check",
+    "_cmd_errors",
+    "_cmd_modes",
+    "_cmd_place",
+    "_cmd_report",
+]
 
 
 def _model_and_layout(
@@ -264,3 +272,104 @@ def _margin_text(m: Any) -> str:
         )
     n = m.gain_margins.size + m.phase_margins_deg.size
     return "; ".join(parts) + f" ({n} crossings in all, --json lists each)"
+
+
+def _cmd_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn.app.vehicle import embedded_path
+
+    v = load_vehicle(args.vehicle if args.vehicle is not None else embedded_path("saturn_class"))
+    if v.beam is None:
+        raise InputError(f"{v.path}: [structure] is not a beam (type = 'beam' is needed)")
+    if args.n < 1:
+        raise InputError("--n must be at least 1")
+    b = v.beam
+    md = b.modes(args.n)
+    clamped = b.modes(
+        min(args.n, 2 * b.nodes_m.size - 3), fixed=[("w", b.nodes_m[0]), ("theta", b.nodes_m[0])]
+    )
+    gamma, eff = clamped.participation()
+    d = {
+        "vehicle": v.name,
+        "n_elements": b.n_elements,
+        "total_mass_kg": b.total_mass_kg,
+        "cg_m": b.cg_m,
+        "rigid_modes": md.n_rigid,
+        "frequencies_rad_s": md.omega_rad_s.tolist(),
+        "frequencies_hz": md.freq_hz.tolist(),
+        "generalized_mass_kg": v.modes.generalized_mass_kg.tolist()
+        if v.modes.generalized_mass_kg is not None
+        else None,
+        "roundoff_estimate": md.roundoff_estimate.tolist(),
+        "clamped_at_base": {
+            "frequencies_hz": clamped.freq_hz.tolist(),
+            "participation_factors": gamma.tolist(),
+            "effective_mass_kg": eff.tolist(),
+        },
+    }
+    if args.plot:
+        from flexdyn.app.plots import plot_mode_shapes
+
+        _save_plot(plot_mode_shapes(v.modes, title=v.title), args.plot)
+    lines = [
+        f"{v.title}: {b.n_elements} elements, mass {b.total_mass_kg:,.0f} kg, cg at {b.cg_m:.2f} m, "
+        f"{md.n_rigid} rigid modes removed",
+        " mode   rad/s      Hz    gen. mass (kg)   clamped Hz   eff. mass clamped (kg)",
+    ]
+    gm = v.modes.generalized_mass_kg
+    for j in range(md.omega_rad_s.size):
+        gmj = f"{gm[j]:14.4g}" if gm is not None and j < gm.size else " " * 14
+        lines.append(
+            f" {j + 1:4d} {md.omega_rad_s[j]:8.4f} {md.freq_hz[j]:8.4f} {gmj}   "
+            f"{clamped.freq_hz[j]:10.4f}   {eff[j]:14.4g}"
+        )
+    return d, "\n".join(lines)
+
+
+def _cmd_place(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn.sensing.placement import place_sensors
+
+    model, _, _, x_cg, v = _model_and_layout(args.vehicle)
+    if args.allowed:
+        try:
+            start, stop, step = (float(t) for t in args.allowed.split(":"))
+            if step <= 0 or stop < start:
+                raise ValueError
+        except ValueError as exc:
+            raise InputError(
+                f"--allowed {args.allowed!r}: write START:STOP:STEP in metres"
+            ) from exc
+        allowed = np.arange(start, stop + 0.5 * step, step)
+        allowed = allowed[allowed <= stop + 1e-9 * max(1.0, abs(stop))]
+    else:
+        allowed = model.x_m
+    nose = v.nose_station_m if v is not None else None
+    if args.nose is not None:
+        nose = parse_stations([args.nose], where="--nose")[0]
+    if nose is None:
+        nose = model.span_m[1]
+    if args.x_cg is not None:
+        x_cg = parse_stations([args.x_cg], where="--x-cg")[0]
+    if args.top < 1:
+        raise InputError("--top must be at least 1")
+    r = place_sensors(
+        model,
+        allowed,
+        criterion=args.criterion,
+        kind=args.kind,
+        top=args.top,
+        nose_station_m=nose,
+        x_cg_m=x_cg,
+        error_box=args.box,
+    )
+    d = r.to_dict()
+    lines = [
+        f"{args.criterion}: {r.method} search, {r.n_evaluated:,} of {r.n_combinations:,} layouts scored",
+        " rank  stations (m)                 score       noise     cond   worst error",
+    ]
+    for k in range(r.score.size):
+        st = ", ".join(f"{x:g}" for x in r.stations_m[k])
+        lines.append(
+            f" {k + 1:4d}  {st:<26} {r.score[k]:10.4g} {r.noise_gain[k]:9.4f} "
+            f"{r.condition_number[k]:8.3g} {r.worst_error[k]:10.4g}"
+        )
+    return d, "\n".join(lines)

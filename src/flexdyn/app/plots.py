@@ -25,10 +25,12 @@ from matplotlib.figure import Figure
 from flexdyn.control.rootlocus import RootLocus
 from flexdyn.sensing.modal_errors import GroupedTable
 from flexdyn.sim.extraction import ExtractionComparison
+from flexdyn.structures.modal import ModalModel
 
 __all__ = [
     "plot_error_table",
     "plot_extraction",
+    "plot_mode_shapes",
     "plot_root_locus",
     "plot_sign_cases",
     "save",
@@ -167,5 +169,26 @@ def plot_sign_cases(loci: list[tuple[str, RootLocus]]) -> Figure:
     fig.suptitle(
         f"Bending branches of the pitch-loop root locus, gain 0 to {locus.gains[-1]:g} x nominal"
     )
+    fig.tight_layout()
+    return fig
+
+
+def plot_mode_shapes(model: ModalModel, *, title: str = "") -> Figure:
+    """Displacement shapes and slopes of every mode along the vehicle."""
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for j in range(model.n_modes):
+        label = model.names[j]
+        if model.omega_rad_s is not None:
+            label += f" ({model.omega_rad_s[j] / (2 * np.pi):.3f} Hz)"
+        ax1.plot(model.x_m, model.shapes[:, j], label=label)
+        ax2.plot(model.x_m, model.slopes[:, j])
+    ax1.set_ylabel("deflection phi")
+    ax2.set_ylabel("slope sigma = -dphi/dx (1/m)")
+    ax2.set_xlabel("station (m)")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+        ax.axhline(0, color="grey", lw=0.8)
+    ax1.legend(fontsize=8)
+    ax1.set_title(title or "mode shapes", fontsize=10)
     fig.tight_layout()
     return fig

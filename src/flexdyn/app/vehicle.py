@@ -20,6 +20,7 @@ import numpy as np
 from flexdyn.app.units import quantity_to_si
 from flexdyn.control.autopilot import PitchLoopParameters
 from flexdyn.exceptions import InputError
+from flexdyn.structures.beam import Beam, BeamModes, LumpedMass
 from flexdyn.structures.modal import ModalModel
 
 __all__ = [
@@ -31,10 +32,10 @@ __all__ = [
 ]
 
 #: Analyses a vehicle file may ask for in ``[vehicle] analyses``.
-ANALYSES = ("blending", "modal_errors", "autopilot")
+ANALYSES = ("beam_modes", "blending", "modal_errors", "autopilot")
 
 #: Names of the vehicles shipped inside the package (``flexdyn/data``).
-EMBEDDED_VEHICLES = ("booster",)
+EMBEDDED_VEHICLES = ("booster", "saturn_class")
 
 SENSOR_KINDS = ("attitude", "rate", "accel")
 
@@ -61,6 +62,8 @@ class Vehicle:
         Centre-of-gravity station, m (accelerometer translation channel).
     autopilot : PitchLoopParameters or None
         Pitch-loop parameters, if the file has an ``[autopilot]`` section.
+    beam, beam_modes : Beam, BeamModes or None
+        The finite-element beam and its modes when ``[structure] type = "beam"``.
     analyses : tuple of str
         The analyses that apply to this vehicle.
     source : str
@@ -77,6 +80,8 @@ class Vehicle:
     x_cg_m: float | None = None
     autopilot: PitchLoopParameters | None = None
     analyses: tuple[str, ...] = ()
+    beam: Beam | None = None
+    beam_modes: BeamModes | None = None
     source: str = ""
     raw: Mapping[str, Any] = field(default_factory=dict, repr=False)
 
@@ -245,7 +250,7 @@ class _Reader:
                 f"{self.where('vehicle', 'analyses')} = {analyses!r}: each entry must be one of "
                 f"{list(ANALYSES)}"
             )
-        modes = self.structure(self.table(doc, "structure"))
+        modes, beam, beam_modes = self.structure(self.table(doc, "structure"))
         sensors = self.table(doc, "sensors")
         kind = self.text(sensors, "sensors", "kind", "attitude")
         if kind not in SENSOR_KINDS:
@@ -276,14 +281,20 @@ class _Reader:
             x_cg_m=x_cg,
             autopilot=autopilot,
             analyses=tuple(analyses),
+            beam=beam,
+            beam_modes=beam_modes,
             source=self.text(head, "vehicle", "source", ""),
             raw=doc,
         )
 
-    def structure(self, t: Mapping[str, Any]) -> ModalModel:
+    def structure(self, t: Mapping[str, Any]) -> tuple[ModalModel, Beam | None, BeamModes | None]:
         kind = self.text(t, "structure", "type", "modal-table")
+        if kind == "beam":
+            return self.beam(t)
         if kind != "modal-table":
-            raise InputError(f"{self.where('structure', 'type')} = {kind!r}: allowed 'modal-table'")
+            raise InputError(
+                f"{self.where('structure', 'type')} = {kind!r}: allowed 'modal-table', 'beam'"
+            )
         csv_name = self.text(t, "structure", "modes_csv")
         csv_path = (self.folder / csv_name) if not Path(csv_name).is_absolute() else Path(csv_name)
         try:
@@ -302,14 +313,81 @@ class _Reader:
             or not all(isinstance(s, str) for s in names)
         ):
             raise InputError(f"{self.where('structure', 'names')} must be a list of {n} strings")
-        return ModalModel.from_arrays(
-            model.x_m,
-            shapes=model.shapes,
-            slopes=model.slopes,
-            omega_rad_s=omega,
-            damping_ratio=zeta,
-            names=tuple(names) if names else model.names,
+        return (
+            ModalModel.from_arrays(
+                model.x_m,
+                shapes=model.shapes,
+                slopes=model.slopes,
+                omega_rad_s=omega,
+                damping_ratio=zeta,
+                names=tuple(names) if names else model.names,
+            ),
+            None,
+            None,
         )
+
+    def beam(self, t: Mapping[str, Any]) -> tuple[ModalModel, Beam, BeamModes]:
+        s = "structure"
+        x = self.qtys(t, s, "stations", "[length]")
+        assert x is not None
+        n = len(x)
+        mass = self.qtys(t, s, "mass_per_length", "[mass]/[length]", n=n, nonnegative=True) or ()
+        ei = self.qtys(t, s, "bending_stiffness", "[force]*[length]**2", n=n, positive=True) or ()
+        kga = self.qtys(t, s, "shear_stiffness", "[force]", default=None, n=n, positive=True)
+        rho_i = self.qtys(
+            t, s, "rotary_inertia", "[mass]*[length]", default=None, n=n, nonnegative=True
+        )
+        n_el = self.get(t, s, "n_elements", 200)
+        n_modes = self.get(t, s, "n_modes", 3)
+        for key, val in (("n_elements", n_el), ("n_modes", n_modes)):
+            if not isinstance(val, int) or isinstance(val, bool) or val < 1:
+                raise InputError(f"{self.where(s, key)} = {val!r}: must be a whole number >= 1")
+        lumped = []
+        items = self.get(t, s, "lumped", [])
+        if not isinstance(items, list):
+            raise InputError(
+                f"{self.where(s, 'lumped')} must be an array of tables ([[structure.lumped]])"
+            )
+        for k, item in enumerate(items):
+            where = f"structure.lumped[{k}]"
+            if not isinstance(item, dict):
+                raise InputError(f"{self.label}: [{where}] must be a table")
+            lumped.append(
+                LumpedMass(
+                    x_m=self.qty(item, where, "station", "[length]"),
+                    mass_kg=self.qty(item, where, "mass", "[mass]", nonnegative=True),
+                    inertia_kg_m2=self.qty(
+                        item, where, "inertia", "[mass]*[length]**2", default=0.0, nonnegative=True
+                    ),
+                    name=self.text(item, where, "name", ""),
+                )
+            )
+        norm = self.text(t, s, "normalization", "mass")
+        if norm not in ("mass", "station"):
+            raise InputError(
+                f"{self.where(s, 'normalization')} = {norm!r}: allowed 'mass', 'station'"
+            )
+        ref = self.qty(t, s, "reference_station", "[length]", default=None)
+        zeta = self.qty(t, s, "damping_ratio", "", default=None, nonnegative=True)
+        try:
+            beam = Beam.from_distribution(
+                x,
+                mass_per_length=mass,
+                ei=ei,
+                kga=kga,
+                rotary_inertia=rho_i,
+                n_elements=n_el,
+                lumped=lumped,
+            )
+            modes = beam.modes(n_modes)
+            model = modes.to_modal_model(
+                normalization="station" if norm == "station" else "mass",
+                reference_station_m=ref,
+                damping_ratio=zeta,
+            )
+        except InputError as exc:
+            raise InputError(f"{self.label}: [structure] {exc}") from exc
+        return model, beam, modes
 
     def autopilot(self, t: Mapping[str, Any], modes: ModalModel) -> PitchLoopParameters:
         n = modes.n_modes

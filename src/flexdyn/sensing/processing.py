@@ -295,9 +295,10 @@ def gyro_processing(
         out *= r
     inv = np.moveaxis(out.reshape(n + 1, m, -1), -1, 0).reshape((*batch, n + 1, m))
     # ||Psi||_F^2 = m + sum(slopes^2): the matrix itself is never built
-    norm2 = (m + np.einsum("ij,ij->j", comp, comp)).reshape(batch)
-    inv_norm2 = np.einsum("ij,ij->j", out, out).reshape(batch)
-    gain = np.einsum("ij,ij->j", out[:m], out[:m]).reshape(batch)
+    with np.errstate(over="ignore", invalid="ignore"):  # near-singular layouts: screened next
+        norm2 = (m + np.einsum("ij,ij->j", comp, comp)).reshape(batch)
+        inv_norm2 = np.einsum("ij,ij->j", out, out).reshape(batch)
+        gain = np.einsum("ij,ij->j", out[:m], out[:m]).reshape(batch)
     return _finish(
         None, inv, 1, None, max_condition, on_singular, stations_m, norm2, s, inv_norm2, gain
     )

@@ -30,7 +30,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.sparse.linalg import eigsh
 
 from flexdyn.exceptions import ConvergenceError, InputError
-from flexdyn.structures.modal import ModalModel
+from flexdyn.structures.beam_elements import element_matrices
+from flexdyn.structures.beam_modes import BeamModes
 
 __all__ = ["Beam", "BeamModes", "LumpedMass", "Spring"]
 
@@ -77,60 +78,6 @@ class Spring:
     k_n_m: float = 0.0
     k_nm_rad: float = 0.0
     x2_m: float | None = None
-
-
-def _element_matrices(
-    length: FloatArray, m: FloatArray, ei: FloatArray, phi: FloatArray, rho_i: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Stiffness and mass of every element, shapes ``(n_elem, 4, 4)``; DOFs ``[w1, t1, w2, t2]``."""
-    L = length
-    p = phi
-    k = np.empty((L.size, 4, 4))
-    c = ei / ((1 + p) * L**3)
-    k[:, 0] = np.stack([12 + 0 * L, 6 * L, -12 + 0 * L, 6 * L], -1)
-    k[:, 1] = np.stack([6 * L, (4 + p) * L**2, -6 * L, (2 - p) * L**2], -1)
-    k[:, 2] = np.stack([-12 + 0 * L, -6 * L, 12 + 0 * L, -6 * L], -1)
-    k[:, 3] = np.stack([6 * L, (2 - p) * L**2, -6 * L, (4 + p) * L**2], -1)
-    k *= c[:, None, None]
-    # consistent mass from the same interdependent shape functions, integrated exactly
-    # (the integrands are polynomials of degree 6 in xi: 4 Gauss points suffice)
-    xg, wg = np.polynomial.legendre.leggauss(4)
-    xi = 0.5 * (xg + 1.0)
-    nw, nt = _shape_functions(xi[None, :], L[:, None], p[:, None])  # (n_elem, 4 pts, 4)
-    wts = 0.5 * wg[None, :] * L[:, None]  # dx = L dxi
-    mt = np.einsum("eg,egi,egj->eij", wts * m[:, None], nw, nw)
-    mr = np.einsum("eg,egi,egj->eij", wts * rho_i[:, None], nt, nt)
-    return k, mt + mr
-
-
-def _shape_functions(xi: FloatArray, L: FloatArray, p: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Deflection and rotation shape functions at ``xi in [0, 1]``, each ``(..., 4)``."""
-    d = 1 + p
-    nw = (
-        np.stack(
-            [
-                2 * xi**3 - 3 * xi**2 - p * xi + 1 + p,
-                (xi**3 - (2 + p / 2) * xi**2 + (1 + p / 2) * xi) * L,
-                -2 * xi**3 + 3 * xi**2 + p * xi,
-                (xi**3 - (1 - p / 2) * xi**2 - (p / 2) * xi) * L,
-            ],
-            -1,
-        )
-        / d[..., None]
-    )
-    nt = (
-        np.stack(
-            [
-                6 * (xi**2 - xi) / L,
-                3 * xi**2 - (4 + p) * xi + 1 + p,
-                -6 * (xi**2 - xi) / L,
-                3 * xi**2 - (2 - p) * xi,
-            ],
-            -1,
-        )
-        / d[..., None]
-    )
-    return nw, nt
 
 
 @dataclass(frozen=True, eq=False)
@@ -297,7 +244,7 @@ class Beam:
         """Sparse stiffness and mass matrices ``(K, M)``, DOFs ``[w_0, theta_0, w_1, ...]``."""
         L = np.diff(self.nodes_m)
         rho_i = np.zeros_like(L) if self.rotary_inertia is None else self.rotary_inertia
-        ke, me = _element_matrices(L, self.mass_per_length, self.ei, self._phi, rho_i)
+        ke, me = element_matrices(L, self.mass_per_length, self.ei, self._phi, rho_i)
         dofs = 2 * np.arange(self.n_elements)[:, None] + np.arange(4)[None, :]
         rows = np.broadcast_to(dofs[:, :, None], ke.shape).ravel()
         cols = np.broadcast_to(dofs[:, None, :], ke.shape).ravel()
@@ -418,13 +365,21 @@ class Beam:
                 "mechanism, or the mesh is too fine for double precision (round-off of the "
                 "lowest mode grows like eps/(beta h)^4); use fewer elements"
             )
-        return BeamModes(
+        result = BeamModes(
             beam=self,
             omega_rad_s=np.sqrt(w2[idx]),
             vectors=full[:, idx],
             n_rigid=n_rigid,
             keep=keep,
         )
+        worst = float(result.roundoff_estimate[0])
+        if worst > 0.1:
+            raise ConvergenceError(
+                f"the mesh is too fine for double precision: the round-off of the first mode is "
+                f"about {worst:.2g} (24 eps/(beta h)^4 with {self.n_elements} elements); "
+                "use fewer elements (the discretisation error falls like h^4)"
+            )
+        return result
 
     def _rigid_basis(self, keep: NDArray[np.bool_]) -> list[FloatArray]:
         """Rigid motions (restricted to the free DOFs) that the constraints and springs allow.
@@ -472,7 +427,8 @@ class Beam:
         n_free = kf.shape[0]
         if not rigid:
             try:
-                return eigsh(kf, k=n_want, M=mf, sigma=0.0, which="LM", tol=1e-12)  # type: ignore[no-any-return]
+                w2, vec = eigsh(kf, k=n_want, M=mf, sigma=0.0, which="LM", tol=1e-12)
+                return w2, vec
             except Exception as exc:
                 raise ConvergenceError(f"beam eigen-solution did not converge ({exc})") from exc
         free_index = np.cumsum(keep) - 1
@@ -499,152 +455,3 @@ class Beam:
         except Exception as exc:
             raise ConvergenceError(f"beam eigen-solution did not converge ({exc})") from exc
         return w2, vec
-
-
-@dataclass(frozen=True, eq=False)
-class BeamModes:
-    """Elastic modes of a :class:`Beam` (unit generalised mass as computed).
-
-    Attributes
-    ----------
-    beam : Beam
-    omega_rad_s : ndarray, shape (n_modes,)
-    vectors : ndarray, shape (n_dof, n_modes)
-        DOF vectors ``[w_0, theta_0, ...]``, unit generalised mass, constrained DOFs zero.
-    n_rigid : int
-        Rigid (zero-frequency) modes found and removed (2 for a free-free beam).
-    keep : ndarray of bool, shape (n_dof,)
-        Unconstrained DOFs.
-
-    Notes
-    -----
-    Round-off: the strain energy of a smooth mode is a fourth difference of
-    nodal values, so the relative round-off of ``omega_j^2`` is about
-    ``24 eps / (beta_j h)^4`` (``beta_j^4 = omega_j^2 m / EI``, ``h`` the
-    smallest element): 1e-8 for the first mode of a uniform beam with 200
-    elements, 1e-4 with 10^4. :attr:`roundoff_estimate` gives it per mode;
-    the discretisation error falls like ``h^4``, so a few hundred elements per
-    mode of interest is the sweet spot.
-    """
-
-    beam: Beam
-    omega_rad_s: FloatArray
-    vectors: FloatArray
-    n_rigid: int
-    keep: NDArray[np.bool_]
-
-    @cached_property
-    def roundoff_estimate(self) -> FloatArray:
-        """Estimated relative round-off of each ``omega^2`` (see Notes)."""
-        b = self.beam
-        h = float(np.min(np.diff(b.nodes_m)))
-        ratio = float(np.median(b.mass_per_length / b.ei)) if np.any(b.mass_per_length > 0) else 0.0
-        beta = (self.omega_rad_s**2 * ratio) ** 0.25
-        with np.errstate(divide="ignore"):
-            return np.asarray(24 * np.finfo(float).eps / (beta * h) ** 4)
-
-    @property
-    def freq_hz(self) -> FloatArray:
-        """Frequencies, Hz."""
-        return np.asarray(self.omega_rad_s / (2 * np.pi))
-
-    @cached_property
-    def generalized_mass_kg(self) -> FloatArray:
-        """``phi^T M phi`` (1 for the computed normalisation)."""
-        m = self.beam.matrices[1]
-        return np.asarray(np.einsum("ij,ij->j", self.vectors, m @ self.vectors))
-
-    @property
-    def generalized_stiffness(self) -> FloatArray:
-        """``omega^2 M_j``, N/m (per unit generalised coordinate squared)."""
-        return np.asarray(self.omega_rad_s**2 * self.generalized_mass_kg)
-
-    def _interpolate(self, x_m: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        b = self.beam
-        x = np.asarray(x_m, dtype=float)
-        lo, hi = float(b.nodes_m[0]), float(b.nodes_m[-1])
-        if np.any((x < lo - 1e-9) | (x > hi + 1e-9)):
-            raise InputError(f"stations must lie on the beam [{lo}, {hi}] m")
-        e = np.clip(np.searchsorted(b.nodes_m, x, side="right") - 1, 0, b.n_elements - 1)
-        L = np.diff(b.nodes_m)[e]
-        xi = np.clip((x - b.nodes_m[e]) / L, 0.0, 1.0)
-        nw, nt = _shape_functions(xi, L, b._phi[e])
-        dof = 2 * e[..., None] + np.arange(4)
-        v = self.vectors[dof]  # (..., 4, n_modes)
-        return np.einsum("...k,...km->...m", nw, v), np.einsum("...k,...km->...m", nt, v)
-
-    def deflection(self, x_m: ArrayLike) -> FloatArray:
-        """Mode deflections at any stations (element shape functions), shape ``(..., n_modes)``."""
-        return self._interpolate(x_m)[0]
-
-    def rotation(self, x_m: ArrayLike) -> FloatArray:
-        """Cross-section rotations (sense of ``dw/dx``), shape ``(..., n_modes)``."""
-        return self._interpolate(x_m)[1]
-
-    def participation(self) -> tuple[FloatArray, FloatArray]:
-        """Participation factors and effective masses for translation of the constrained DOFs.
-
-        ``Gamma_j = phi_j^T M r / M_j``, ``m_eff,j = (phi_j^T M r)^2 / M_j`` with
-        ``r`` the unit rigid translation. For a free-free beam every elastic mode
-        is mass-orthogonal to ``r`` (zero effective mass: the rigid mode carries
-        it all); for a constrained beam the effective masses of all its modes sum
-        to the unconstrained mass.
-        """
-        m = self.beam.matrices[1]
-        r = self.beam.rigid_vectors()[0] * self.keep
-        l_j = self.vectors.T @ (m @ r)
-        mj = self.generalized_mass_kg
-        return np.asarray(l_j / mj), np.asarray(l_j**2 / mj)
-
-    def to_modal_model(
-        self,
-        stations_m: ArrayLike | None = None,
-        *,
-        normalization: Literal["mass", "station"] = "mass",
-        reference_station_m: float | None = None,
-        damping_ratio: float | ArrayLike | None = None,
-    ) -> ModalModel:
-        """The modes as a :class:`ModalModel` at the given stations (default: the nodes).
-
-        Parameters
-        ----------
-        stations_m : array_like, optional
-            Output stations, m.
-        normalization : {"mass", "station"}
-            Unit generalised mass (kg), or unit deflection at ``reference_station_m``
-            (as in the report's Table I); generalised masses scale to match.
-        reference_station_m : float, optional
-            For ``"station"`` normalisation (default: the first node).
-        damping_ratio : float or array_like, optional
-
-        Returns
-        -------
-        ModalModel
-            Slopes are the nose-up rotations ``sigma = -theta``.
-        """
-        x = self.beam.nodes_m if stations_m is None else np.asarray(stations_m, dtype=float)
-        w, t = self._interpolate(x)
-        mass = self.generalized_mass_kg.copy()
-        scale = np.ones(self.omega_rad_s.size)
-        if normalization == "station":
-            ref = float(
-                self.beam.nodes_m[0] if reference_station_m is None else reference_station_m
-            )
-            at_ref = self.deflection(ref)
-            if np.any(np.abs(at_ref) < 1e-9 * np.abs(w).max(axis=0)):
-                raise InputError(
-                    f"a mode has a node at the reference station {ref} m; choose another"
-                )
-            scale = 1.0 / at_ref
-        elif normalization != "mass":
-            raise InputError(f"normalization must be 'mass' or 'station', got {normalization!r}")
-        else:  # make the largest deflection of each mode positive at the first station
-            scale = np.where(w[0] < 0, -1.0, 1.0)
-        return ModalModel.from_arrays(
-            x,
-            shapes=w * scale,
-            slopes=-t * scale,
-            omega_rad_s=self.omega_rad_s,
-            generalized_mass_kg=mass * scale**2,
-            damping_ratio=damping_ratio,
-        )

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from flexdyn.app.sections.autopilot import autopilot_section
+from flexdyn.app.sections.beam_modes import beam_modes_section
 from flexdyn.app.sections.blending import blending_section
 from flexdyn.app.sections.modal_errors import modal_errors_section
 from flexdyn.app.vehicle import Vehicle
@@ -13,6 +14,7 @@ __all__ = ["SECTIONS"]
 
 #: analysis name -> (section title, builder)
 SECTIONS: dict[str, tuple[str, Callable[[Vehicle], str]]] = {
+    "beam_modes": ("Free-free beam modes", beam_modes_section),
     "blending": ("Rigid-body extraction by sensor blending", blending_section),
     "modal_errors": ("Errors in the modal data", modal_errors_section),
     "autopilot": ("Pitch autopilot with bending modes", autopilot_section),
