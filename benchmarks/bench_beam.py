@@ -43,8 +43,13 @@ def main() -> None:
             t0 = time.perf_counter()
             w2 = eigh(k, m, subset_by_index=[0, 11], eigvals_only=True)
             dense = time.perf_counter() - t0
-            diff = np.max(np.abs(np.sqrt(np.abs(w2[2:])) / md.omega_rad_s - 1))
-            line += f", dense eigh {dense:7.3f} s, ratio {dense / ours:6.1f} x, max rel. diff {diff:.1e}"
+            # exact free-free roots of cos(bL) cosh(bL) = 1 for the first 5 modes
+            bl = np.array([4.730040745, 7.853204624, 10.995607838, 14.137165491, 17.278759657])
+            exact = (bl / 100.0) ** 2 * np.sqrt(ei / 2000.0)
+            e_ours = np.max(np.abs(md.omega_rad_s[:5] / exact - 1))
+            e_dense = np.max(np.abs(np.sqrt(np.abs(w2[2:7])) / exact - 1))
+            line += (f", dense eigh {dense:7.3f} s, ratio {dense / ours:6.1f} x; error vs exact "
+                     f"(5 modes): flexdyn {e_ours:.1e}, dense {e_dense:.1e}")
         else:
             line += f", dense eigh: does not fit in memory ({2 * dofs * dofs * 8 / 1e9:.1f} GB)"
         line += f"; round-off estimate of mode 1 {md.roundoff_estimate[0]:.1e}"

@@ -198,3 +198,17 @@ def test_springs_ground_and_internal():
         springs=[Spring(0.5, k_nm_rad=5.0, x2_m=1.5)],
     )
     assert internal.modes(2).n_rigid == 2  # an internal spring leaves both rigid modes
+
+
+def test_round_off_estimate_and_refusal():
+    """The round-off estimate bounds the measured error; a mesh beyond double precision is refused."""
+    from flexdyn import ConvergenceError
+
+    exact = _free_free_roots()
+    b = Beam.uniform(length_m=L, n_elements=5000, mass_per_length=M_PER_L, ei=EI)
+    md = b.modes(3)
+    err_w2 = np.abs(_beta_l(md) ** 4 / exact[:3] ** 4 - 1)
+    assert np.all(err_w2 < md.roundoff_estimate)  # 4e-3 measured against 6.6e-3 estimated
+    assert 1e-4 < md.roundoff_estimate[0] < 1e-1
+    with pytest.raises(ConvergenceError, match="too fine for double precision"):
+        Beam.uniform(length_m=L, n_elements=20000, mass_per_length=M_PER_L, ei=EI).modes(3)

@@ -373,7 +373,7 @@ class Beam:
             keep=keep,
         )
         worst = float(result.roundoff_estimate[0])
-        if worst > 0.1:
+        if worst > 1.0:
             raise ConvergenceError(
                 f"the mesh is too fine for double precision: the round-off of the first mode is "
                 f"about {worst:.2g} (24 eps/(beta h)^4 with {self.n_elements} elements); "
