@@ -36,6 +36,26 @@ def _model_and_layout(
     return v.modes, v.stations_m, v.sensor_kind, v.x_cg_m, v
 
 
+def _stations_option(
+    args: argparse.Namespace, stations: tuple[float, ...] | None
+) -> tuple[float, ...]:
+    """``--sensors`` overrides the file's stations; a bare mode table needs it."""
+    if getattr(args, "sensors", None):
+        stations = parse_stations(args.sensors, where="--sensors")
+    if stations is None:
+        raise InputError("a mode table has no sensor stations: give --sensors X [X ...]")
+    return stations
+
+
+def _nose_option(args: argparse.Namespace, model: ModalModel, v: Vehicle | None) -> float:
+    """``--nose`` overrides the file's nose station; default: the model's last station."""
+    if args.nose is not None:
+        return parse_stations([args.nose], where="--nose")[0]
+    if v is not None and v.nose_station_m is not None:
+        return v.nose_station_m
+    return model.span_m[1]
+
+
 def _write_text(path: str, text: str) -> None:
     target = Path(path)
     tmp = target.with_name(target.name + ".part")
@@ -103,10 +123,7 @@ def _cmd_blend(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     from flexdyn.sensing.blending import Blender
 
     model, stations, kind, x_cg, _ = _model_and_layout(args.vehicle)
-    if args.sensors:
-        stations = parse_stations(args.sensors, where="--sensors")
-    if stations is None:
-        raise InputError("a mode table has no sensor stations: give --sensors X [X ...]")
+    stations = _stations_option(args, stations)
     kind = args.kind or kind
     if args.x_cg is not None:
         x_cg = parse_stations([args.x_cg], where="--x-cg")[0]
@@ -143,16 +160,9 @@ def _cmd_errors(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     from flexdyn.sensing.error_bounds import monte_carlo, worst_case
     from flexdyn.sensing.modal_errors import grouped_table, independent_groups
 
-    model, stations, _, _, v = _model_and_layout(args.vehicle)
-    if args.sensors:
-        stations = parse_stations(args.sensors, where="--sensors")
-    if stations is None:
-        raise InputError("a mode table has no sensor stations: give --sensors X [X ...]")
-    nose = v.nose_station_m if v is not None else None
-    if args.nose is not None:
-        nose = parse_stations([args.nose], where="--nose")[0]
-    if nose is None:
-        nose = model.span_m[1]
+    model, found, _, _, v = _model_and_layout(args.vehicle)
+    stations = _stations_option(args, found)
+    nose = _nose_option(args, model, v)
     if not 0 < args.spread < 1:
         raise InputError(f"--spread {args.spread}: must be a fraction between 0 and 1")
     if args.samples < 1:
@@ -342,11 +352,7 @@ def _cmd_place(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         allowed = allowed[allowed <= stop + 1e-9 * max(1.0, abs(stop))]
     else:
         allowed = model.x_m
-    nose = v.nose_station_m if v is not None else None
-    if args.nose is not None:
-        nose = parse_stations([args.nose], where="--nose")[0]
-    if nose is None:
-        nose = model.span_m[1]
+    nose = _nose_option(args, model, v)
     if args.x_cg is not None:
         x_cg = parse_stations([args.x_cg], where="--x-cg")[0]
     if args.top < 1:
