@@ -33,7 +33,7 @@ def _model_and_layout(
     if src is not None and Path(src).suffix.lower() == ".csv":
         return ModalModel.from_csv(src), None, "attitude", None, None
     v = load_vehicle(src)
-    return v.modes, v.stations_m, v.sensor_kind, v.x_cg_m, v
+    return v.require_modes(), v.stations_m, v.sensor_kind, v.x_cg_m, v
 
 
 def _stations_option(
@@ -97,26 +97,12 @@ def parse_levels(text: str) -> np.ndarray:
 
 # ---------------------------------------------------------------------- commands
 def _cmd_check(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn.app.report import vehicle_parameters
+
     v = load_vehicle(args.vehicle)
-    d = v.to_dict()
-    lines = [f"{v.title}", f"  file: {v.path}", f"  analyses: {', '.join(v.analyses)}"]
-    m = v.modes
-    lines.append(
-        f"  structure: {m.n_modes} modes at {m.n_stations} stations, "
-        f"{m.span_m[0]:g}..{m.span_m[1]:g} m"
-    )
-    if m.omega_rad_s is not None:
-        lines.append("  frequencies: " + ", ".join(f"{w:g} rad/s" for w in m.omega_rad_s))
-    if m.damping_ratio is not None:
-        lines.append("  damping ratios: " + ", ".join(f"{z:g}" for z in m.damping_ratio))
-    lines.append(f"  sensors: {v.sensor_kind} at " + ", ".join(f"{x:g} m" for x in v.stations_m))
-    if v.nose_station_m is not None:
-        lines.append(f"  nose station: {v.nose_station_m:g} m")
-    if v.autopilot is not None:
-        lines.append("  autopilot (SI):")
-        for k, val in v.autopilot.to_dict().items():
-            lines.append(f"    {k} = {val}")
-    return d, "\n".join(lines)
+    lines = [v.title, f"  file: {v.path}", f"  analyses: {', '.join(v.analyses)}"]
+    lines += [f"  {k}: {val}" for k, val in vehicle_parameters(v)]
+    return v.to_dict(), "\n".join(lines)
 
 
 def _cmd_blend(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
@@ -226,7 +212,7 @@ def _cmd_autopilot(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         raise InputError(f"{v.path}: the vehicle has no [autopilot] table")
     if not np.isfinite(args.gain) or args.gain < 0:
         raise InputError(f"--gain {args.gain}: must be a number >= 0")
-    psi = v.modes.slopes_at(np.asarray(v.stations_m))
+    psi = v.require_modes().slopes_at(np.asarray(v.stations_m))
     err = parse_slope_errors(args.slope_errors, *psi.shape)
     a = error_coefficients(psi, psi * (1.0 + err)).a
     loop = PitchLoop(v.autopilot, tuple(float(x) for x in a), gain=args.gain)
@@ -306,9 +292,7 @@ def _cmd_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         "rigid_modes": md.n_rigid,
         "frequencies_rad_s": md.omega_rad_s.tolist(),
         "frequencies_hz": md.freq_hz.tolist(),
-        "generalized_mass_kg": v.modes.generalized_mass_kg.tolist()
-        if v.modes.generalized_mass_kg is not None
-        else None,
+        "generalized_mass_kg": md.generalized_mass_kg.tolist(),
         "roundoff_estimate": md.roundoff_estimate.tolist(),
         "clamped_at_base": {
             "frequencies_hz": clamped.freq_hz.tolist(),
@@ -319,13 +303,13 @@ def _cmd_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     if args.plot:
         from flexdyn.app.plots import plot_mode_shapes
 
-        _save_plot(plot_mode_shapes(v.modes, title=v.title), args.plot)
+        _save_plot(plot_mode_shapes(v.require_modes(), title=v.title), args.plot)
     lines = [
         f"{v.title}: {b.n_elements} elements, mass {b.total_mass_kg:,.0f} kg, cg at {b.cg_m:.2f} m, "
         f"{md.n_rigid} rigid modes removed",
         " mode   rad/s      Hz    gen. mass (kg)   clamped Hz   eff. mass clamped (kg)",
     ]
-    gm = v.modes.generalized_mass_kg
+    gm = v.require_modes().generalized_mass_kg
     for j in range(md.omega_rad_s.size):
         gmj = f"{gm[j]:14.4g}" if gm is not None and j < gm.size else " " * 14
         lines.append(

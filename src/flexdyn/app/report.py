@@ -14,6 +14,7 @@ import tempfile
 import time
 import traceback
 from collections.abc import Sequence
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -53,32 +54,51 @@ def _page(title: str, body: str) -> str:
     )
 
 
-def render_vehicle(v: Vehicle) -> tuple[str, list[dict[str, Any]]]:
-    """The HTML page of one vehicle and the status of each of its sections."""
-    status: list[dict[str, Any]] = []
-    parts = [f"<p>Source: {esc(v.source)}<br>Vehicle file: <code>{esc(v.path)}</code></p>"]
-    params = [
+def vehicle_parameters(v: Vehicle) -> list[list[str]]:
+    """Rows (quantity, value) describing the vehicle, SI units."""
+    if v.arrays is not None:
+        d = v.arrays
+        arr = d.array
+        rows = [
+            ["model", f"hub with {d.count} membrane arrays, case {d.case}"],
+            [
+                "hub inertia with / without root pieces (kg m^2)",
+                f"{d.hub_inertia_kg_m2:.6g} / {d.hub_inertia_without_roots_kg_m2:.6g}",
+            ],
+        ]
+        rows += [[f"array {k} (SI)", f"{val:.6g}"] for k, val in asdict(arr).items()]
+        rows.append(["a l, wave transit time (s)", f"{arr.transit_time_s:.6g}"])
+        if d.accelerometer_xy_m is not None:
+            rows.append(
+                ["accelerometer (x, y) (m)", ", ".join(f"{x:g}" for x in d.accelerometer_xy_m)]
+            )
+        return rows
+    rows = [
         ["sensor kind", v.sensor_kind],
         ["sensor stations (m)", ", ".join(f"{x:g}" for x in v.stations_m)],
     ]
     if v.nose_station_m is not None:
-        params.append(["nose station (m)", f"{v.nose_station_m:g}"])
-    m = v.modes
-    params.append(
+        rows.append(["nose station (m)", f"{v.nose_station_m:g}"])
+    m = v.require_modes()
+    rows.append(
         ["modes", f"{m.n_modes} at {m.n_stations} stations, {m.span_m[0]:g} to {m.span_m[1]:g} m"]
     )
     if m.omega_rad_s is not None:
-        params.append(["bending frequencies (rad/s)", ", ".join(f"{w:g}" for w in m.omega_rad_s)])
+        rows.append(["bending frequencies (rad/s)", ", ".join(f"{w:g}" for w in m.omega_rad_s)])
     if m.damping_ratio is not None:
-        params.append(["damping ratios", ", ".join(f"{z:g}" for z in m.damping_ratio)])
+        rows.append(["damping ratios", ", ".join(f"{z:g}" for z in m.damping_ratio)])
     if v.autopilot is not None:
         for key, val in v.autopilot.to_dict().items():
-            params.append(
-                [
-                    f"autopilot {key} (SI)",
-                    ", ".join(f"{x:g}" for x in val) if isinstance(val, list) else f"{val:g}",
-                ]
-            )
+            shown = ", ".join(f"{x:g}" for x in val) if isinstance(val, list) else f"{val:g}"
+            rows.append([f"autopilot {key} (SI)", shown])
+    return rows
+
+
+def render_vehicle(v: Vehicle) -> tuple[str, list[dict[str, Any]]]:
+    """The HTML page of one vehicle and the status of each of its sections."""
+    status: list[dict[str, Any]] = []
+    parts = [f"<p>Source: {esc(v.source)}<br>Vehicle file: <code>{esc(v.path)}</code></p>"]
+    params = vehicle_parameters(v)
     parts.append("<h2 id='parameters'>Parameters</h2>" + table(["quantity", "value"], params))
     for name in v.analyses:
         if name not in SECTIONS:

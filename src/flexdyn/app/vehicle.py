@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 import tomllib
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -21,7 +21,9 @@ from flexdyn.app.units import quantity_to_si
 from flexdyn.control.autopilot import PitchLoopParameters
 from flexdyn.exceptions import InputError
 from flexdyn.structures.beam import Beam, BeamModes, LumpedMass
+from flexdyn.structures.membrane import CASES, MembraneArray
 from flexdyn.structures.modal import ModalModel
+from flexdyn.structures.spacecraft import Spacecraft
 
 __all__ = [
     "ANALYSES",
@@ -32,10 +34,10 @@ __all__ = [
 ]
 
 #: Analyses a vehicle file may ask for in ``[vehicle] analyses``.
-ANALYSES = ("beam_modes", "blending", "modal_errors", "autopilot")
+ANALYSES = ("beam_modes", "blending", "modal_errors", "autopilot", "inertance", "array_modes")
 
 #: Names of the vehicles shipped inside the package (``flexdyn/data``).
-EMBEDDED_VEHICLES = ("booster", "saturn_class")
+EMBEDDED_VEHICLES = ("booster", "saturn_class", "hermes")
 
 SENSOR_KINDS = ("attitude", "rate", "accel")
 
@@ -64,6 +66,8 @@ class Vehicle:
         Pitch-loop parameters, if the file has an ``[autopilot]`` section.
     beam, beam_modes : Beam, BeamModes or None
         The finite-element beam and its modes when ``[structure] type = "beam"``.
+    arrays : SpacecraftDescription or None
+        Hub and membrane arrays when ``[structure] type = "membrane-arrays"``.
     analyses : tuple of str
         The analyses that apply to this vehicle.
     source : str
@@ -73,7 +77,7 @@ class Vehicle:
     name: str
     title: str
     path: str
-    modes: ModalModel
+    modes: ModalModel | None
     sensor_kind: str
     stations_m: tuple[float, ...]
     nose_station_m: float | None = None
@@ -82,8 +86,30 @@ class Vehicle:
     analyses: tuple[str, ...] = ()
     beam: Beam | None = None
     beam_modes: BeamModes | None = None
+    arrays: SpacecraftDescription | None = None
     source: str = ""
     raw: Mapping[str, Any] = field(default_factory=dict, repr=False)
+
+    def require_modes(self) -> ModalModel:
+        """The modal model of a launch vehicle; a clear error for a spacecraft."""
+        if self.modes is None:
+            raise InputError(
+                f"{self.path}: the vehicle has no bending-mode model (it is a {self.kind_label})"
+            )
+        return self.modes
+
+    def require_arrays(self) -> SpacecraftDescription:
+        """The hub-and-arrays description; a clear error for a launch vehicle."""
+        if self.arrays is None:
+            raise InputError(
+                f"{self.path}: the vehicle has no membrane arrays ([structure] type = 'membrane-arrays')"
+            )
+        return self.arrays
+
+    @property
+    def kind_label(self) -> str:
+        """``"spacecraft"`` or ``"launch vehicle"``."""
+        return "spacecraft" if self.arrays is not None else "launch vehicle"
 
     def to_dict(self) -> dict[str, Any]:
         """The parsed vehicle, SI units, JSON-ready."""
@@ -93,7 +119,11 @@ class Vehicle:
             "path": self.path,
             "source": self.source,
             "analyses": list(self.analyses),
-            "structure": self.modes.to_dict(),
+            "structure": self.modes.to_dict()
+            if self.modes is not None
+            else self.arrays.to_dict()
+            if self.arrays is not None
+            else None,
             "sensors": {
                 "kind": self.sensor_kind,
                 "stations_m": list(self.stations_m),
@@ -101,6 +131,52 @@ class Vehicle:
                 "x_cg_m": self.x_cg_m,
             },
             "autopilot": None if self.autopilot is None else self.autopilot.to_dict(),
+        }
+
+
+@dataclass(frozen=True)
+class SpacecraftDescription:
+    """A hub with identical membrane arrays, as a vehicle file gives it (SI).
+
+    Attributes
+    ----------
+    array : MembraneArray
+        The full array (every element); :meth:`spacecraft` reduces it to a case.
+    count : int
+    hub_inertia_kg_m2 : float
+        With the root pieces (used by the rigid-root cases A-C).
+    hub_inertia_without_roots_kg_m2 : float
+        Without them (cases D, E, general).
+    case : str
+        The default case.
+    accelerometer_xy_m : tuple of float or None
+        Accelerometer position ``(x, y)`` on the array.
+    """
+
+    array: MembraneArray
+    count: int
+    hub_inertia_kg_m2: float
+    hub_inertia_without_roots_kg_m2: float
+    case: str
+    accelerometer_xy_m: tuple[float, float] | None = None
+
+    def spacecraft(self, case: str | None = None) -> Spacecraft:
+        """The spacecraft of a case (default: the file's)."""
+        c = case or self.case
+        arr = self.array.case(c)  # type: ignore[arg-type]
+        hub = self.hub_inertia_kg_m2 if arr.rigid_root else self.hub_inertia_without_roots_kg_m2
+        return Spacecraft.with_arrays(hub, arr, self.count)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready (SI)."""
+        return {
+            "type": "membrane-arrays",
+            "case": self.case,
+            "count": self.count,
+            "hub_inertia_kg_m2": self.hub_inertia_kg_m2,
+            "hub_inertia_without_roots_kg_m2": self.hub_inertia_without_roots_kg_m2,
+            "array": asdict(self.array),
+            "accelerometer_xy_m": self.accelerometer_xy_m,
         }
 
 
@@ -250,7 +326,10 @@ class _Reader:
                 f"{self.where('vehicle', 'analyses')} = {analyses!r}: each entry must be one of "
                 f"{list(ANALYSES)}"
             )
-        modes, beam, beam_modes = self.structure(self.table(doc, "structure"))
+        st = self.table(doc, "structure")
+        if st.get("type") == "membrane-arrays":
+            return self.spacecraft_vehicle(doc, head, name, analyses, st)
+        modes, beam, beam_modes = self.structure(st)
         sensors = self.table(doc, "sensors")
         kind = self.text(sensors, "sensors", "kind", "attitude")
         if kind not in SENSOR_KINDS:
@@ -283,6 +362,88 @@ class _Reader:
             analyses=tuple(analyses),
             beam=beam,
             beam_modes=beam_modes,
+            source=self.text(head, "vehicle", "source", ""),
+            raw=doc,
+        )
+
+    def spacecraft_vehicle(
+        self,
+        doc: Mapping[str, Any],
+        head: Mapping[str, Any],
+        name: str,
+        analyses: list[str],
+        st: Mapping[str, Any],
+    ) -> Vehicle:
+        s, w = "structure", "structure.array"
+        at = st.get("array")
+        if not isinstance(at, dict):
+            raise InputError(f"{self.label}: the [{w}] table is missing")
+        root_spring = self.qty(
+            at, w, "root_spring", "[force]*[length]", default=None, positive=True
+        )
+        try:
+            array = MembraneArray(
+                tension_n=self.qty(at, w, "tension", "[force]", positive=True),
+                area_density_kg_m2=self.qty(
+                    at, w, "area_density", "[mass]/[length]**2", positive=True
+                ),
+                width_m=self.qty(at, w, "width", "[length]", positive=True),
+                length_m=self.qty(at, w, "length", "[length]", positive=True),
+                tip_mass_kg=self.qty(at, w, "tip_mass", "[mass]", default=0.0, nonnegative=True),
+                tip_spring_nm_rad=self.qty(
+                    at, w, "tip_spring", "[force]*[length]", default=0.0, nonnegative=True
+                ),
+                tip_damper_nms_rad=self.qty(
+                    at, w, "tip_damper", "[force]*[length]*[time]", default=0.0, nonnegative=True
+                ),
+                root_mass_kg=self.qty(at, w, "root_mass", "[mass]", default=0.0, nonnegative=True),
+                root_spring_nm_rad=float("inf") if root_spring is None else root_spring,
+                root_damper_nms_rad=self.qty(
+                    at, w, "root_damper", "[force]*[length]*[time]", default=0.0, nonnegative=True
+                ),
+            )
+        except InputError as exc:
+            raise InputError(f"{self.label}: [{w}] {exc}") from exc
+        case = self.text(st, s, "case", "A")
+        if case not in CASES:
+            raise InputError(f"{self.where(s, 'case')} = {case!r}: allowed {list(CASES)}")
+        count = self.get(st, s, "count", 2)
+        if not isinstance(count, int) or isinstance(count, bool) or count < 1:
+            raise InputError(f"{self.where(s, 'count')} = {count!r}: must be a whole number >= 1")
+        hub = self.qty(st, s, "hub_inertia", "[mass]*[length]**2", positive=True)
+        hub_nr = self.qty(
+            st, s, "hub_inertia_without_roots", "[mass]*[length]**2", default=None, positive=True
+        )
+        if hub_nr is None:
+            hub_nr = hub - count * array.norm * array.root_mass_kg
+        sensors = self.table(doc, "sensors", required=False)
+        acc = None
+        if "accelerometer_x" in sensors or "accelerometer_y" in sensors:
+            acc = (
+                self.qty(sensors, "sensors", "accelerometer_x", "[length]"),
+                self.qty(sensors, "sensors", "accelerometer_y", "[length]", nonnegative=True),
+            )
+        desc = SpacecraftDescription(
+            array=array,
+            count=count,
+            hub_inertia_kg_m2=hub,
+            hub_inertia_without_roots_kg_m2=hub_nr,
+            case=case,
+            accelerometer_xy_m=acc,
+        )
+        try:
+            desc.spacecraft(case)
+        except InputError as exc:
+            raise InputError(f"{self.where(s, 'case')} = {case!r}: {exc}") from exc
+        return Vehicle(
+            name=name,
+            title=self.text(head, "vehicle", "title", name),
+            path=self.label,
+            modes=None,
+            sensor_kind=self.text(sensors, "sensors", "kind", "accel"),
+            stations_m=(),
+            analyses=tuple(analyses),
+            arrays=desc,
             source=self.text(head, "vehicle", "source", ""),
             raw=doc,
         )

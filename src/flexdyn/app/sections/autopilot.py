@@ -40,7 +40,7 @@ def autopilot_section(v: Vehicle) -> str:
         f"First-order instability thresholds: a<sub>j</sub> &lt; "
         f"{', '.join(f'{t:.5f}' for t in loop.stability_thresholds())}.</p>",
     ]
-    psi = v.modes.slopes_at(np.asarray(v.stations_m))
+    psi = v.require_modes().slopes_at(np.asarray(v.stations_m))
     if psi.shape[1] == 2:
         cases = sign_cases(psi, level_percent=10.0)
         loci, rows = [], []
@@ -82,8 +82,8 @@ def autopilot_section(v: Vehicle) -> str:
     levels = np.array(
         [-50.0, -40.0, -30.0, -20.0, -14.0, -10.0, 10.0, 14.0, 20.0, 30.0, 40.0, 50.0]
     )
-    nose = v.nose_station_m if v.nose_station_m is not None else v.modes.span_m[1]
-    t = grouped_table(psi, v.modes.slopes_at(nose), levels_percent=levels, groups=groups)
+    nose = v.nose_station_m if v.nose_station_m is not None else v.require_modes().span_m[1]
+    t = grouped_table(psi, v.require_modes().slopes_at(nose), levels_percent=levels, groups=groups)
     st = batch_stability(v.autopilot, t.a)
     rows = [
         [g.label, *["stable" if ok else "UNSTABLE" for ok in st.stable[k]]]

@@ -15,7 +15,7 @@ def beam_modes_section(v: Vehicle) -> str:
     if v.beam is None or v.beam_modes is None:
         raise InputError(f"{v.path}: [structure] is not a beam")
     b, md = v.beam, v.beam_modes
-    gm = v.modes.generalized_mass_kg
+    gm = v.require_modes().generalized_mass_kg
     rows = [
         [
             j + 1,
@@ -35,7 +35,10 @@ def beam_modes_section(v: Vehicle) -> str:
                 rows,
                 caption="Free-free elastic modes",
             ),
-            figure(to_svg(plot_mode_shapes(v.modes, title=v.title)), "Mode shapes and slopes."),
+            figure(
+                to_svg(plot_mode_shapes(v.require_modes(), title=v.title)),
+                "Mode shapes and slopes.",
+            ),
             note("Illustrative data: the embedded Saturn-class beam is not flight data.")
             if "illustrative" in v.source.lower()
             else "",

@@ -16,7 +16,7 @@ __all__ = ["blending_section"]
 
 def blending_section(v: Vehicle) -> str:
     """Weights, modal rows, conditioning and the blended-versus-filtered comparison."""
-    b = Blender.attitude(v.modes, v.stations_m)
+    b = Blender.attitude(v.require_modes(), v.stations_m)
     parts = [
         f"<p>{len(b.stations_m)} {v.sensor_kind} gyros reject {b.modal_rows.shape[0]} "
         f"bending modes. Condition number of the slope matrix: "
@@ -35,7 +35,7 @@ def blending_section(v: Vehicle) -> str:
     if v.autopilot is not None:
         w_rigid, _ = PitchLoop(v.autopilot).rigid_body_mode()
     res = compare_extraction(
-        v.modes, v.stations_m, rigid_freq_rad_s=w_rigid, nose_station_m=v.nose_station_m
+        v.require_modes(), v.stations_m, rigid_freq_rad_s=w_rigid, nose_station_m=v.nose_station_m
     )
     parts.append(
         figure(

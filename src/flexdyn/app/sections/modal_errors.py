@@ -15,7 +15,7 @@ __all__ = ["modal_errors_section"]
 
 def modal_errors_section(v: Vehicle) -> str:
     """Grouped display-error table as a heat map, and bounds beyond the report's cases."""
-    m = v.modes
+    m = v.require_modes()
     nose = v.nose_station_m if v.nose_station_m is not None else m.span_m[1]
     psi = m.slopes_at(np.asarray(v.stations_m))
     psi_n = m.slopes_at(nose)

@@ -1,0 +1,352 @@
+"""Exact (non-modal) dynamics of a tensioned-membrane solar array (Garg, UTIAS 1979).
+
+One array: a blanket of width ``w``, length ``l``, area density ``sigma`` under
+a total tension ``P`` along its length, between a root piece (mass ``m_r``,
+torsional spring ``k'_r`` and damper ``c'_r`` to the hub; ``k'_r = inf`` is the
+rigid root of cases A-C) and a tip piece (mass ``m_t``, boom spring ``k'_t``,
+damper ``c'_t`` to the hub). In symmetric twist the chord rotation relative to
+the hub, ``alpha(y, s)``, obeys ``alpha'' - a^2 s^2 alpha = a^2 s^2 theta`` with
+``a = sqrt(sigma w / P)`` (theory note, §2-5). Everything here is the closed
+form: no modal truncation.
+
+Numerics (theory §17)
+---------------------
+Write ``lambda = a l s``, ``S = sinh``, ``C = cosh``. The inertance is a ratio
+of entire functions, ``I_ae = (w^2/12) N / Delta``, evaluated with
+
+* the small-``|lambda|`` cancellations removed algebraically:
+  ``g_r z_t - z_r g_t = s^2 (g_r m_t - m_r g_t)`` and ``C - 1 = 2 sinh^2(lambda/2)``,
+  so no digits are lost as ``s -> 0`` (``s = 0`` itself returns the rigid inertia);
+* for ``|Re lambda| > 1`` every hyperbolic function divided by ``e^{|Re lambda|}``
+  (numerator and denominator alike), so nothing overflows for ``|lambda|`` up to
+  1e4 and beyond, in either half-plane.
+
+Units: SI throughout (N, kg/m^2, m, kg, N m/rad, N m s/rad); the normalised
+springs and dampers of the report are ``k = 12 k'/w^2``, ``c = 12 c'/w^2``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from flexdyn.exceptions import InputError
+
+__all__ = ["CASES", "MembraneArray"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+#: The report's special cases: which elements each keeps.
+CASES = ("A", "B", "C", "D", "E", "general")
+
+
+def _hyperbolic(lam: ComplexArray) -> tuple[ComplexArray, ComplexArray, ComplexArray, ComplexArray]:
+    """``sinh, cosh, cosh - 1`` and ``1`` all divided by ``F``; returns ``(S, C, Cm1, 1/F)``.
+
+    ``F = 1`` where ``|Re lambda| <= 1`` (small arguments stay exact) and
+    ``F = exp(sign(Re lambda) lambda)`` elsewhere (no overflow).
+    """
+    big = np.abs(lam.real) > 1.0
+    safe = np.where(big, 0.0, lam)
+    s_small, c_small = np.sinh(safe), np.cosh(safe)
+    cm1_small = 2.0 * np.sinh(0.5 * safe) ** 2
+    sg = np.where(lam.real >= 0, 1.0, -1.0)
+    lam_big = np.where(big, lam, 1.0 + 0j)
+    e2 = np.exp(-2.0 * sg * lam_big)
+    inv_f_big = np.exp(-sg * lam_big)
+    s_big, c_big = sg * (1.0 - e2) / 2.0, (1.0 + e2) / 2.0
+    return (
+        np.where(big, s_big, s_small),
+        np.where(big, c_big, c_small),
+        np.where(big, c_big - inv_f_big, cm1_small),
+        np.where(big, inv_f_big, 1.0 + 0j),
+    )
+
+
+def _log_scale(lam: ComplexArray) -> ComplexArray:
+    """``log F`` of :func:`_hyperbolic` (0 where unscaled)."""
+    return np.where(np.abs(lam.real) > 1.0, np.where(lam.real >= 0, 1.0, -1.0) * lam, 0.0 + 0j)
+
+
+@dataclass(frozen=True)
+class MembraneArray:
+    """One tensioned-membrane solar array with root and tip pieces (SI units).
+
+    Attributes
+    ----------
+    tension_n : float
+        Total blanket tension ``P`` across the width, N.
+    area_density_kg_m2 : float
+        Blanket area density ``sigma``, kg/m^2.
+    width_m, length_m : float
+        Blanket width ``w`` (chord) and length ``l``, m.
+    tip_mass_kg : float
+        Tip-piece mass ``m_t`` (rotary inertia ``m_t w^2 / 12``).
+    tip_spring_nm_rad, tip_damper_nms_rad : float
+        Boom torsional spring ``k'_t`` and tip damper ``c'_t`` to the hub.
+    root_mass_kg : float
+        Root-piece mass ``m_r`` (ignored with a rigid root: it belongs to the hub).
+    root_spring_nm_rad : float
+        Elevation-arm spring ``k'_r``; ``inf`` for a rigid root (cases A-C).
+    root_damper_nms_rad : float
+        Root damper ``c'_r``.
+
+    Examples
+    --------
+    Case A (no springs, rigid root) tends to the rigid inertia as ``s -> 0``:
+
+    >>> arr = MembraneArray(tension_n=44.48, area_density_kg_m2=1.0996, width_m=1.2954,
+    ...                     length_m=7.3152, tip_mass_kg=1.0216)
+    >>> bool(np.isclose(arr.inertance(1e-6j).real, arr.rigid_inertia_kg_m2, rtol=1e-9))
+    True
+    """
+
+    tension_n: float
+    area_density_kg_m2: float
+    width_m: float
+    length_m: float
+    tip_mass_kg: float = 0.0
+    tip_spring_nm_rad: float = 0.0
+    tip_damper_nms_rad: float = 0.0
+    root_mass_kg: float = 0.0
+    root_spring_nm_rad: float = math.inf
+    root_damper_nms_rad: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("tension_n", "area_density_kg_m2", "width_m", "length_m"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise InputError(f"{name} must be a positive finite number, got {v}")
+        for name in (
+            "tip_mass_kg",
+            "tip_spring_nm_rad",
+            "tip_damper_nms_rad",
+            "root_mass_kg",
+            "root_damper_nms_rad",
+        ):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v >= 0):
+                raise InputError(f"{name} must be a finite number >= 0, got {v}")
+        if not self.root_spring_nm_rad > 0:
+            raise InputError(
+                f"root_spring_nm_rad must be > 0 (inf for a rigid root), got {self.root_spring_nm_rad}"
+            )
+        if self.rigid_root and self.root_damper_nms_rad > 0:
+            raise InputError("a rigid root has no damper: give a finite root_spring_nm_rad")
+
+    # ---------------------------------------------------------------- derived
+    @property
+    def rigid_root(self) -> bool:
+        """True for cases A-C (root spring infinite)."""
+        return math.isinf(self.root_spring_nm_rad)
+
+    @cached_property
+    def a_s_m(self) -> float:
+        """``a = sqrt(sigma w / P)``, s/m: ``1/a`` is the twist-wave speed."""
+        return math.sqrt(self.area_density_kg_m2 * self.width_m / self.tension_n)
+
+    @property
+    def transit_time_s(self) -> float:
+        """``a l``: wave transit time root to tip, s (``w* = a l omega``)."""
+        return self.a_s_m * self.length_m
+
+    @property
+    def norm(self) -> float:
+        """``w^2 / 12``, m^2: the normalisation factor of the rigid-piece equations."""
+        return self.width_m**2 / 12.0
+
+    @cached_property
+    def rigid_inertia_kg_m2(self) -> float:
+        """``I_a = sigma w^3 l / 12 + J_t (+ J_r for a flexible root)``: ``I_ae(0)``, kg m^2."""
+        m = self.area_density_kg_m2 * self.width_m * self.length_m + self.tip_mass_kg
+        if not self.rigid_root:
+            m += self.root_mass_kg
+        return self.norm * m
+
+    def nondimensional(self) -> dict[str, float]:
+        """The report's nondimensional parameters (``m_t*``, ``m_r*``, ``k_t*``, ``k_r*``)."""
+        swl = self.area_density_kg_m2 * self.width_m * self.length_m
+        return {
+            "m_t_star": self.tip_mass_kg / swl,
+            "m_r_star": self.root_mass_kg / swl,
+            "k_t_star": 12
+            * self.tip_spring_nm_rad
+            / self.width_m**2
+            * self.length_m
+            / self.tension_n,
+            "k_r_star": 12
+            * self.root_spring_nm_rad
+            / self.width_m**2
+            * self.length_m
+            / self.tension_n,
+        }
+
+    def case(self, name: Literal["A", "B", "C", "D", "E", "general"]) -> MembraneArray:
+        """The same array reduced to one of the report's cases.
+
+        A: rigid root, no tip spring or damper; B: A plus the tip spring; C: B
+        plus the tip damper; D: root and tip springs and masses, no dampers;
+        E: root spring only (no tip spring, no dampers); general: everything.
+        """
+        if name not in CASES:
+            raise InputError(f"case must be one of {list(CASES)}, got {name!r}")
+        rigid = {"root_spring_nm_rad": math.inf, "root_damper_nms_rad": 0.0}
+        if name == "A":
+            return replace(self, tip_spring_nm_rad=0.0, tip_damper_nms_rad=0.0, **rigid)
+        if name == "B":
+            return replace(self, tip_damper_nms_rad=0.0, **rigid)
+        if name == "C":
+            return replace(self, **rigid)
+        if self.rigid_root:
+            raise InputError(f"case {name} needs a finite root spring (root_spring_nm_rad)")
+        if name == "D":
+            return replace(self, tip_damper_nms_rad=0.0, root_damper_nms_rad=0.0)
+        if name == "E":
+            return replace(
+                self, tip_spring_nm_rad=0.0, tip_damper_nms_rad=0.0, root_damper_nms_rad=0.0
+            )
+        return self
+
+    # ---------------------------------------------------------------- closed forms
+    def _pieces(self, s: ComplexArray) -> dict[str, ComplexArray]:
+        """Scaled entire functions at ``s``: ``Delta``, ``N_A``, ``N_B``, ``Q``, ``T`` (all / F)."""
+        p, a, lgt = self.tension_n, self.a_s_m, self.length_m
+        k = 12.0 / self.width_m**2
+        q = a * s
+        lam = q * lgt
+        sh, ch, cm1, inv_f = _hyperbolic(lam)
+        mt, kt, ct = self.tip_mass_kg * 1.0, k * self.tip_spring_nm_rad, k * self.tip_damper_nms_rad
+        g_t = ct * s + kt
+        z_t = mt * s**2 + g_t
+        # root row of (3.9): [-eps q P, z_r] [A, B] = g_r theta; for a rigid root it is
+        # divided by k_r -> inf, leaving eps = 0, g_r = z_r = 1 (and B_e = 1)
+        if self.rigid_root:
+            eps, m_r = 0.0, 0.0
+            g_r = np.ones_like(s)
+            z_r = np.ones_like(s)
+        else:
+            kr, cr, m_r = (
+                k * self.root_spring_nm_rad,
+                k * self.root_damper_nms_rad,
+                self.root_mass_kg,
+            )
+            eps = 1.0
+            g_r = cr * s + kr
+            z_r = m_r * s**2 + g_r
+        qp = q * p
+        delta = -(qp * (eps * z_t + z_r) * ch + (eps * qp**2 + z_r * z_t) * sh)
+        # Cramer's rule; g_r z_t - z_r g_t = s^2 (g_r m_t - m_r g_t) removes the 0/0 at s -> 0
+        n_a = g_r * z_t * cm1 + g_r * qp * sh + s**2 * (g_r * mt - m_r * g_t) * inv_f
+        n_b = -(eps * qp * g_t * inv_f + g_r * (z_t * sh + qp * ch))
+        # A_e (C - 1) + B_e S and A_e S + B_e C, times Delta (C^2 - S^2 = 1 used)
+        quad = -(g_r * z_t + z_r * g_t) * cm1 - qp * (g_r + eps * g_t) * sh
+        tip = -(g_r * qp * inv_f + g_t * (z_r * sh + eps * qp * ch))
+        return {"delta": delta, "n_a": n_a, "n_b": n_b, "quad": quad, "tip": tip, "lam": lam}
+
+    def numerator_denominator(self, s: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
+        """Entire functions ``N, Delta`` with ``I_ae = N / Delta`` (both divided by one factor).
+
+        ``N`` includes the normalisation ``w^2/12``; zeros of ``Delta`` are the
+        constrained (C-) modes. The common factor is ``1`` for ``|Re lambda| <= 1``.
+        """
+        sv = np.asarray(s, dtype=complex)
+        pc = self._pieces(sv)
+        zero = sv == 0
+        safe = np.where(zero, 1.0, sv)
+        blanket = self.area_density_kg_m2 * self.width_m / (self.a_s_m * safe) * pc["quad"]
+        m_r = 0.0 if self.rigid_root else self.root_mass_kg
+        num = self.norm * (blanket + m_r * pc["n_b"] + self.tip_mass_kg * pc["tip"])
+        return num, pc["delta"]
+
+    def inertance(self, s: ArrayLike) -> ComplexArray:
+        """Driving-point dynamic inertia ``I_ae(s) = T / (s^2 theta)`` of one array, kg m^2.
+
+        Parameters
+        ----------
+        s : array_like of complex, any shape
+            Laplace variable, 1/s.
+
+        Returns
+        -------
+        ndarray of complex, same shape; ``I_ae(0)`` = :attr:`rigid_inertia_kg_m2`.
+        """
+        sv = np.asarray(s, dtype=complex)
+        num, den = self.numerator_denominator(sv)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = num / den
+        return np.asarray(np.where(sv == 0, self.rigid_inertia_kg_m2 + 0j, out))
+
+    def coefficients(self, s: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
+        """``A_e(s), B_e(s)`` of ``theta + alpha = A_e sinh(a s y) + B_e cosh(a s y)`` per unit ``theta``,
+        each divided by the scale factor ``F`` of ``lambda = a s l`` (see :meth:`twist`)."""
+        pc = self._pieces(np.asarray(s, dtype=complex))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return pc["n_a"] / pc["delta"], pc["n_b"] / pc["delta"]
+
+    def absolute_rotation(self, y_m: ArrayLike, s: ArrayLike) -> ComplexArray:
+        """``(theta + alpha(y, s)) / theta``: absolute chord rotation per unit hub rotation.
+
+        ``y`` and ``s`` broadcast together; ``y`` must lie in ``[0, l]``.
+        """
+        y = np.asarray(y_m, dtype=float)
+        if np.any((y < -1e-12) | (y > self.length_m * (1 + 1e-12))):
+            raise InputError(f"stations must lie on the blanket [0, {self.length_m}] m")
+        sv = np.asarray(s, dtype=complex)
+        y, sv = np.broadcast_arrays(y, sv)
+        pc = self._pieces(sv)
+        lam_y = self.a_s_m * sv * y
+        sh_y, ch_y, _, _ = _hyperbolic(lam_y)
+        ratio = np.exp(_log_scale(lam_y) - _log_scale(pc["lam"]))  # F_y / F_l, |.| <= 1
+        with np.errstate(divide="ignore", invalid="ignore"):
+            val = ratio * (pc["n_a"] * sh_y + pc["n_b"] * ch_y) / pc["delta"]
+        return np.asarray(np.where(sv == 0, 1.0 + 0j, val))
+
+    def twist(self, y_m: ArrayLike, s: ArrayLike) -> ComplexArray:
+        """``alpha(y, s) / theta(s)``: twist of the chord at ``y`` relative to the hub, per unit hub rotation."""
+        return np.asarray(self.absolute_rotation(y_m, s) - 1.0)
+
+    def acceleration(self, x_m: ArrayLike, y_m: ArrayLike, s: ArrayLike) -> ComplexArray:
+        """Normal acceleration of the blanket point ``(x, y)`` per unit hub rotation, m/s^2 per rad.
+
+        ``A / theta = -x s^2 (theta + alpha(y)) / theta`` (theory §10).
+        """
+        sv = np.asarray(s, dtype=complex)
+        return np.asarray(-np.asarray(x_m, dtype=float) * sv**2 * self.absolute_rotation(y_m, sv))
+
+    def tip_factor(self, s: ArrayLike) -> ComplexArray:
+        """``(theta + alpha(l)) / theta``: the tip-piece rotation per unit hub rotation."""
+        sv = np.asarray(s, dtype=complex)
+        pc = self._pieces(sv)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            val = pc["tip"] / pc["delta"]
+        return np.asarray(np.where(sv == 0, 1.0 + 0j, val))
+
+    def constrained_shape(self, y_m: ArrayLike, s: complex) -> ComplexArray:
+        """Twist shape of a constrained mode (hub held, ``theta = 0``) at its root ``s``.
+
+        The boundary equations with ``theta = 0`` have the null vector
+        ``(A, B) = (z_r, eps q P)`` (rigid root: ``(1, 0)``, i.e. ``sin(Omega* y / l)``);
+        the shape is scaled to a largest absolute value of 1.
+        """
+        y = np.asarray(y_m, dtype=float)
+        k = 12.0 / self.width_m**2
+        q = self.a_s_m * s
+        if self.rigid_root:
+            coef_a, coef_b = 1.0 + 0j, 0.0 + 0j
+        else:
+            z_r = (
+                self.root_mass_kg * s**2
+                + k * self.root_damper_nms_rad * s
+                + k * self.root_spring_nm_rad
+            )
+            coef_a, coef_b = z_r, q * self.tension_n
+        shape = coef_a * np.sinh(q * y) + coef_b * np.cosh(q * y)
+        dense = np.linspace(0.0, self.length_m, 257)
+        peak = np.max(np.abs(coef_a * np.sinh(q * dense) + coef_b * np.cosh(q * dense)))
+        return np.asarray(shape / peak)

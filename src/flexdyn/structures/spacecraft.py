@@ -1,0 +1,471 @@
+"""A rigid hub carrying flexible appendages: whole-vehicle inertance, modes and gains (exact).
+
+Each appendage is a *port model*: it only has to give its driving-point
+dynamic inertia as a ratio of entire functions, ``I_a(s) = N(s) / Delta(s)``
+(:class:`Appendage`). The hub adds them:
+
+    I_e(s) = I_b + sum_i n_i N_i / Delta_i ,       T_c = I_e(s) s^2 theta .
+
+Poles of ``I_e`` are the constrained (C-) modes, zeros of ``Delta_i``; zeros of
+``I_e`` are the unconstrained (U-) modes, zeros of ``I_e prod Delta_i`` (entire,
+so they are found from a pole-free function). For undamped appendages both lie
+on the imaginary axis and are bracketed on a fine grid; every window of the
+axis is then certified by an argument-principle count, so no mode is missed.
+Damped cases are solved by complex Newton, continued in the damping from the
+undamped roots, and certified the same way.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from functools import cached_property
+from typing import Literal, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from flexdyn.exceptions import ConvergenceError, InputError
+from flexdyn.numerics.roots import Rectangle, argument_count, bracket_roots, newton
+from flexdyn.structures.membrane import MembraneArray
+
+__all__ = ["Appendage", "ModeSet", "Spacecraft"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+Kind = Literal["constrained", "unconstrained"]
+
+
+class Appendage(Protocol):
+    """What the hub needs from an appendage (a clamped beam or a modal model can provide it too)."""
+
+    @property
+    def rigid_inertia_kg_m2(self) -> float:
+        """``I_a(0)``, kg m^2."""
+        ...
+
+    @property
+    def transit_time_s(self) -> float:
+        """A time scale whose inverse is the spacing of its modes, rad/s (``pi / T`` apart)."""
+        ...
+
+    def numerator_denominator(self, s: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
+        """Entire ``N, Delta`` with ``I_a = N / Delta``."""
+        ...
+
+    def inertance(self, s: ArrayLike) -> ComplexArray:
+        """``I_a(s)``, kg m^2."""
+        ...
+
+
+@dataclass(frozen=True, eq=False)
+class ModeSet:
+    """Poles or zeros of the whole-vehicle inertance.
+
+    Attributes
+    ----------
+    kind : {"constrained", "unconstrained"}
+    roots : ndarray of complex, shape (n,)
+        Upper-half-plane roots ``s_n``, ascending in frequency, 1/s.
+    gains : ndarray, shape (n,)
+        ``K_n`` (constrained) or ``k_n`` (unconstrained), real parts (see :meth:`Spacecraft.gains`).
+    certified : bool
+        True when an argument-principle count equals the number of roots found.
+    transit_time_s : float
+        ``a l`` of the first appendage (``w* = a l omega``).
+    """
+
+    kind: str
+    roots: ComplexArray
+    gains: FloatArray
+    certified: bool
+    transit_time_s: float
+
+    @property
+    def omega_rad_s(self) -> FloatArray:
+        """Undamped natural frequencies ``|s_n|``, rad/s."""
+        return np.asarray(np.abs(self.roots))
+
+    @property
+    def freq_hz(self) -> FloatArray:
+        """``|s_n| / 2 pi``, Hz."""
+        return np.asarray(self.omega_rad_s / (2 * np.pi))
+
+    @property
+    def damping_ratio(self) -> FloatArray:
+        """``-Re s / |s|``."""
+        return np.asarray(-self.roots.real / np.abs(self.roots))
+
+    @property
+    def w_star(self) -> FloatArray:
+        """Nondimensional frequencies ``a l omega``."""
+        return np.asarray(self.omega_rad_s * self.transit_time_s)
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready (ascending)."""
+        return {
+            "omega_rad_s": self.omega_rad_s.tolist(),
+            "freq_hz": self.freq_hz.tolist(),
+            "w_star": self.w_star.tolist(),
+            "damping_ratio": self.damping_ratio.tolist(),
+            "gain": self.gains.tolist(),
+            "roots": [[float(z.real), float(z.imag)] for z in self.roots],
+            "certified": self.certified,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class Spacecraft:
+    """A rigid hub (pitch inertia ``I_b``) with ``count`` copies of each appendage.
+
+    Attributes
+    ----------
+    hub_inertia_kg_m2 : float
+        Pitch inertia of the hub alone (with the root pieces of rigid-root arrays), kg m^2.
+    appendages : tuple of (Appendage, int)
+    """
+
+    hub_inertia_kg_m2: float
+    appendages: tuple[tuple[Appendage, int], ...]
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.hub_inertia_kg_m2) and self.hub_inertia_kg_m2 > 0):
+            raise InputError(f"hub_inertia_kg_m2 must be positive, got {self.hub_inertia_kg_m2}")
+        if not self.appendages or any(c < 1 for _, c in self.appendages):
+            raise InputError("a spacecraft needs at least one appendage, each with count >= 1")
+
+    @classmethod
+    def with_arrays(cls, hub_inertia_kg_m2: float, array: Appendage, count: int = 2) -> Spacecraft:
+        """A hub with ``count`` identical arrays (the Hermes layout: two, in symmetric twist)."""
+        return cls(float(hub_inertia_kg_m2), ((array, int(count)),))
+
+    def replace_appendage(self, index: int, appendage: Appendage) -> Spacecraft:
+        """A copy with appendage ``index`` replaced (same count)."""
+        apps = list(self.appendages)
+        apps[index] = (appendage, apps[index][1])
+        return replace(self, appendages=tuple(apps))
+
+    # ---------------------------------------------------------------- responses
+    @cached_property
+    def rigid_inertia_kg_m2(self) -> float:
+        """``I = I_b + sum n_i I_a,i(0)``, kg m^2."""
+        return self.hub_inertia_kg_m2 + sum(c * a.rigid_inertia_kg_m2 for a, c in self.appendages)
+
+    @property
+    def transit_time_s(self) -> float:
+        """Largest appendage time scale (finest mode spacing), s."""
+        return max(a.transit_time_s for a, _ in self.appendages)
+
+    def inertance(self, s: ArrayLike) -> ComplexArray:
+        """Whole-vehicle dynamic inertia ``I_e(s)``, kg m^2, same shape as ``s``."""
+        sv = np.asarray(s, dtype=complex)
+        return np.asarray(
+            self.hub_inertia_kg_m2 + sum(c * a.inertance(sv) for a, c in self.appendages)
+        )
+
+    def attitude(self, s: ArrayLike) -> ComplexArray:
+        """Hub pitch per unit hub torque, ``theta / T_c = 1 / (s^2 I_e(s))``, rad/(N m)."""
+        sv = np.asarray(s, dtype=complex)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.asarray(1.0 / (sv**2 * self.inertance(sv)))
+
+    def _array(self, index: int) -> MembraneArray:
+        a = self.appendages[index][0]
+        if not isinstance(a, MembraneArray):
+            raise InputError(f"appendage {index} is not a membrane array")
+        return a
+
+    def deflection(self, index: int, y_m: ArrayLike, s: ArrayLike) -> ComplexArray:
+        """Twist ``alpha(y)`` of membrane appendage ``index`` per unit hub torque, rad/(N m)."""
+        sv = np.asarray(s, dtype=complex)
+        return np.asarray(self._array(index).twist(y_m, sv) * self.attitude(sv))
+
+    def acceleration(
+        self, index: int, x_m: ArrayLike, y_m: ArrayLike, s: ArrayLike
+    ) -> ComplexArray:
+        """Normal acceleration at ``(x, y)`` of appendage ``index`` per unit hub torque, (m/s^2)/(N m)."""
+        sv = np.asarray(s, dtype=complex)
+        arr = self._array(index)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.asarray(
+                -np.asarray(x_m, float) * arr.absolute_rotation(y_m, sv) / self.inertance(sv)
+            )
+
+    # ---------------------------------------------------------------- entire functions
+    def pole_function(self, s: ArrayLike) -> ComplexArray:
+        """``prod_i Delta_i(s)``: its zeros are the constrained modes (and ``s = 0``)."""
+        sv = np.asarray(s, dtype=complex)
+        out = np.ones_like(sv)
+        for a, _ in self.appendages:
+            out = out * a.numerator_denominator(sv)[1]
+        return out
+
+    def zero_function(self, s: ArrayLike) -> ComplexArray:
+        """``I_e(s) prod_i Delta_i(s)``, entire: its zeros are the unconstrained modes (and ``s = 0``)."""
+        sv = np.asarray(s, dtype=complex)
+        nd = [a.numerator_denominator(sv) for a, _ in self.appendages]
+        prod = np.ones_like(sv)
+        for _, d in nd:
+            prod = prod * d
+        total = self.hub_inertia_kg_m2 * prod
+        for i, (a, c) in enumerate(self.appendages):
+            others = np.ones_like(sv)
+            for k, (_, d) in enumerate(nd):
+                if k != i:
+                    others = others * d
+            total = total + c * nd[i][0] * others
+            del a
+        return np.asarray(total)
+
+    @property
+    def undamped(self) -> bool:
+        """True when no appendage has a damper (roots on the imaginary axis)."""
+        for a, _ in self.appendages:
+            if (
+                getattr(a, "tip_damper_nms_rad", 0.0) > 0
+                or getattr(a, "root_damper_nms_rad", 0.0) > 0
+            ):
+                return False
+        return True
+
+    def _undamped_version(self) -> Spacecraft:
+        apps = []
+        for a, c in self.appendages:
+            if isinstance(a, MembraneArray):
+                a = replace(a, tip_damper_nms_rad=0.0, root_damper_nms_rad=0.0)
+            apps.append((a, c))
+        return replace(self, appendages=tuple(apps))
+
+    # ---------------------------------------------------------------- poles and zeros
+    def modes(
+        self, kind: Kind, *, n: int | None = None, omega_max_rad_s: float | None = None
+    ) -> ModeSet:
+        """Constrained (poles) or unconstrained (zeros) modes, with gains, certified complete.
+
+        Parameters
+        ----------
+        kind : {"constrained", "unconstrained"}
+        n : int, optional
+            How many (lowest) modes.
+        omega_max_rad_s : float, optional
+            All modes up to this frequency instead.
+
+        Returns
+        -------
+        ModeSet
+        """
+        if kind not in ("constrained", "unconstrained"):
+            raise InputError(f"kind must be 'constrained' or 'unconstrained', got {kind!r}")
+        if (n is None) == (omega_max_rad_s is None):
+            raise InputError("give exactly one of n and omega_max_rad_s")
+        if n is not None and n < 1:
+            raise InputError("n must be at least 1")
+        spacing = math.pi / self.transit_time_s
+        w_top = omega_max_rad_s if omega_max_rad_s is not None else (n + 2) * spacing  # type: ignore[operator]
+        roots: ComplexArray
+        if self.undamped:
+            while True:
+                omegas = self._axis_roots(kind, w_top, spacing)
+                if n is None or omegas.size >= n:
+                    break
+                w_top *= 1.5
+            roots = np.asarray(1j * (omegas if n is None else omegas[:n]), dtype=np.complex128)
+        else:
+            base = self._undamped_version().modes(kind, n=n, omega_max_rad_s=omega_max_rad_s)
+            roots = self._continue_damping(kind, base.roots, spacing)
+        certified = self._certify(kind, roots, spacing)
+        return ModeSet(
+            kind=kind,
+            roots=roots,
+            gains=self.gains(kind, roots),
+            certified=certified,
+            transit_time_s=self.transit_time_s,
+        )
+
+    def _func(self, kind: Kind):
+        return self.pole_function if kind == "constrained" else self.zero_function
+
+    def _axis_roots(self, kind: Kind, w_top: float, spacing: float) -> FloatArray:
+        f = self._func(kind)
+        grid = np.arange(1e-7 * spacing, w_top + spacing / 64, spacing / 64)
+        vals = f(1j * grid)
+        k = int(np.argmax(np.abs(vals)))
+        phase = vals[k] / abs(vals[k])  # undamped: f(j w) = phase * (real function)
+        real = vals / phase
+        if np.max(np.abs(real.imag)) > 1e-6 * np.max(np.abs(real.real)):
+            raise ConvergenceError(
+                "the mode function is not real on the imaginary axis: is the model damped?"
+            )
+
+        def g(w: FloatArray) -> FloatArray:
+            return np.asarray((f(1j * np.asarray(w)) / phase).real)
+
+        return bracket_roots(g, grid)
+
+    def _continue_damping(self, kind: Kind, seeds: ComplexArray, spacing: float) -> ComplexArray:
+        """Newton continuation from the undamped roots as the dampers grow from 0 to their values."""
+        z = np.asarray(seeds, dtype=complex)
+        full = self
+        undamped = self._undamped_version()
+        steps = 8
+        for t in np.linspace(0.0, 1.0, steps + 1)[1:]:
+            craft = full._scaled_damping(t, undamped)
+            f = craft._func(kind)
+            z = newton(f, z, max_step=0.25 * spacing, h=1e-6 * spacing)
+        return z[np.argsort(np.abs(z))]
+
+    def _scaled_damping(self, t: float, undamped: Spacecraft) -> Spacecraft:
+        apps = []
+        for (a, c), (_, _) in zip(self.appendages, undamped.appendages, strict=True):
+            if isinstance(a, MembraneArray):
+                a = replace(
+                    a,
+                    tip_damper_nms_rad=t * a.tip_damper_nms_rad,
+                    root_damper_nms_rad=t * a.root_damper_nms_rad,
+                )
+            apps.append((a, c))
+        return replace(self, appendages=tuple(apps))
+
+    def _certify(self, kind: Kind, roots: ComplexArray, spacing: float) -> bool:
+        """Argument-principle count of zeros of the mode function in windows along the axis."""
+        if roots.size == 0:
+            return True
+        f = self._func(kind)
+        w = np.abs(roots.imag)
+        edges = np.concatenate([[0.5 * w[0]], 0.5 * (w[1:] + w[:-1]), [w[-1] + 0.5 * spacing]])
+        depth = max(0.1 * spacing, 1.5 * float(np.max(-roots.real, initial=0.0)))
+        per = 16
+        count = 0
+        for i in range(0, w.size, per):  # windows of 16 roots keep each contour short
+            lo, hi = edges[i], edges[min(i + per, w.size)]
+            count += argument_count(f, Rectangle(-depth, 0.1 * spacing, lo, hi))
+        return count == roots.size
+
+    # ---------------------------------------------------------------- gains
+    def gains(self, kind: Kind, roots: ArrayLike) -> FloatArray:
+        """Modal gains by exponentially accurate contour integrals of the residues.
+
+        Constrained: ``K_n = lim (s^2 + W_n^2) I_e / (I W_n^2)``; unconstrained:
+        ``k_n = -I lim (s^2 + w_n^2) / I_e / w_n^2``, so that
+        ``I_e = I [1 - sum K_n s^2/(s^2 + W_n^2)]`` and
+        ``1/I_e = (1/I) [1 + sum k_n s^2/(s^2 + w_n^2)]`` (theory §9). Real parts are returned.
+        """
+        r = np.asarray(roots, dtype=complex)
+        if r.size == 0:
+            return np.zeros(0)
+        gaps = np.abs(r[:, None] - r[None, :]) + np.diag(np.full(r.size, np.inf))
+        near = np.minimum(gaps.min(axis=1), np.abs(r))
+        other = self.modes_other(kind, r)
+        if other.size:
+            near = np.minimum(near, np.min(np.abs(r[:, None] - other[None, :]), axis=1))
+        rad = 0.3 * near
+        theta = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
+        pts = r[:, None] + rad[:, None] * np.exp(1j * theta)[None, :]
+        fun = self.inertance(pts) if kind == "constrained" else 1.0 / self.inertance(pts)
+        res = np.mean(fun * (pts - r[:, None]), axis=1)  # residue in s
+        lim = 2.0 * r * res  # (s^2 - r^2) f -> 2 r Res; s^2 + w^2 with r = j w
+        i_tot = self.rigid_inertia_kg_m2
+        w2 = -(r**2)
+        if kind == "constrained":
+            return np.asarray((lim / (i_tot * w2)).real)
+        return np.asarray((-i_tot * lim / w2).real)
+
+    def modes_other(self, kind: Kind, roots: ComplexArray) -> ComplexArray:
+        """Roots of the other kind near the given ones (for contour radii); empty if not needed."""
+        if not self.undamped or roots.size == 0:
+            return np.zeros(0, dtype=complex)
+        other: Kind = "unconstrained" if kind == "constrained" else "constrained"
+        top = float(np.abs(roots).max()) + math.pi / self.transit_time_s
+        return np.asarray(
+            1j * self._axis_roots(other, top, math.pi / self.transit_time_s), dtype=np.complex128
+        )
+
+    # ---------------------------------------------------------------- shapes and truncation
+    def mode_shape(
+        self, kind: Kind, root: complex, y_m: ArrayLike, *, index: int = 0
+    ) -> ComplexArray:
+        """Shape ``alpha(y)`` of a mode on membrane appendage ``index``.
+
+        Unconstrained: normalised to a unit hub rotation (``theta = 1``), the
+        twist relative to the hub. Constrained (hub held): the null solution of
+        the boundary equations with ``theta = 0``, scaled to a largest |value| of 1.
+        """
+        arr = self._array(index)
+        y = np.asarray(y_m, dtype=float)
+        if kind == "unconstrained":
+            return np.asarray(arr.twist(y, np.full(y.shape, root)))
+        return arr.constrained_shape(y, complex(root))
+
+    def truncated_inertance(self, constrained: ModeSet, n_modes: int):
+        """``I [1 - sum_{n<=N} K_n s^2/(s^2 + W_n^2)]`` as a python-control ``StateSpace``.
+
+        Modal form (one oscillator per mode): exact in its own right, well
+        conditioned at any N (no high-order polynomial is formed).
+        """
+        import control
+
+        if not 1 <= n_modes <= constrained.roots.size:
+            raise InputError(f"n_modes must be between 1 and {constrained.roots.size}")
+        i_tot = self.rigid_inertia_kg_m2
+        w = constrained.omega_rad_s[:n_modes]
+        k = constrained.gains[:n_modes]
+        a = np.zeros((2 * n_modes, 2 * n_modes))
+        b = np.zeros((2 * n_modes, 1))
+        c = np.zeros((1, 2 * n_modes))
+        for j in range(n_modes):  # block-diagonal assembly, one 2x2 block per mode
+            a[2 * j, 2 * j + 1] = 1.0
+            a[2 * j + 1, 2 * j] = -(w[j] ** 2)
+            b[2 * j + 1, 0] = w[j] ** 2
+            c[0, 2 * j] = i_tot * k[j]
+        d = np.array([[i_tot * (1.0 - k.sum())]])
+        return control.ss(a, b, c, d)
+
+    def truncated_attitude(self, unconstrained: ModeSet, n_modes: int):
+        """``theta/T_c = (1/(I s^2)) [1 + sum_{n<=N} k_n s^2/(s^2 + w_n^2)]`` as a ``StateSpace``
+        (rigid double integrator plus one oscillator per mode; states: angle, rate, then modes)."""
+        import control
+
+        if not 1 <= n_modes <= unconstrained.roots.size:
+            raise InputError(f"n_modes must be between 1 and {unconstrained.roots.size}")
+        i_tot = self.rigid_inertia_kg_m2
+        w = unconstrained.omega_rad_s[:n_modes]
+        k = unconstrained.gains[:n_modes]
+        n = 2 + 2 * n_modes
+        a = np.zeros((n, n))
+        b = np.zeros((n, 1))
+        c = np.zeros((1, n))
+        a[0, 1] = 1.0
+        b[1, 0] = 1.0 / i_tot
+        c[0, 0] = 1.0
+        for j in range(n_modes):
+            r = 2 + 2 * j
+            a[r, r + 1] = 1.0
+            a[r + 1, r] = -(w[j] ** 2)
+            b[r + 1, 0] = k[j] / i_tot
+            c[0, r] = 1.0
+        return control.ss(a, b, c, np.zeros((1, 1)))
+
+    def truncation_error(
+        self, constrained: ModeSet, n_values: Sequence[int], omega_rad_s: ArrayLike
+    ) -> FloatArray:
+        """Largest relative error ``|I_N - I_e| / |I_e|`` over ``omega`` of each N-mode truncation."""
+        w = np.asarray(omega_rad_s, dtype=float)
+        exact = self.inertance(1j * w)
+        out = []
+        for n_modes in n_values:  # a handful of N; each response is one batched evaluation
+            k = constrained.gains[:n_modes]
+            wn = constrained.omega_rad_s[:n_modes]
+            s2 = -(w**2)
+            approx = self.rigid_inertia_kg_m2 * (
+                1 - np.sum(k[:, None] * s2 / (s2 + wn[:, None] ** 2), axis=0)
+            )
+            out.append(float(np.max(np.abs(approx - exact) / np.abs(exact))))
+        return np.asarray(out)
+
+    def frequency_response(self, omega_rad_s: ArrayLike):
+        """The exact ``I_e(j omega)`` as a python-control ``FrequencyResponseData``."""
+        import control
+
+        w = np.asarray(omega_rad_s, dtype=float)
+        return control.FrequencyResponseData(self.inertance(1j * w), w)
