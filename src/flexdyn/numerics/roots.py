@@ -136,8 +136,9 @@ def newton(
         za, fa = z[act], fz[act]
         d = deriv(za) if df is not None else numerical_derivative(f, za, hh[act])
         step = -fa / d
-        big = np.abs(step) > cap[act]
-        step = np.where(big, step * cap[act] / np.abs(step), step)
+        mag = np.abs(step)
+        big = mag > cap[act]
+        step = np.where(big, step * (cap[act] / np.where(big, mag, 1.0)), step)
         znew = za + step
         fnew = f(znew)
         for _ in range(20):  # damping: halve the step while |f| grows by much

@@ -58,8 +58,9 @@ def _hyperbolic(lam: ComplexArray) -> tuple[ComplexArray, ComplexArray, ComplexA
     cm1_small = 2.0 * np.sinh(0.5 * safe) ** 2
     sg = np.where(lam.real >= 0, 1.0, -1.0)
     lam_big = np.where(big, lam, 1.0 + 0j)
-    e2 = np.exp(-2.0 * sg * lam_big)
-    inv_f_big = np.exp(-sg * lam_big)
+    with np.errstate(under="ignore"):  # e^{-2|Re lambda|} -> 0 is the intended limit
+        e2 = np.exp(-2.0 * sg * lam_big)
+        inv_f_big = np.exp(-sg * lam_big)
     s_big, c_big = sg * (1.0 - e2) / 2.0, (1.0 + e2) / 2.0
     return (
         np.where(big, s_big, s_small),
