@@ -17,10 +17,12 @@ import numpy as np
 
 from flexdyn._version import __version__
 from flexdyn.app.commands import (
+    _cmd_array_modes,
     _cmd_autopilot,
     _cmd_blend,
     _cmd_check,
     _cmd_errors,
+    _cmd_inertance,
     _cmd_modes,
     _cmd_place,
     _cmd_report,
@@ -157,6 +159,41 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--x-cg", metavar="X", help="centre of gravity for accelerometers")
     _common(p)
     p.set_defaults(run=_cmd_place)
+
+    p = sub.add_parser(
+        "inertance",
+        help="exact inertance of a spacecraft with membrane arrays (and truncations)",
+        epilog="example: flexdyn inertance --case C --freq 0.01:10:400 --plot inertance.png",
+    )
+    p.add_argument("vehicle", nargs="?", help="vehicle file with membrane arrays (default: Hermes)")
+    p.add_argument("--case", choices=["A", "B", "C", "D", "E", "general"], help="report's case")
+    p.add_argument(
+        "--freq",
+        default="0.01:12:600",
+        metavar="START:STOP:N",
+        help="frequency grid, rad/s (default 0.01:12:600)",
+    )
+    p.add_argument(
+        "--modes",
+        type=int,
+        nargs="+",
+        default=[1, 2, 5],
+        metavar="N",
+        help="truncations to compare (default 1 2 5)",
+    )
+    _common(p, plot=True)
+    p.set_defaults(run=_cmd_inertance)
+
+    p = sub.add_parser(
+        "array-modes",
+        help="constrained and unconstrained modes of a spacecraft with membrane arrays",
+        epilog="example: flexdyn array-modes --n 10 --json",
+    )
+    p.add_argument("vehicle", nargs="?", help="vehicle file with membrane arrays (default: Hermes)")
+    p.add_argument("--case", choices=["A", "B", "C", "D", "E", "general"], help="report's case")
+    p.add_argument("--n", type=int, default=10, help="number of modes of each kind")
+    _common(p, plot=True)
+    p.set_defaults(run=_cmd_array_modes)
 
     p = sub.add_parser(
         "report",

@@ -16,10 +16,12 @@ from flexdyn.exceptions import InputError
 from flexdyn.structures.modal import ModalModel
 
 __all__ = [
+    "_cmd_array_modes",
     "_cmd_autopilot",
     "_cmd_blend",
     "_cmd_check",
     "_cmd_errors",
+    "_cmd_inertance",
     "_cmd_modes",
     "_cmd_place",
     "_cmd_report",
@@ -362,4 +364,112 @@ def _cmd_place(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
             f" {k + 1:4d}  {st:<26} {r.score[k]:10.4g} {r.noise_gain[k]:9.4f} "
             f"{r.condition_number[k]:8.3g} {r.worst_error[k]:10.4g}"
         )
+    return d, "\n".join(lines)
+
+
+def _spacecraft_vehicle(args: argparse.Namespace) -> tuple[Vehicle, Any, str]:
+    from flexdyn.app.vehicle import embedded_path
+
+    v = load_vehicle(args.vehicle if args.vehicle is not None else embedded_path("hermes"))
+    d = v.require_arrays()
+    case = args.case or d.case
+    try:
+        return v, d.spacecraft(case), case
+    except InputError as exc:
+        raise InputError(f"{v.path}: --case {case}: {exc}") from exc
+
+
+def _parse_grid(text: str) -> np.ndarray:
+    try:
+        start, stop, num = text.split(":")
+        lo, hi, n = float(start), float(stop), int(num)
+        if not (0 < lo < hi) or n < 2:
+            raise ValueError
+    except ValueError as exc:
+        raise InputError(
+            f"--freq {text!r}: write START:STOP:N with 0 < START < STOP (rad/s), N >= 2"
+        ) from exc
+    return np.linspace(lo, hi, n)
+
+
+def _cmd_inertance(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    v, sc, case = _spacecraft_vehicle(args)
+    w = _parse_grid(args.freq)
+    if any(n < 1 for n in args.modes):
+        raise InputError("--modes values must be at least 1")
+    n_max = max(args.modes)
+    c = sc.modes("constrained", n=n_max)
+    exact = sc.inertance(1j * w)
+    band = w[w < 0.9 * c.omega_rad_s[0]]
+    errors = (
+        sc.truncation_error(c, args.modes, band) if band.size else np.full(len(args.modes), np.nan)
+    )
+    d = {
+        "vehicle": v.name,
+        "title": v.title,
+        "case": case,
+        "rigid_inertia_kg_m2": sc.rigid_inertia_kg_m2,
+        "omega_rad_s": w.tolist(),
+        "inertance_real": exact.real.tolist(),
+        "inertance_imag": exact.imag.tolist(),
+        "truncation": [
+            {"modes": n, "max_relative_error_below_first_pole": float(e)}
+            for n, e in zip(args.modes, errors, strict=True)
+        ],
+    }
+    if args.plot:
+        from flexdyn.app.plots import plot_inertance
+
+        u = sc.modes("unconstrained", n=n_max)
+        _save_plot(
+            plot_inertance(sc, c, w, args.modes, title=f"{v.title}, case {case}", unconstrained=u),
+            args.plot,
+        )
+    lines = [
+        f"{v.title}, case {case}",
+        f"rigid inertia I = {sc.rigid_inertia_kg_m2:.6g} kg m^2; "
+        f"first constrained mode {c.freq_hz[0]:.6g} Hz",
+        "truncated modal expansion, largest relative error below the first pole:",
+    ]
+    lines += [f"  N = {n:3d}: {e:.3e}" for n, e in zip(args.modes, errors, strict=True)]
+    return d, "\n".join(lines)
+
+
+def _cmd_array_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    v, sc, case = _spacecraft_vehicle(args)
+    if args.n < 1:
+        raise InputError("--n must be at least 1")
+    c = sc.modes("constrained", n=args.n)
+    u = sc.modes("unconstrained", n=args.n)
+    d = {
+        "vehicle": v.name,
+        "title": v.title,
+        "case": case,
+        "constrained": c.to_dict(),
+        "unconstrained": u.to_dict(),
+    }
+    if args.plot:
+        from flexdyn.app.plots import plot_array_mode_shapes
+
+        _save_plot(
+            plot_array_mode_shapes(sc, c, u, n=min(args.n, 4), title=f"{v.title}, case {case}"),
+            args.plot,
+        )
+    lines = [
+        f"{v.title}, case {case}",
+        "  n   C-mode Hz      w*        K_n        U-mode Hz      w*        k_n"
+        + ("     zeta_C    zeta_U" if not sc.undamped else ""),
+    ]
+    for k in range(args.n):
+        row = (
+            f"{k + 1:3d}  {c.freq_hz[k]:10.6f} {c.w_star[k]:9.5f} {c.gains[k]:10.4e}   "
+            f"{u.freq_hz[k]:10.6f} {u.w_star[k]:9.5f} {u.gains[k]:10.4e}"
+        )
+        if not sc.undamped:
+            row += f"  {c.damping_ratio[k]:8.5f}  {u.damping_ratio[k]:8.5f}"
+        lines.append(row)
+    lines.append(
+        "certified complete (argument principle): "
+        f"constrained {'yes' if c.certified else 'NO'}, unconstrained {'yes' if u.certified else 'NO'}"
+    )
     return d, "\n".join(lines)

@@ -21,18 +21,25 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from numpy.typing import NDArray
 
 from flexdyn.control.rootlocus import RootLocus
 from flexdyn.sensing.modal_errors import GroupedTable
 from flexdyn.sim.extraction import ExtractionComparison
 from flexdyn.structures.modal import ModalModel
+from flexdyn.structures.spacecraft import ModeSet, Spacecraft
+
+FloatArray = NDArray[np.float64]
 
 __all__ = [
+    "plot_array_mode_shapes",
     "plot_error_table",
     "plot_extraction",
+    "plot_inertance",
     "plot_mode_shapes",
     "plot_root_locus",
     "plot_sign_cases",
+    "resonance_grid",
     "save",
     "to_svg",
 ]
@@ -190,5 +197,86 @@ def plot_mode_shapes(model: ModalModel, *, title: str = "") -> Figure:
         ax.axhline(0, color="grey", lw=0.8)
     ax1.legend(fontsize=8)
     ax1.set_title(title or "mode shapes", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def resonance_grid(omega_rad_s: FloatArray, roots: list[FloatArray]) -> FloatArray:
+    """A plotting grid with points geometrically close (1e-6 .. 1e-2 relative) to every root."""
+    w = [np.asarray(omega_rad_s, dtype=float)]
+    off = np.geomspace(1e-6, 1e-2, 40)
+    for r in roots:
+        for wn in np.asarray(r, dtype=float):
+            w.append(wn * (1 - off))
+            w.append(wn * (1 + off))
+    grid = np.unique(np.concatenate(w))
+    return grid[(grid >= omega_rad_s.min()) & (grid <= omega_rad_s.max())]
+
+
+def plot_inertance(
+    sc: Spacecraft,
+    constrained: ModeSet,
+    omega_rad_s: FloatArray,
+    n_values: list[int],
+    *,
+    title: str = "",
+    unconstrained: ModeSet | None = None,
+) -> Figure:
+    """|I_e(j omega)| exact against truncated modal expansions, and their relative error."""
+    fig, (ax, ax2) = plt.subplots(
+        2, 1, figsize=(8.5, 7.0), sharex=True, gridspec_kw={"height_ratios": [3, 2]}
+    )
+    roots = [constrained.omega_rad_s] + (
+        [unconstrained.omega_rad_s] if unconstrained is not None else []
+    )
+    w = resonance_grid(np.asarray(omega_rad_s), roots)
+    exact = sc.inertance(1j * w)
+    ax.semilogy(w, np.abs(exact), "k", lw=2.2, label="exact (closed form)")
+    s2 = -(w**2)
+    for n in n_values:
+        k = constrained.gains[:n]
+        wn = constrained.omega_rad_s[:n]
+        approx = sc.rigid_inertia_kg_m2 * (
+            1 - np.sum(k[:, None] * s2 / (s2 + wn[:, None] ** 2), axis=0)
+        )
+        ax.semilogy(w, np.abs(approx), lw=1.1, ls="--", label=f"{n} mode{'s' if n > 1 else ''}")
+        ax2.semilogy(w, np.abs(approx - exact) / np.abs(exact), lw=1.0, label=f"N = {n}")
+    for wn in constrained.omega_rad_s[constrained.omega_rad_s < w.max()]:
+        ax.axvline(wn, color="grey", lw=0.6, ls=":")
+    ax2.set_xlabel("frequency (rad/s)")
+    ax.set_ylabel("|I_e(j omega)| (kg m^2)")
+    ax2.set_ylabel("relative error of truncation")
+    ax.set_title(title or "inertance", fontsize=10)
+    for a in (ax, ax2):
+        a.grid(alpha=0.3, which="both")
+        a.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def plot_array_mode_shapes(
+    sc: Spacecraft, constrained: ModeSet, unconstrained: ModeSet, *, n: int = 4, title: str = ""
+) -> Figure:
+    """Constrained (hub held) and unconstrained (unit hub rotation) twist shapes along the array."""
+    arr = sc.appendages[0][0]
+    y = np.linspace(0.0, arr.length_m, 201)  # type: ignore[attr-defined]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), sharex=True)
+    for k in range(min(n, constrained.roots.size)):
+        ax1.plot(
+            y,
+            sc.mode_shape("constrained", constrained.roots[k], y).real,
+            label=f"C{k + 1}: {constrained.freq_hz[k]:.4f} Hz",
+        )
+    for k in range(min(n, unconstrained.roots.size)):
+        shape = sc.mode_shape("unconstrained", unconstrained.roots[k], y).real
+        ax2.plot(y, shape, label=f"U{k + 1}: {unconstrained.freq_hz[k]:.4f} Hz")
+    ax1.set_title("constrained modes (hub held), twist alpha", fontsize=9)
+    ax2.set_title("unconstrained modes, twist alpha per unit hub rotation", fontsize=9)
+    for ax in (ax1, ax2):
+        ax.set_xlabel("y along the array (m)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+        ax.axhline(0, color="grey", lw=0.8)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig

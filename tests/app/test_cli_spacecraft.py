@@ -1,0 +1,68 @@
+"""The inertance and array-modes commands (embedded Hermes data, assumed values)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from flexdyn.app.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_array_modes_json(capsys):
+    code, out, err = run(capsys, "array-modes", "--n", "10", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert "ASSUMED" in d["title"]
+    for kind in ("constrained", "unconstrained"):
+        m = d[kind]
+        for key in ("omega_rad_s", "freq_hz", "w_star", "gain"):
+            assert len(m[key]) == 10
+        assert np.all(np.diff(m["omega_rad_s"]) > 0) and m["certified"] is True
+        np.testing.assert_allclose(m["freq_hz"], np.array(m["omega_rad_s"]) / (2 * np.pi))
+    assert d["constrained"]["freq_hz"][0] == pytest.approx(0.17402798, rel=1e-7)
+    assert d["unconstrained"]["freq_hz"][0] == pytest.approx(0.17567783, rel=1e-7)
+
+
+def test_array_modes_damped_and_text(capsys, tmp_path):
+    code, out, _ = run(capsys, "array-modes", "--case", "C", "--n", "3", "--plot", str(tmp_path / "s.png"))
+    assert code == 0 and "zeta_C" in out and "certified complete" in out and "ASSUMED" in out
+    assert (tmp_path / "s.png").stat().st_size > 1000
+
+
+def test_inertance(capsys, tmp_path):
+    code, out, _ = run(capsys, "inertance", "--json", "--freq", "0.01:3:50", "--plot", str(tmp_path / "i.svg"))
+    d = json.loads(out)
+    assert code == 0 and len(d["omega_rad_s"]) == 50
+    errs = [t["max_relative_error_below_first_pole"] for t in d["truncation"]]
+    assert errs == sorted(errs, reverse=True)
+    assert d["inertance_real"][0] == pytest.approx(d["rigid_inertia_kg_m2"], rel=1e-4)
+    code, out, _ = run(capsys, "inertance", "--case", "E")
+    assert code == 0 and "case E" in out
+
+
+@pytest.mark.parametrize(
+    ("argv", "match"),
+    [
+        (["inertance", "--freq", "3:1:10"], "--freq"),
+        (["array-modes", "--n", "0"], "--n must be"),
+        (["inertance", "--modes", "0"], "--modes"),
+    ],
+)
+def test_user_errors(capsys, argv, match):
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and match in err
+
+
+def test_launch_vehicle_file_is_refused(capsys):
+    from flexdyn.app.vehicle import embedded_path
+
+    code, _, err = run(capsys, "array-modes", str(embedded_path("booster")))
+    assert code == 2 and "no membrane arrays" in err
