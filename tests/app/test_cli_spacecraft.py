@@ -32,13 +32,17 @@ def test_array_modes_json(capsys):
 
 
 def test_array_modes_damped_and_text(capsys, tmp_path):
-    code, out, _ = run(capsys, "array-modes", "--case", "C", "--n", "3", "--plot", str(tmp_path / "s.png"))
+    code, out, _ = run(
+        capsys, "array-modes", "--case", "C", "--n", "3", "--plot", str(tmp_path / "s.png")
+    )
     assert code == 0 and "zeta_C" in out and "certified complete" in out and "ASSUMED" in out
     assert (tmp_path / "s.png").stat().st_size > 1000
 
 
 def test_inertance(capsys, tmp_path):
-    code, out, _ = run(capsys, "inertance", "--json", "--freq", "0.01:3:50", "--plot", str(tmp_path / "i.svg"))
+    code, out, _ = run(
+        capsys, "inertance", "--json", "--freq", "0.01:3:50", "--plot", str(tmp_path / "i.svg")
+    )
     d = json.loads(out)
     assert code == 0 and len(d["omega_rad_s"]) == 50
     errs = [t["max_relative_error_below_first_pole"] for t in d["truncation"]]

@@ -53,8 +53,10 @@ def assemble(arr, n_elem: int, p: int = 4) -> tuple[np.ndarray, np.ndarray, np.n
         k[np.ix_(idx, idx)] += arr.tension_n * ke
     tip = size - 1
     m[tip, tip] += arr.tip_mass_kg
-    for dof, spring, damper in ((tip, arr.tip_spring_nm_rad, arr.tip_damper_nms_rad),
-                                (1, arr.root_spring_nm_rad, arr.root_damper_nms_rad)):
+    for dof, spring, damper in (
+        (tip, arr.tip_spring_nm_rad, arr.tip_damper_nms_rad),
+        (1, arr.root_spring_nm_rad, arr.root_damper_nms_rad),
+    ):
         if dof == 1 and np.isinf(spring):
             continue
         for mat, val in ((k, k12 * spring), (c, k12 * damper)):
@@ -83,7 +85,9 @@ def inertance(arr, s: np.ndarray, n_elem: int, p: int = 4) -> np.ndarray:
     return out
 
 
-def frequencies(arr, hub_inertia: float, count: int, n_elem: int, p: int = 4) -> tuple[np.ndarray, np.ndarray]:
+def frequencies(
+    arr, hub_inertia: float, count: int, n_elem: int, p: int = 4
+) -> tuple[np.ndarray, np.ndarray]:
     """Undamped C-mode (theta held) and U-mode (hub share ``I_b / count`` added) frequencies, rad/s."""
     from scipy.linalg import eigh
 

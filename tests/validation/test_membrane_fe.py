@@ -9,7 +9,7 @@ import pytest
 
 from flexdyn.app.vehicle import embedded_path, load_vehicle
 
-from . import membrane_fe  # noqa: TID252
+from . import membrane_fe
 
 S = np.array([0.4j, 1.3j, 2.9j, 0.3 + 1.1j, -0.2 + 2.2j, 0.8 + 0.1j])
 
@@ -34,7 +34,7 @@ def test_inertance_converges_to_exact(hermes, case):
 @pytest.mark.parametrize("case", ["A", "B", "D", "E"])
 def test_eigenfrequencies_converge(hermes, case):
     """Undamped C- and U-modes of the FE model converge to the certified exact ones."""
-    d, full = hermes
+    d, _ = hermes
     sc = d.spacecraft(case)
     arr = sc.appendages[0][0]
     exact_c = sc.modes("constrained", n=5).omega_rad_s

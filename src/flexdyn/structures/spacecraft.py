@@ -19,9 +19,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 from functools import cached_property
-from typing import Literal, Protocol
+from typing import Any, Literal, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -30,7 +30,7 @@ from flexdyn.exceptions import ConvergenceError, InputError
 from flexdyn.numerics.roots import Rectangle, argument_count, bracket_roots, newton
 from flexdyn.structures.membrane import MembraneArray
 
-__all__ = ["Appendage", "ModeSet", "Spacecraft"]
+__all__ = ["Appendage", "ModeSet", "Spacecraft", "SpacecraftDescription"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -469,3 +469,49 @@ class Spacecraft:
 
         w = np.asarray(omega_rad_s, dtype=float)
         return control.FrequencyResponseData(self.inertance(1j * w), w)
+
+
+@dataclass(frozen=True)
+class SpacecraftDescription:
+    """A hub with identical membrane arrays, as a vehicle file gives it (SI).
+
+    Attributes
+    ----------
+    array : MembraneArray
+        The full array (every element); :meth:`spacecraft` reduces it to a case.
+    count : int
+    hub_inertia_kg_m2 : float
+        With the root pieces (used by the rigid-root cases A-C).
+    hub_inertia_without_roots_kg_m2 : float
+        Without them (cases D, E, general).
+    case : str
+        The default case.
+    accelerometer_xy_m : tuple of float or None
+        Accelerometer position ``(x, y)`` on the array.
+    """
+
+    array: MembraneArray
+    count: int
+    hub_inertia_kg_m2: float
+    hub_inertia_without_roots_kg_m2: float
+    case: str
+    accelerometer_xy_m: tuple[float, float] | None = None
+
+    def spacecraft(self, case: str | None = None) -> Spacecraft:
+        """The spacecraft of a case (default: the file's)."""
+        c = case or self.case
+        arr = self.array.case(c)  # type: ignore[arg-type]
+        hub = self.hub_inertia_kg_m2 if arr.rigid_root else self.hub_inertia_without_roots_kg_m2
+        return Spacecraft.with_arrays(hub, arr, self.count)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready (SI)."""
+        return {
+            "type": "membrane-arrays",
+            "case": self.case,
+            "count": self.count,
+            "hub_inertia_kg_m2": self.hub_inertia_kg_m2,
+            "hub_inertia_without_roots_kg_m2": self.hub_inertia_without_roots_kg_m2,
+            "array": asdict(self.array),
+            "accelerometer_xy_m": self.accelerometer_xy_m,
+        }
