@@ -30,7 +30,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from functools import cached_property
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -46,12 +46,30 @@ ComplexArray = NDArray[np.complex128]
 CASES = ("A", "B", "C", "D", "E", "general")
 
 
-def _hyperbolic(lam: ComplexArray) -> tuple[ComplexArray, ComplexArray, ComplexArray, ComplexArray]:
+Scale = Literal["auto", "none", "right", "left"]
+
+
+def _hyperbolic(lam: ComplexArray, scale: Scale = "auto") -> tuple[Any, Any, Any, Any]:
     """``sinh, cosh, cosh - 1`` and ``1`` all divided by ``F``; returns ``(S, C, Cm1, 1/F)``.
 
-    ``F = 1`` where ``|Re lambda| <= 1`` (small arguments stay exact) and
-    ``F = exp(sign(Re lambda) lambda)`` elsewhere (no overflow).
+    ``scale="auto"``: ``F = 1`` where ``|Re lambda| <= 1`` (small arguments stay
+    exact) and ``F = exp(sign(Re lambda) lambda)`` elsewhere (no overflow); the
+    result is then not analytic across ``|Re lambda| = 1``. For contour
+    integrals choose one analytic factor for the whole contour: ``"none"``
+    (``F = 1``), ``"right"`` (``F = e^lambda``, for ``Re lambda >= -1``) or
+    ``"left"`` (``F = e^-lambda``, for ``Re lambda <= 1``).
     """
+    lam = np.asarray(lam, dtype=np.complex128)
+    if scale == "none":
+        cm1 = np.asarray(2.0 * np.sinh(0.5 * lam) ** 2, dtype=np.complex128)
+        return np.sinh(lam), np.cosh(lam), cm1, np.ones_like(lam)
+    if scale in ("right", "left"):
+        fixed = 1.0 if scale == "right" else -1.0
+        with np.errstate(under="ignore"):
+            e2f = np.exp(-2.0 * fixed * lam)
+            inv_ff = np.exp(-fixed * lam)
+        cf = (1.0 + e2f) / 2.0
+        return np.asarray(fixed * (1.0 - e2f) / 2.0), cf, np.asarray(cf - inv_ff), inv_ff
     big = np.abs(lam.real) > 1.0
     safe = np.where(big, 0.0, lam)
     s_small, c_small = np.sinh(safe), np.cosh(safe)
@@ -70,8 +88,12 @@ def _hyperbolic(lam: ComplexArray) -> tuple[ComplexArray, ComplexArray, ComplexA
     )
 
 
-def _log_scale(lam: ComplexArray) -> ComplexArray:
-    """``log F`` of :func:`_hyperbolic` (0 where unscaled)."""
+def _log_scale(lam: ComplexArray, scale: Scale = "auto") -> ComplexArray:
+    """``log F`` of :func:`_hyperbolic`."""
+    if scale == "none":
+        return np.zeros_like(lam)
+    if scale in ("right", "left"):
+        return np.asarray((1.0 if scale == "right" else -1.0) * lam)
     return np.where(np.abs(lam.real) > 1.0, np.where(lam.real >= 0, 1.0, -1.0) * lam, 0.0 + 0j)
 
 
@@ -215,13 +237,13 @@ class MembraneArray:
         return self
 
     # ---------------------------------------------------------------- closed forms
-    def _pieces(self, s: ComplexArray) -> dict[str, ComplexArray]:
+    def _pieces(self, s: ComplexArray, scale: Scale = "auto") -> dict[str, ComplexArray]:
         """Scaled entire functions at ``s``: ``Delta``, ``N_A``, ``N_B``, ``Q``, ``T`` (all / F)."""
         p, a, lgt = self.tension_n, self.a_s_m, self.length_m
         k = 12.0 / self.width_m**2
         q = a * s
         lam = q * lgt
-        sh, ch, cm1, inv_f = _hyperbolic(lam)
+        sh, ch, cm1, inv_f = _hyperbolic(lam, scale)
         mt, kt, ct = self.tip_mass_kg * 1.0, k * self.tip_spring_nm_rad, k * self.tip_damper_nms_rad
         g_t = ct * s + kt
         z_t = mt * s**2 + g_t
@@ -250,14 +272,17 @@ class MembraneArray:
         tip = -(g_r * qp * inv_f + g_t * (z_r * sh + eps * qp * ch))
         return {"delta": delta, "n_a": n_a, "n_b": n_b, "quad": quad, "tip": tip, "lam": lam}
 
-    def numerator_denominator(self, s: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
+    def numerator_denominator(
+        self, s: ArrayLike, scale: Scale = "auto"
+    ) -> tuple[ComplexArray, ComplexArray]:
         """Entire functions ``N, Delta`` with ``I_ae = N / Delta`` (both divided by one factor).
 
         ``N`` includes the normalisation ``w^2/12``; zeros of ``Delta`` are the
-        constrained (C-) modes. The common factor is ``1`` for ``|Re lambda| <= 1``.
+        constrained (C-) modes. The common factor is set by ``scale`` (see
+        :func:`_hyperbolic`); ``"auto"`` is ``1`` for ``|Re lambda| <= 1``.
         """
         sv = np.asarray(s, dtype=complex)
-        pc = self._pieces(sv)
+        pc = self._pieces(sv, scale)
         zero = sv == 0
         safe = np.where(zero, 1.0, sv)
         blanket = self.area_density_kg_m2 * self.width_m / (self.a_s_m * safe) * pc["quad"]
@@ -289,6 +314,20 @@ class MembraneArray:
         pc = self._pieces(np.asarray(s, dtype=complex))
         with np.errstate(divide="ignore", invalid="ignore"):
             return pc["n_a"] / pc["delta"], pc["n_b"] / pc["delta"]
+
+    def rotation_numerator(
+        self, y_m: ArrayLike, s: ArrayLike, scale: Scale = "auto"
+    ) -> ComplexArray:
+        """``Delta (theta + alpha(y)) / theta``, entire, with the scale of :meth:`numerator_denominator`."""
+        y = np.asarray(y_m, dtype=float)
+        sv = np.asarray(s, dtype=complex)
+        y, sv = np.broadcast_arrays(y, sv)
+        pc = self._pieces(sv, scale)
+        lam_y = self.a_s_m * sv * y
+        ref = "auto" if scale == "auto" else ("none" if scale == "none" else scale)
+        sh_y, ch_y, _, _ = _hyperbolic(lam_y, ref)
+        ratio = np.exp(_log_scale(lam_y, ref) - _log_scale(pc["lam"], scale))  # F_y / F_l
+        return np.asarray(ratio * (pc["n_a"] * sh_y + pc["n_b"] * ch_y))
 
     def absolute_rotation(self, y_m: ArrayLike, s: ArrayLike) -> ComplexArray:
         """``(theta + alpha(y, s)) / theta``: absolute chord rotation per unit hub rotation.

@@ -18,7 +18,7 @@ undamped roots, and certified the same way.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
 from functools import cached_property
 from typing import Any, Literal, Protocol
@@ -50,8 +50,10 @@ class Appendage(Protocol):
         """A time scale whose inverse is the spacing of its modes, rad/s (``pi / T`` apart)."""
         ...
 
-    def numerator_denominator(self, s: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
-        """Entire ``N, Delta`` with ``I_a = N / Delta``."""
+    def numerator_denominator(
+        self, s: ArrayLike, scale: Any = "auto"
+    ) -> tuple[ComplexArray, ComplexArray]:
+        """Entire ``N, Delta`` with ``I_a = N / Delta`` (one common, analytic scale factor)."""
         ...
 
     def inertance(self, s: ArrayLike) -> ComplexArray:
@@ -193,18 +195,23 @@ class Spacecraft:
             )
 
     # ---------------------------------------------------------------- entire functions
-    def pole_function(self, s: ArrayLike) -> ComplexArray:
-        """``prod_i Delta_i(s)``: its zeros are the constrained modes (and ``s = 0``)."""
+    def pole_function(self, s: ArrayLike, scale: Any = "auto") -> ComplexArray:
+        """``prod_i Delta_i(s)``: its zeros are the constrained modes (and ``s = 0``).
+
+        ``scale`` picks the analytic factor removed from each appendage's functions
+        (``"none"``, ``"right"``, ``"left"``; ``"auto"`` avoids overflow pointwise but is
+        not analytic across ``|Re a l s| = 1``: use a fixed one on contours).
+        """
         sv = np.asarray(s, dtype=complex)
         out = np.ones_like(sv)
         for a, _ in self.appendages:
-            out = out * a.numerator_denominator(sv)[1]
+            out = out * a.numerator_denominator(sv, scale)[1]
         return out
 
-    def zero_function(self, s: ArrayLike) -> ComplexArray:
+    def zero_function(self, s: ArrayLike, scale: Any = "auto") -> ComplexArray:
         """``I_e(s) prod_i Delta_i(s)``, entire: its zeros are the unconstrained modes (and ``s = 0``)."""
         sv = np.asarray(s, dtype=complex)
-        nd = [a.numerator_denominator(sv) for a, _ in self.appendages]
+        nd = [a.numerator_denominator(sv, scale) for a, _ in self.appendages]
         prod = np.ones_like(sv)
         for _, d in nd:
             prod = prod * d
@@ -283,8 +290,9 @@ class Spacecraft:
             transit_time_s=self.transit_time_s,
         )
 
-    def _func(self, kind: Kind):
-        return self.pole_function if kind == "constrained" else self.zero_function
+    def _func(self, kind: Kind, scale: Any = "auto") -> Callable[[Any], ComplexArray]:
+        fun = self.pole_function if kind == "constrained" else self.zero_function
+        return lambda s: fun(s, scale)
 
     def _axis_roots(self, kind: Kind, w_top: float, spacing: float) -> FloatArray:
         f = self._func(kind)
@@ -331,10 +339,11 @@ class Spacecraft:
         """Argument-principle count of zeros of the mode function in windows along the axis."""
         if roots.size == 0:
             return True
-        f = self._func(kind)
         w = np.abs(roots.imag)
         edges = np.concatenate([[0.5 * w[0]], 0.5 * (w[1:] + w[:-1]), [w[-1] + 0.5 * spacing]])
         depth = max(0.1 * spacing, 1.5 * float(np.max(-roots.real, initial=0.0)))
+        # one analytic scale for every contour: none inside |Re a l s| < 1, else e^{-lambda}
+        f = self._func(kind, "none" if depth * self.transit_time_s < 1.0 else "left")
         per = 16
         count = 0
         for i in range(0, w.size, per):  # windows of 16 roots keep each contour short
