@@ -332,3 +332,45 @@ def test_validation_errors():
     with pytest.raises(InputError, match="exactly one"):
         Spacecraft.with_arrays(1.0, _unit_array(0.1)).modes("constrained")
     assert math.isinf(_unit_array(0.1).root_spring_nm_rad)
+
+
+def test_interior_rotation_far_into_both_half_planes(full):
+    """Case A: (theta + alpha(y))/theta = [aP cosh(lam - lam_y) + m_t s sinh(lam - lam_y)]
+    / [aP cosh(lam) + m_t s sinh(lam)] (from C_y - f_A S_y), evaluated here in a stable form."""
+    a = full.case("A")
+    ap, mt, al = a.a_s_m * a.tension_n, a.tip_mass_kg, a.transit_time_s
+    lam = np.array([3 + 0.5j, -2 + 1j, 50 + 3j, -400 + 20j, 0.3 + 0.2j, 30j, 700.0])
+    s = lam / al
+    for frac in (0.0, 0.3, 0.77, 1.0):
+        ly = frac * lam
+        sg = np.where(lam.real >= 0, 1.0, -1.0)
+
+        # divide numerator and denominator by exp(sg lam): every exponential below has Re <= 0
+        def c_(z, sg=sg, lam=lam):
+            return 0.5 * (np.exp(z - sg * lam) + np.exp(-z - sg * lam))
+
+        def s_(z, sg=sg, lam=lam):
+            return 0.5 * (np.exp(z - sg * lam) - np.exp(-z - sg * lam))
+
+        ref = (ap * c_(lam - ly) + mt * s * s_(lam - ly)) / (ap * c_(lam) + mt * s * s_(lam))
+        got = a.absolute_rotation(frac * a.length_m, s)
+        np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-300)
+
+
+def test_scaled_functions_are_consistent(full):
+    """Every analytic scale choice gives the same function times e^{-lambda}, e^{lambda} or 1."""
+    from flexdyn.structures.spacecraft import Spacecraft
+
+    sc = Spacecraft.with_arrays(130.0, full.case("general"), 2)
+    al = sc.transit_time_s
+    z = np.array([0.8 + 3j, 2 + 5j, 4 + 1j, -3 + 2j, 0.01 + 0.2j])
+    ref = sc.zero_function(z, "none")
+    np.testing.assert_allclose(sc.zero_function(z, "right") * np.exp(al * z), ref, rtol=1e-12)
+    np.testing.assert_allclose(sc.zero_function(z, "left") * np.exp(-al * z), ref, rtol=1e-12)
+    arr = sc.appendages[0][0]
+    for scale, f in (("right", np.exp(al * z)), ("left", np.exp(-al * z)), ("none", 1.0)):
+        np.testing.assert_allclose(
+            arr.rotation_numerator(3.0, z, scale) * f,
+            arr.rotation_numerator(3.0, z, "none"),
+            rtol=1e-11,
+        )

@@ -9,6 +9,7 @@ that a root set can be *certified* complete.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -19,9 +20,11 @@ from scipy.optimize import brentq
 from flexdyn.exceptions import ConvergenceError, InputError
 
 __all__ = [
+    "ContinuationResult",
     "Rectangle",
     "argument_count",
     "bracket_roots",
+    "continue_roots",
     "newton",
     "numerical_derivative",
 ]
@@ -260,3 +263,144 @@ def argument_count(
     if abs(n - round(n)) > 0.05:  # pragma: no cover - guarded by the sampling rule
         raise ConvergenceError(f"winding number {n:.3f} on {rect} is not an integer")
     return round(n)
+
+
+def _at(
+    f: Callable[[ComplexArray, float], ComplexArray], p: float, z: ComplexArray
+) -> ComplexArray:
+    return f(z, p)
+
+
+@dataclass(frozen=True, eq=False)
+class ContinuationResult:
+    """Roots followed along a parameter.
+
+    Attributes
+    ----------
+    params : ndarray, shape (n_params,)
+    roots : ndarray of complex, shape (n_params, n_roots)
+        Column ``k`` continues root ``k``.
+    substeps : int
+        Parameter steps actually taken (halvings included).
+    branch_points : tuple of float
+        Parameters at which two roots met (continued through, by symmetry).
+    """
+
+    params: FloatArray
+    roots: ComplexArray
+    substeps: int
+    branch_points: tuple[float, ...]
+
+
+def continue_roots(
+    f: Callable[[ComplexArray, float], ComplexArray],
+    z0: ArrayLike,
+    params: ArrayLike,
+    *,
+    scale: float,
+    tol: float = 1e-12,
+    max_halvings: int = 40,
+    check_back: bool = True,
+) -> ContinuationResult:
+    """Follow roots of ``f(z, p)`` as ``p`` runs through ``params`` (starting at the roots ``z0``).
+
+    Each step predicts by the secant of the last two steps, corrects by damped
+    Newton (a step never longer than a third of the distance to the nearest
+    other root), and is accepted only if (i) every root converged, (ii) the
+    correction stayed within a third of that distance, and (iii) Newton run
+    back from the new roots at the old parameter returns the old roots (no
+    jump between branches). Otherwise the step is halved. Two roots that meet
+    (a branch point) are continued through with symmetric starts.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(z, p)``, vectorised over ``z``.
+    z0 : array_like of complex, shape (n_roots,)
+        Roots at ``params[0]``.
+    params : array_like, shape (n_params,)
+        Monotonic parameter values.
+    scale : float
+        Typical root spacing (sets Newton's stencil and the branch-point test).
+    tol, max_halvings, check_back
+        Newton tolerance, step halvings allowed per output step, backward check.
+
+    Returns
+    -------
+    ContinuationResult
+
+    Raises
+    ------
+    ConvergenceError
+        If a step cannot be completed within ``max_halvings`` halvings.
+    """
+    p_out = np.asarray(params, dtype=float)
+    z = np.array(z0, dtype=complex, ndmin=1)
+    out = np.empty((p_out.size, z.size), dtype=complex)
+    out[0] = z
+    h = 1e-6 * scale
+    prev_z, prev_p = None, None
+    p = float(p_out[0])
+    substeps = 0
+    branches: list[float] = []
+
+    def sep_of(w: ComplexArray) -> FloatArray:
+        if w.size == 1:
+            return np.full(1, scale)
+        d = np.abs(w[:, None] - w[None, :]) + np.diag(np.full(w.size, np.inf))
+        return np.minimum(d.min(axis=1), scale)
+
+    for k in range(1, p_out.size):
+        target = float(p_out[k])
+        while p != target:
+            step = target - p
+            for _ in range(max_halvings):
+                p_new = p + step
+                if prev_z is not None and prev_p is not None and prev_p != p:
+                    pred = z + (z - prev_z) * (step / (p - prev_p))
+                else:
+                    pred = z.copy()
+                sep = sep_of(z)
+                try:
+                    z_new = newton(
+                        functools.partial(_at, f, p_new), pred, tol=tol, max_step=sep / 3, h=h
+                    )
+                    ok = bool(np.all(np.abs(z_new - pred) <= sep / 3 + 1e-12 * scale))
+                    if ok and check_back:
+                        back = newton(
+                            functools.partial(_at, f, p), z_new, tol=tol, max_step=sep / 3, h=h
+                        )
+                        ok = bool(np.all(np.abs(back - z) <= 1e-6 * sep + 1e-9 * scale))
+                except ConvergenceError:
+                    ok = False
+                if ok:
+                    break
+                if float(np.min(sep)) < 1e-5 * scale:  # a branch point: continue through it
+                    i = int(np.argmin(sep))
+                    kick = 2e-3 * scale
+                    starts = pred.copy()
+                    j = int(
+                        np.argmin(np.abs(z - z[i]) + np.where(np.arange(z.size) == i, np.inf, 0))
+                    )
+                    mid = 0.5 * (z[i] + z[j])
+                    starts[i], starts[j] = mid + kick, mid - kick
+                    try:
+                        z_new = newton(functools.partial(_at, f, p_new), starts, tol=tol, h=h)
+                        branches.append(p_new)
+                        ok = True
+                        break
+                    except ConvergenceError:
+                        pass
+                step *= 0.5
+            else:
+                raise ConvergenceError(
+                    f"root continuation stalled at parameter {p:.6g} (target {target:.6g}): "
+                    f"roots near {z.round(6).tolist()[:4]}"
+                )
+            prev_z, prev_p = z, p
+            z, p = z_new, p_new
+            substeps += 1
+        out[k] = z
+    return ContinuationResult(
+        params=p_out, roots=out, substeps=substeps, branch_points=tuple(branches)
+    )

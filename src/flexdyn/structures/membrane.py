@@ -270,7 +270,20 @@ class MembraneArray:
         # A_e (C - 1) + B_e S and A_e S + B_e C, times Delta (C^2 - S^2 = 1 used)
         quad = -(g_r * z_t + z_r * g_t) * cm1 - qp * (g_r + eps * g_t) * sh
         tip = -(g_r * qp * inv_f + g_t * (z_r * sh + eps * qp * ch))
-        return {"delta": delta, "n_a": n_a, "n_b": n_b, "quad": quad, "tip": tip, "lam": lam}
+        return {
+            "delta": delta,
+            "n_a": n_a,
+            "n_b": n_b,
+            "quad": quad,
+            "tip": tip,
+            "lam": lam,
+            "g_r": g_r,
+            "z_r": z_r,
+            "eps": np.full_like(s, eps),
+            "g_t": g_t,
+            "z_t": z_t,
+            "qp": qp,
+        }
 
     def numerator_denominator(
         self, s: ArrayLike, scale: Scale = "auto"
@@ -318,16 +331,45 @@ class MembraneArray:
     def rotation_numerator(
         self, y_m: ArrayLike, s: ArrayLike, scale: Scale = "auto"
     ) -> ComplexArray:
-        """``Delta (theta + alpha(y)) / theta``, entire, with the scale of :meth:`numerator_denominator`."""
+        """``Delta (theta + alpha(y)) / theta``, entire, with the scale of :meth:`numerator_denominator`.
+
+        Where ``|Re lambda| > 1`` (or ``scale`` is ``"right"``/``"left"``) it is evaluated as
+
+            1/2 [-g_r (qP - z_t) e^{lam_y - lam} - g_t (z_r + eps qP) e^{lam_y}
+                 - g_r (qP + z_t) e^{lam - lam_y} + g_t (z_r - eps qP) e^{-lam_y}] / F
+
+        whose exponentials all have ``Re <= 0`` after division by ``F``: no overflow and
+        no cancellation inside the blanket; elsewhere by the unscaled hyperbolic form.
+        """
         y = np.asarray(y_m, dtype=float)
         sv = np.asarray(s, dtype=complex)
         y, sv = np.broadcast_arrays(y, sv)
-        pc = self._pieces(sv, scale)
+        lam = self.a_s_m * sv * self.length_m
         lam_y = self.a_s_m * sv * y
-        ref = "auto" if scale == "auto" else ("none" if scale == "none" else scale)
-        sh_y, ch_y, _, _ = _hyperbolic(lam_y, ref)
-        ratio = np.exp(_log_scale(lam_y, ref) - _log_scale(pc["lam"], scale))  # F_y / F_l
-        return np.asarray(ratio * (pc["n_a"] * sh_y + pc["n_b"] * ch_y))
+        if scale == "none":
+            use_exp = np.zeros(sv.shape, dtype=bool)
+        elif scale == "auto":
+            use_exp = np.abs(lam.real) > 1.0
+        else:
+            use_exp = np.ones(sv.shape, dtype=bool)
+        out = np.empty(sv.shape, dtype=complex)
+        if np.any(~use_exp):
+            sm = ~use_exp
+            pc = self._pieces(sv[sm], "none")
+            out[sm] = pc["n_a"] * np.sinh(lam_y[sm]) + pc["n_b"] * np.cosh(lam_y[sm])
+        if np.any(use_exp):
+            pc = self._pieces(sv[use_exp])  # only its polynomial coefficients are used here
+            lb, ly = lam[use_exp], lam_y[use_exp]
+            shift = _log_scale(np.asarray(lb, dtype=np.complex128), scale)  # log F
+            g_r, z_r, eps, g_t, z_t, qp = (pc[k] for k in ("g_r", "z_r", "eps", "g_t", "z_t", "qp"))
+            with np.errstate(under="ignore"):
+                out[use_exp] = 0.5 * (
+                    -g_r * (qp - z_t) * np.exp(ly - lb - shift)
+                    - g_t * (z_r + eps * qp) * np.exp(ly - shift)
+                    - g_r * (qp + z_t) * np.exp(lb - ly - shift)
+                    + g_t * (z_r - eps * qp) * np.exp(-ly - shift)
+                )
+        return out
 
     def absolute_rotation(self, y_m: ArrayLike, s: ArrayLike) -> ComplexArray:
         """``(theta + alpha(y, s)) / theta``: absolute chord rotation per unit hub rotation.
@@ -339,12 +381,10 @@ class MembraneArray:
             raise InputError(f"stations must lie on the blanket [0, {self.length_m}] m")
         sv = np.asarray(s, dtype=complex)
         y, sv = np.broadcast_arrays(y, sv)
-        pc = self._pieces(sv)
-        lam_y = self.a_s_m * sv * y
-        sh_y, ch_y, _, _ = _hyperbolic(lam_y)
-        ratio = np.exp(_log_scale(lam_y) - _log_scale(pc["lam"]))  # F_y / F_l, |.| <= 1
+        num = self.rotation_numerator(y, sv)
+        den = self._pieces(sv)["delta"]
         with np.errstate(divide="ignore", invalid="ignore"):
-            val = ratio * (pc["n_a"] * sh_y + pc["n_b"] * ch_y) / pc["delta"]
+            val = num / den
         return np.asarray(np.where(sv == 0, 1.0 + 0j, val))
 
     def twist(self, y_m: ArrayLike, s: ArrayLike) -> ComplexArray:

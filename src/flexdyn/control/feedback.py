@@ -1,0 +1,182 @@
+"""Dynamics modification: acceleration feedback from an array to the hub, with delays.
+
+An accelerometer at ``(x, y)`` on a membrane array measures the normal
+acceleration ``A = -x s^2 (theta + alpha(y))``; the feedback law ``K(s)``
+turns it into a hub torque, ``T_body = T_c + K(s) A`` (theory §11-12). Then
+
+    I'_e(s) = I_e(s) + x K(s) (theta + alpha(y))/theta ,     T_c = I'_e(s) s^2 theta ,
+
+so ``K > 0`` adds inertia (``I'_e(0) = I + x K``). The poles of ``I'_e`` (the
+constrained modes) do not move; its zeros, the modified unconstrained modes,
+are the zeros of the entire characteristic function
+``G(s) = I'_e(s) prod_i Delta_i(s) = Z(s) + x K(s) R(s)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from flexdyn.exceptions import InputError
+from flexdyn.numerics.roots import numerical_derivative
+from flexdyn.structures.membrane import MembraneArray
+from flexdyn.structures.spacecraft import Spacecraft
+
+__all__ = [
+    "Accelerometer",
+    "FeedbackLaw",
+    "ModifiedSpacecraft",
+    "case_a_characteristic",
+]
+
+ComplexArray = NDArray[np.complex128]
+
+
+@dataclass(frozen=True)
+class Accelerometer:
+    """A normal accelerometer on membrane appendage ``appendage`` at chordwise ``x`` and span ``y``, m."""
+
+    x_m: float
+    y_m: float
+    appendage: int = 0
+
+
+@dataclass(frozen=True)
+class FeedbackLaw:
+    """``K(s)``: torque on the hub per unit measured acceleration, kg m (N m per m/s^2).
+
+    ``K(s) = gain e^{-T s} H(s)`` with an optional python-control LTI ``H``, or
+    any callable given with :meth:`from_callable`.
+    """
+
+    gain_kg_m: float = 0.0
+    delay_s: float = 0.0
+    lti: Any = None
+    func: Callable[[ComplexArray], ComplexArray] | None = None
+
+    def __post_init__(self) -> None:
+        if not np.isfinite(self.gain_kg_m):
+            raise InputError(f"feedback gain must be finite, got {self.gain_kg_m}")
+        if not (np.isfinite(self.delay_s) and self.delay_s >= 0):
+            raise InputError(f"delay must be >= 0 s, got {self.delay_s}")
+
+    @classmethod
+    def constant(cls, gain_kg_m: float) -> FeedbackLaw:
+        """``K(s) = K``."""
+        return cls(float(gain_kg_m))
+
+    @classmethod
+    def delayed(cls, gain_kg_m: float, delay_s: float) -> FeedbackLaw:
+        """``K(s) = K e^{-T s}`` (a loop closed through the ground)."""
+        return cls(float(gain_kg_m), float(delay_s))
+
+    @classmethod
+    def from_lti(cls, system: Any, *, gain_kg_m: float = 1.0, delay_s: float = 0.0) -> FeedbackLaw:
+        """``K(s) = gain e^{-T s} H(s)`` with ``H`` a python-control system (e.g. a filter)."""
+        return cls(float(gain_kg_m), float(delay_s), lti=system)
+
+    @classmethod
+    def from_callable(cls, func: Callable[[ComplexArray], ComplexArray]) -> FeedbackLaw:
+        """Any vectorised ``K(s)``."""
+        return cls(0.0, 0.0, func=func)
+
+    def with_gain(self, gain_kg_m: float) -> FeedbackLaw:
+        """The same law with another scalar gain."""
+        return FeedbackLaw(float(gain_kg_m), self.delay_s, self.lti, self.func)
+
+    def __call__(self, s: ArrayLike) -> ComplexArray:
+        sv = np.asarray(s, dtype=complex)
+        if self.func is not None:
+            return np.asarray(self.func(sv), dtype=complex)
+        k = self.gain_kg_m * np.exp(-self.delay_s * sv)
+        if self.lti is not None:
+            k = k * np.asarray(self.lti(sv), dtype=complex).reshape(sv.shape)
+        return np.asarray(k, dtype=complex)
+
+    def derivative(self, s: ArrayLike) -> ComplexArray:
+        """``dK/ds``: analytic for ``K e^{-Ts}``, a complex-step stencil otherwise."""
+        sv = np.asarray(s, dtype=complex)
+        if self.func is None and self.lti is None:
+            return np.asarray(-self.delay_s * self.gain_kg_m * np.exp(-self.delay_s * sv))
+        return numerical_derivative(self, sv, 1e-6 * np.maximum(1.0, np.abs(sv)))
+
+
+@dataclass(frozen=True, eq=False)
+class ModifiedSpacecraft:
+    """A spacecraft with one accelerometer fed back to the hub through ``K(s)``."""
+
+    spacecraft: Spacecraft
+    accelerometer: Accelerometer
+    law: FeedbackLaw
+
+    def __post_init__(self) -> None:
+        arr = self._array()
+        if not 0 <= self.accelerometer.y_m <= arr.length_m * (1 + 1e-12):
+            raise InputError(
+                f"accelerometer y = {self.accelerometer.y_m} m is off the array [0, {arr.length_m}] m"
+            )
+
+    def _array(self) -> MembraneArray:
+        a = self.spacecraft.appendages[self.accelerometer.appendage][0]
+        if not isinstance(a, MembraneArray):
+            raise InputError("the accelerometer must sit on a membrane array")
+        return a
+
+    def with_law(self, law: FeedbackLaw) -> ModifiedSpacecraft:
+        """The same spacecraft and accelerometer with another feedback law."""
+        return ModifiedSpacecraft(self.spacecraft, self.accelerometer, law)
+
+    def inertance(self, s: ArrayLike) -> ComplexArray:
+        """``I'_e(s) = I_e(s) + x K(s) (theta + alpha(y))/theta``, kg m^2."""
+        sv = np.asarray(s, dtype=complex)
+        acc = self.accelerometer
+        rot = self._array().absolute_rotation(acc.y_m, sv)
+        return np.asarray(self.spacecraft.inertance(sv) + acc.x_m * self.law(sv) * rot)
+
+    def characteristic(self, s: ArrayLike, scale: str = "auto") -> ComplexArray:
+        """``G(s) = Z(s) + x K(s) R(s)``, entire: zeros are the modified unconstrained modes (and 0)."""
+        sv = np.asarray(s, dtype=complex)
+        sc = self.spacecraft
+        i = self.accelerometer.appendage
+        r = self._array().rotation_numerator(self.accelerometer.y_m, sv, scale)  # type: ignore[arg-type]
+        for k, (a, _) in enumerate(sc.appendages):
+            if k != i:
+                r = r * a.numerator_denominator(sv, scale)[1]
+        return np.asarray(sc.zero_function(sv, scale) + self.accelerometer.x_m * self.law(sv) * r)
+
+    def characteristic_derivative(self, s: ArrayLike, scale: str = "auto") -> ComplexArray:
+        """``dG/ds`` by a 4-point complex stencil (exact to O(h^4), h ~ 1e-6 of the mode spacing)."""
+        sv = np.asarray(s, dtype=complex)
+        h = 1e-6 * np.pi / self.spacecraft.transit_time_s
+        return numerical_derivative(lambda z: self.characteristic(z, scale), sv, h)
+
+
+def case_a_characteristic(
+    lam: ArrayLike, *, m_t_star: float, beta: float, kappa: float, t_star: float = 0.0
+) -> tuple[ComplexArray, ComplexArray]:
+    """The report's nondimensional characteristic function of case A and its analytic derivative.
+
+    ``F(lambda) = sinh + m* lambda cosh + beta lambda (cosh + m* lambda sinh) + kappa lambda e^{-T* lambda}``
+    (4.9)/(4.24), with ``lambda = a l s``, ``beta = 6 I_b*``, ``kappa = 6 x_t* K*``,
+    ``T* = T / (a l)``; zeros other than 0 are the modified U-modes.
+
+    Returns
+    -------
+    F, dF/dlambda : ndarray of complex
+    """
+    z = np.asarray(lam, dtype=complex)
+    m, b = m_t_star, beta
+    sh, ch = np.sinh(z), np.cosh(z)
+    e = np.exp(-t_star * z)
+    f = sh + m * z * ch + b * z * (ch + m * z * sh) + kappa * z * e
+    df = (
+        ch
+        + m * (ch + z * sh)
+        + b * (ch + z * sh + m * (2 * z * sh + z**2 * ch))
+        + kappa * e * (1 - t_star * z)
+    )
+    return np.asarray(f), np.asarray(df)

@@ -1,0 +1,344 @@
+"""Analyses of acceleration feedback on the flexible spacecraft (Garg, UTIAS 1979, §4).
+
+* :func:`track_modes` -- the first modified unconstrained modes versus gain, with
+  or without delay, by certified continuation from the open-loop modes;
+* :func:`rhp_count` -- the number of right-half-plane roots in a region,
+  certified by the argument principle;
+* :func:`delay_margin` -- the smallest loop delay that puts a root on the
+  imaginary axis, from the exact frequency response;
+* :func:`one_mode_comparison` -- the one-mode modal model of the same feedback
+  next to the exact one (where truncation misleads: "rigidization").
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from flexdyn.control.feedback import FeedbackLaw, ModifiedSpacecraft
+from flexdyn.exceptions import InputError
+from flexdyn.numerics.roots import Rectangle, argument_count, bracket_roots, continue_roots
+
+__all__ = [
+    "DelayMargin",
+    "OneModeComparison",
+    "RhpCount",
+    "RootTrack",
+    "delay_margin",
+    "one_mode_comparison",
+    "rhp_count",
+    "track_modes",
+]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+
+@dataclass(frozen=True, eq=False)
+class RootTrack:
+    """Modified unconstrained modes versus feedback gain.
+
+    Attributes
+    ----------
+    gains_kg_m : ndarray, shape (n_gains,)
+        Ascending gains ``K``, kg m.
+    roots : ndarray of complex, shape (n_gains, n_modes)
+        Column ``j``: the root that continues open-loop U-mode ``j`` (ascending at ``K = 0``).
+    delay_s : float
+    open_loop : ndarray of complex, shape (n_modes,)
+        The roots at ``K = 0``.
+    neutral_tol : float
+        ``|Re s| <= neutral_tol |s|`` counts as on the axis (neutral), not unstable.
+    """
+
+    gains_kg_m: FloatArray
+    roots: ComplexArray
+    delay_s: float
+    open_loop: ComplexArray
+    neutral_tol: float = 1e-9
+
+    @property
+    def stable(self) -> NDArray[np.bool_]:
+        """Strictly in the left half-plane, shape ``(n_gains, n_modes)``."""
+        return np.asarray(self.roots.real < -self.neutral_tol * np.abs(self.roots))
+
+    @property
+    def unstable(self) -> NDArray[np.bool_]:
+        """Strictly in the right half-plane."""
+        return np.asarray(self.roots.real > self.neutral_tol * np.abs(self.roots))
+
+    def stable_gain_ranges(self) -> list[tuple[float, float]]:
+        """Gain intervals (between grid points) where every tracked root is strictly stable."""
+        ok = np.all(self.stable, axis=1)
+        out, start = [], None
+        for k, flag in enumerate(ok):
+            if flag and start is None:
+                start = k
+            if (not flag or k == ok.size - 1) and start is not None:
+                end = k if flag else k - 1
+                out.append((float(self.gains_kg_m[start]), float(self.gains_kg_m[end])))
+                start = None
+        return out
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready: ``roots`` and ``stable`` per mode, one entry per gain."""
+        return {
+            "gains": self.gains_kg_m.tolist(),
+            "delay_s": self.delay_s,
+            "roots": [
+                [[float(z.real), float(z.imag)] for z in self.roots[:, j]]
+                for j in range(self.roots.shape[1])
+            ],
+            "stable": [self.stable[:, j].tolist() for j in range(self.roots.shape[1])],
+            "stable_gain_ranges": self.stable_gain_ranges(),
+        }
+
+
+def track_modes(
+    modified: ModifiedSpacecraft, gains_kg_m: ArrayLike, *, n_modes: int = 5
+) -> RootTrack:
+    """Follow the first ``n_modes`` unconstrained modes as the gain of ``K(s)`` varies.
+
+    The law's delay and filter are kept; its scalar gain takes each value of
+    ``gains_kg_m`` (both signs allowed). Continuation starts at ``K = 0`` from the
+    certified open-loop U-modes and runs outwards in each direction.
+    """
+    g = np.unique(np.asarray(gains_kg_m, dtype=float))
+    if g.size == 0:
+        raise InputError("give at least one gain")
+    sc = modified.spacecraft
+    spacing = math.pi / sc.transit_time_s
+    z0 = sc.modes("unconstrained", n=n_modes).roots
+
+    def f(z: ComplexArray, k: float) -> ComplexArray:
+        return modified.with_law(modified.law.with_gain(k)).characteristic(z)
+
+    roots = np.empty((g.size, n_modes), dtype=complex)
+    pos, neg = g[g >= 0], g[g < 0][::-1]
+    for part, sel in ((pos, g >= 0), (neg, g < 0)):
+        if part.size == 0:
+            continue
+        path = np.concatenate([[0.0], part])
+        res = continue_roots(f, z0, path, scale=spacing)
+        vals = res.roots[1:]
+        roots[np.flatnonzero(sel)] = vals if part is pos else vals[::-1]
+    return RootTrack(gains_kg_m=g, roots=roots, delay_s=modified.law.delay_s, open_loop=z0)
+
+
+@dataclass(frozen=True)
+class RhpCount:
+    """Roots of the characteristic function with ``Re s > 0`` in a region, certified.
+
+    Attributes
+    ----------
+    total : int
+        ``2 * upper + real`` (the roots come in conjugate pairs).
+    upper : int
+        In ``0 < Re s < re_max``, ``0 < Im s < im_max``.
+    real : int
+        On the positive real axis (divergence), ``0 < s < re_max``.
+    region : tuple of float
+        ``(re_max, im_max)`` in 1/s.
+    """
+
+    total: int
+    upper: int
+    real: int
+    region: tuple[float, float]
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready count."""
+        return {
+            "total": self.total,
+            "upper": self.upper,
+            "real": self.real,
+            "re_max": self.region[0],
+            "im_max": self.region[1],
+            "certified": True,
+        }
+
+
+def rhp_count(modified: ModifiedSpacecraft, *, re_max: float, im_max: float) -> RhpCount:
+    """Certified count of closed-loop roots with ``Re s > 0`` in ``(0, re_max) x (-im_max, im_max)``.
+
+    The contour runs just right of the imaginary axis (at ``1e-9`` of the mode
+    spacing), with the analytic scaling ``e^{-a l s}``; a root closer to the axis
+    than that is reported through the ConvergenceError of the count.
+    """
+    if re_max <= 0 or im_max <= 0:
+        raise InputError("re_max and im_max must be positive")
+    spacing = math.pi / modified.spacecraft.transit_time_s
+    eps = 1e-9 * spacing
+
+    def g(z: ComplexArray) -> ComplexArray:
+        return modified.characteristic(z, "right")
+
+    upper = argument_count(g, Rectangle(eps, re_max, eps, im_max))
+    real = argument_count(g, Rectangle(eps, re_max, -eps, eps))
+    return RhpCount(total=2 * upper + real, upper=upper, real=real, region=(re_max, im_max))
+
+
+@dataclass(frozen=True)
+class DelayMargin:
+    """The smallest delay that puts a closed-loop root on the imaginary axis.
+
+    Attributes
+    ----------
+    delay_s : float
+        ``inf`` when no delay does.
+    omega_rad_s : float
+        Frequency of that crossing.
+    crossings : tuple of (float, float)
+        Every ``(omega, smallest delay)`` where ``|Z(j w)| = |x K R(j w)|``.
+    """
+
+    delay_s: float
+    omega_rad_s: float
+    crossings: tuple[tuple[float, float], ...]
+
+
+def delay_margin(
+    modified: ModifiedSpacecraft, *, omega_max_rad_s: float | None = None
+) -> DelayMargin:
+    """Exact delay margin of the acceleration loop with the law's gain (its delay is replaced).
+
+    On ``s = j w`` the characteristic equation ``Z + x K e^{-j w T} R = 0`` needs
+    ``|Z| = |x K R|``; at each such frequency the delay follows from the phase,
+    ``T = arg(-x K R / Z) / w`` (mod ``2 pi / w``). Meaningful when the loop without
+    delay is stable; for an undamped spacecraft its roots sit on the axis and the
+    margin is that of the first crossing found.
+    """
+    sc = modified.spacecraft
+    spacing = math.pi / sc.transit_time_s
+    w_top = omega_max_rad_s or 12 * spacing
+    base = modified.with_law(modified.law.with_gain(0.0))
+    x = modified.accelerometer.x_m
+    law = FeedbackLaw(modified.law.gain_kg_m, 0.0, modified.law.lti, modified.law.func)
+    loop = modified.with_law(law)
+
+    def parts(w: FloatArray) -> tuple[ComplexArray, ComplexArray]:
+        s = 1j * np.asarray(w)
+        z = base.characteristic(s, "none")
+        xkr = loop.characteristic(s, "none") - z  # x K R
+        return z, xkr
+
+    grid = np.linspace(1e-4 * spacing, w_top, 4000)
+
+    def h(w: FloatArray) -> FloatArray:
+        z, xkr = parts(w)
+        return np.asarray(np.log(np.abs(z) + 1e-300) - np.log(np.abs(xkr) + 1e-300))
+
+    ws = bracket_roots(h, grid)
+    crossings = []
+    for w in ws:
+        z, xkr = parts(np.array([w]))
+        phase = np.angle(-xkr[0] / z[0])  # e^{-j w T} = -Z/(xKR)  =>  w T = arg(-xKR/Z)
+        t = (phase % (2 * np.pi)) / w
+        crossings.append((float(w), float(t)))
+    del x
+    if not crossings:
+        return DelayMargin(float("inf"), float("nan"), ())
+    w_best, t_best = min(crossings, key=lambda c: c[1])
+    return DelayMargin(t_best, w_best, tuple(crossings))
+
+
+@dataclass(frozen=True, eq=False)
+class OneModeComparison:
+    """The one-mode modal model of acceleration feedback against the exact solution.
+
+    Attributes
+    ----------
+    gains_kg_m : ndarray, shape (n,)
+    exact_rad_s : ndarray, shape (n,)
+        First modified U-mode frequency (exact, no delay).
+    one_mode_rad_s : ndarray, shape (n,)
+        ``w'_1 = w_1 sqrt((I + K x)/(I + K x (1 + d_1)))`` (``nan`` where the model diverges).
+    omega_c1_rad_s : float
+        First constrained mode ``W_1 = w_1 / sqrt(1 + k_1)`` of the one-mode model.
+    exact_c1_rad_s : float
+        The exact first constrained mode.
+    k1, d1 : float
+        One-mode gains (attitude and tip acceleration).
+    rigidization_gain_one_mode : float
+        ``K_rig = I k_1 / (x (d_1 - k_1))``: the one-mode model's pole-zero cancellation.
+    rigidization_gain_exact : float
+        The exact gain at which the first U-mode meets the first C-mode; only that pair
+        cancels, the higher modes remain.
+    higher_modes_at_rigidization : ndarray
+        Exact modified U-modes 2.. at the exact cancellation gain (the craft is not rigid).
+    """
+
+    gains_kg_m: FloatArray
+    exact_rad_s: FloatArray
+    one_mode_rad_s: FloatArray
+    omega_c1_rad_s: float
+    exact_c1_rad_s: float
+    k1: float
+    d1: float
+    rigidization_gain_one_mode: float
+    rigidization_gain_exact: float
+    higher_modes_at_rigidization: FloatArray
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready comparison."""
+        return {
+            "gains": self.gains_kg_m.tolist(),
+            "exact_rad_s": self.exact_rad_s.tolist(),
+            "one_mode_rad_s": [
+                None if not np.isfinite(v) else float(v) for v in self.one_mode_rad_s
+            ],
+            "k1": self.k1,
+            "d1": self.d1,
+            "omega_c1_rad_s": self.omega_c1_rad_s,
+            "exact_c1_rad_s": self.exact_c1_rad_s,
+            "rigidization_gain_one_mode": self.rigidization_gain_one_mode,
+            "rigidization_gain_exact": self.rigidization_gain_exact,
+            "higher_modes_at_rigidization": self.higher_modes_at_rigidization.tolist(),
+        }
+
+
+def one_mode_comparison(modified: ModifiedSpacecraft, gains_kg_m: ArrayLike) -> OneModeComparison:
+    """Side by side: the exact first modified frequency and the one-mode prediction (no delay).
+
+    Theory §11.1: with ``d_1 = k_1 (theta + alpha(y))/theta`` at U-mode 1,
+    ``w'_1^2 = w_1^2 (I + K x)/(I + K x (1 + d_1))`` and ``W_1^2 = w_1^2/(1 + k_1)``;
+    the one-mode model cancels pole and zero at ``K_rig = I k_1/(x (d_1 - k_1))``.
+    """
+    sc = modified.spacecraft
+    acc = modified.accelerometer
+    arr = modified._array()
+    u = sc.modes("unconstrained", n=4)
+    c = sc.modes("constrained", n=1)
+    w1, k1 = float(u.omega_rad_s[0]), float(u.gains[0])
+    d1 = float(k1 * arr.absolute_rotation(acc.y_m, u.roots[0]).real)
+    i_tot = sc.rigid_inertia_kg_m2
+    g = np.asarray(gains_kg_m, dtype=float)
+    num = i_tot + g * acc.x_m
+    den = i_tot + g * acc.x_m * (1 + d1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        one = np.where((num / den) > 0, w1 * np.sqrt(num / den), np.nan)
+    law0 = FeedbackLaw(0.0, 0.0, modified.law.lti, modified.law.func)
+    track = track_modes(modified.with_law(law0), g, n_modes=4)
+    exact = np.abs(track.roots[:, 0])
+    # exact cancellation: G = c N + x K R at the first pole (Delta = 0)
+    s1 = c.roots[0]
+    base = modified.with_law(law0.with_gain(0.0))
+    z = base.characteristic(np.array([s1]), "none")[0]
+    xr = modified.with_law(law0.with_gain(1.0)).characteristic(np.array([s1]), "none")[0] - z
+    k_exact = float((-z / xr).real)
+    higher = np.abs(track_modes(modified.with_law(law0), [k_exact], n_modes=4).roots[0, 1:])
+    return OneModeComparison(
+        gains_kg_m=g,
+        exact_rad_s=exact,
+        one_mode_rad_s=one,
+        omega_c1_rad_s=w1 / math.sqrt(1 + k1),
+        exact_c1_rad_s=float(c.omega_rad_s[0]),
+        k1=k1,
+        d1=d1,
+        rigidization_gain_one_mode=i_tot * k1 / (acc.x_m * (d1 - k1)),
+        rigidization_gain_exact=k_exact,
+        higher_modes_at_rigidization=higher,
+    )
