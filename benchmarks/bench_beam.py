@@ -48,8 +48,10 @@ def main() -> None:
             exact = (bl / 100.0) ** 2 * np.sqrt(ei / 2000.0)
             e_ours = np.max(np.abs(md.omega_rad_s[:5] / exact - 1))
             e_dense = np.max(np.abs(np.sqrt(np.abs(w2[2:7])) / exact - 1))
-            line += (f", dense eigh {dense:7.3f} s, ratio {dense / ours:6.1f} x; error vs exact "
-                     f"(5 modes): flexdyn {e_ours:.1e}, dense {e_dense:.1e}")
+            line += (
+                f", dense eigh {dense:7.3f} s, ratio {dense / ours:6.1f} x; error vs exact "
+                f"(5 modes): flexdyn {e_ours:.1e}, dense {e_dense:.1e}"
+            )
         else:
             line += f", dense eigh: does not fit in memory ({2 * dofs * dofs * 8 / 1e9:.1f} GB)"
         line += f"; round-off estimate of mode 1 {md.roundoff_estimate[0]:.1e}"

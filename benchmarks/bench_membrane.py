@@ -43,8 +43,10 @@ def main() -> None:
     c = sc.modes("constrained", n=1000)
     u = sc.modes("unconstrained", n=1000)
     t_ours = time.perf_counter() - t0
-    print(f"first 1,000 C-modes and 1,000 U-modes with gains, certified "
-          f"({c.certified and u.certified}): {t_ours:.2f} s = {t_ours / 2000 * 1e3:.2f} ms per root")
+    print(
+        f"first 1,000 C-modes and 1,000 U-modes with gains, certified "
+        f"({c.certified and u.certified}): {t_ours:.2f} s = {t_ours / 2000 * 1e3:.2f} ms per root"
+    )
     try:
         import cxroots
     except ImportError:
@@ -67,8 +69,10 @@ def main() -> None:
         n_cx = len(found.roots)
         got = np.sort(np.abs(np.array(found.roots)))
         match = np.max(np.abs(got - c.omega_rad_s[:n_cx])) if n_cx else np.nan
-        print(f"cxroots, first 20 C-modes in a rectangle: {n_cx} roots in {t_cx:.2f} s = "
-              f"{t_cx / max(n_cx, 1):.3f} s per root (max difference to flexdyn {match:.1e} rad/s)")
+        print(
+            f"cxroots, first 20 C-modes in a rectangle: {n_cx} roots in {t_cx:.2f} s = "
+            f"{t_cx / max(n_cx, 1):.3f} s per root (max difference to flexdyn {match:.1e} rad/s)"
+        )
         print(f"time per root, cxroots / flexdyn: {(t_cx / max(n_cx, 1)) / (t_ours / 2000):.0f} x")
         break
 

@@ -70,3 +70,38 @@ def test_launch_vehicle_file_is_refused(capsys):
 
     code, _, err = run(capsys, "array-modes", str(embedded_path("booster")))
     assert code == 2 and "no membrane arrays" in err
+
+
+def test_modify_json(capsys, tmp_path):
+    code, out, err = run(
+        capsys,
+        "modify",
+        "--gain",
+        "-40:40:9",
+        "--delay",
+        "1",
+        "--json",
+        "--plot",
+        str(tmp_path / "m.png"),
+    )
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["gains"] == pytest.approx(np.linspace(-40, 40, 9).tolist())
+    assert len(d["roots"]) == 5 and all(len(r) == 9 for r in d["roots"])
+    assert len(d["stable"]) == 5 and all(len(s) == 9 for s in d["stable"])
+    w0 = [abs(complex(*r[4])) for r in d["roots"]]  # K = 0 is the middle gain
+    assert w0 == sorted(w0)
+    # the certified right-half-plane count equals twice the tracked unstable roots at every gain
+    for k in range(9):
+        unstable = sum(1 for j in range(5) if d["roots"][j][k][0] > 1e-9)
+        assert d["rhp_certified"][k] == 2 * unstable
+    assert (tmp_path / "m.png").stat().st_size > 1000
+
+
+def test_modify_no_delay_and_errors(capsys):
+    code, out, _ = run(capsys, "modify", "--gain", "-20:20:5")
+    assert code == 0 and "delay 0 s" in out
+    code, _, err = run(capsys, "modify", "--gain", "a:b")
+    assert code == 2 and "--gain" in err
+    code, _, err = run(capsys, "modify", "--delay", "-1")
+    assert code == 2 and "--delay" in err

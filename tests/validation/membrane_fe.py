@@ -97,3 +97,20 @@ def frequencies(
     m[0, 0] += 12.0 / arr.width_m**2 * hub_inertia / count
     wu = np.sqrt(np.abs(eigh(k, m, eigvals_only=True)))
     return np.sort(wc), np.sort(wu)[1:]  # drop the rigid rotation
+
+
+def tip_ratio(
+    arr, s: complex, n_elem: int, p: int = 4, y_index: int = -1
+) -> tuple[complex, complex]:
+    """``(I_ae(s), u_N/theta)`` of the discretised array at one ``s`` (theta prescribed)."""
+    m, c, k = assemble(arr, n_elem, p)
+    z = m * s**2 + c * s + k
+    q = -np.linalg.solve(z[1:, 1:], z[1:, 0])  # free DOFs per unit theta
+    schur = z[0, 0] + z[0, 1:] @ q
+    return arr.width_m**2 / 12.0 * schur / s**2, q[y_index]
+
+
+def closed_loop_char(arr, hub, count, x_t, gain, delay, s: complex, n_elem: int) -> complex:
+    """FE characteristic function ``I_b + count I_ae(s) + x_t K e^{-T s} u_N/theta`` (exact delay)."""
+    i_ae, tip = tip_ratio(arr, s, n_elem)
+    return hub + count * i_ae + x_t * gain * np.exp(-delay * s) * tip

@@ -24,6 +24,7 @@ from flexdyn.app.commands import (
     _cmd_errors,
     _cmd_inertance,
     _cmd_modes,
+    _cmd_modify,
     _cmd_place,
     _cmd_report,
 )
@@ -196,6 +197,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_array_modes)
 
     p = sub.add_parser(
+        "modify",
+        help="acceleration feedback: modified modes versus gain, with or without delay",
+        epilog="example: flexdyn modify --gain -88.96:88.96:41 --delay 1 --json",
+    )
+    p.add_argument("vehicle", nargs="?", help="vehicle file with membrane arrays (default: Hermes)")
+    p.add_argument("--case", choices=["A", "B", "C", "D", "E", "general"], help="report's case")
+    p.add_argument(
+        "--gain",
+        default="-88.96:88.96:41",
+        metavar="START:STOP:N",
+        help="gains K in kg m (N m of hub torque per m/s^2), default -88.96:88.96:41",
+    )
+    p.add_argument("--delay", type=float, default=0.0, help="loop delay T, s (default 0)")
+    p.add_argument("--modes", type=int, default=5, help="modes tracked (default 5)")
+    _common(p, plot=True)
+    p.set_defaults(run=_cmd_modify)
+
+    p = sub.add_parser(
         "report",
         help="write the HTML report of every analysis for each vehicle",
         epilog="example: flexdyn report --out report",
@@ -232,7 +251,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 #: Options whose value may start with a minus sign (``--levels -50:50:10``, ``--gain -1``).
 _VALUE_OPTIONS = frozenset(
-    {"--levels", "--gain", "--x-cg", "--nose", "--slope-errors", "--x-max", "--allowed"}
+    {"--levels", "--gain", "--x-cg", "--nose", "--slope-errors", "--x-max", "--allowed", "--delay"}
 )
 
 

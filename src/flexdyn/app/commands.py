@@ -23,6 +23,7 @@ __all__ = [
     "_cmd_errors",
     "_cmd_inertance",
     "_cmd_modes",
+    "_cmd_modify",
     "_cmd_place",
     "_cmd_report",
 ]
@@ -473,3 +474,74 @@ def _cmd_array_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         f"constrained {'yes' if c.certified else 'NO'}, unconstrained {'yes' if u.certified else 'NO'}"
     )
     return d, "\n".join(lines)
+
+
+def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
+    from flexdyn.control.modification import rhp_count, track_modes
+
+    v, sc, case = _spacecraft_vehicle(args)
+    d = v.require_arrays()
+    try:
+        lo, hi, num = args.gain.split(":")
+        gains = np.linspace(float(lo), float(hi), int(num))
+        if int(num) < 1 or not np.all(np.isfinite(gains)):
+            raise ValueError
+    except ValueError as exc:
+        raise InputError(f"--gain {args.gain!r}: write START:STOP:N in kg m") from exc
+    if not (np.isfinite(args.delay) and args.delay >= 0):
+        raise InputError(f"--delay {args.delay}: must be >= 0 s")
+    if args.modes < 1:
+        raise InputError("--modes must be at least 1")
+    arr = d.array
+    x, y = (
+        d.accelerometer_xy_m
+        if d.accelerometer_xy_m is not None
+        else (arr.width_m / 2, arr.length_m)
+    )
+    ms = ModifiedSpacecraft(sc, Accelerometer(x, y), FeedbackLaw.delayed(0.0, args.delay))
+    tr = track_modes(ms, gains, n_modes=args.modes)
+    w_next = sc.modes("unconstrained", n=args.modes + 1).omega_rad_s[-1]
+    counts = []
+    for k, g in enumerate(tr.gains_kg_m):  # one certified count per gain
+        top = 0.5 * (float(np.max(np.abs(tr.roots[k]))) + float(w_next))
+        counts.append(
+            rhp_count(ms.with_law(ms.law.with_gain(float(g))), re_max=3.0, im_max=top).total
+        )
+    out = tr.to_dict()
+    out.update(
+        vehicle=v.name,
+        title=v.title,
+        case=case,
+        accelerometer_m=[x, y],
+        rhp_certified=counts,
+        modes_order="by frequency at zero gain",
+    )
+    if args.plot:
+        from flexdyn.app.plots import plot_modification
+
+        _save_plot(
+            plot_modification(
+                tr, sc.modes("constrained", n=args.modes), title=f"{v.title}, case {case}"
+            ),
+            args.plot,
+        )
+    lines = [
+        f"{v.title}, case {case}; accelerometer at x = {x:.4g} m, y = {y:.4g} m; delay {args.delay:g} s",
+        f"gains {gains[0]:g} .. {gains[-1]:g} kg m ({gains.size} values)",
+    ]
+    for j in range(args.modes):
+        r0, r1 = tr.roots[0, j], tr.roots[-1, j]
+        n_st = int(tr.stable[:, j].sum())
+        lines.append(
+            f"  mode {j + 1}: {abs(tr.open_loop[j]):.4f} rad/s at K = 0; "
+            f"{r0.real:+.4f}{r0.imag:+.4f}j at K = {gains[0]:g}, {r1.real:+.4f}{r1.imag:+.4f}j at "
+            f"K = {gains[-1]:g}; strictly stable at {n_st} of {gains.size} gains"
+        )
+    ranges = tr.stable_gain_ranges()
+    lines.append(
+        "gains with every tracked mode stable: "
+        + (", ".join(f"[{a:g}, {b:g}]" for a, b in ranges) if ranges else "none")
+    )
+    lines.append(f"certified right-half-plane roots: min {min(counts)}, max {max(counts)}")
+    return out, "\n".join(lines)

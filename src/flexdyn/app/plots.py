@@ -23,6 +23,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
+from flexdyn.control.modification import RootTrack
 from flexdyn.control.rootlocus import RootLocus
 from flexdyn.sensing.modal_errors import GroupedTable
 from flexdyn.sim.extraction import ExtractionComparison
@@ -37,6 +38,7 @@ __all__ = [
     "plot_extraction",
     "plot_inertance",
     "plot_mode_shapes",
+    "plot_modification",
     "plot_root_locus",
     "plot_sign_cases",
     "resonance_grid",
@@ -278,5 +280,45 @@ def plot_array_mode_shapes(
         ax.legend(fontsize=7)
         ax.axhline(0, color="grey", lw=0.8)
     fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_modification(track: RootTrack, constrained: ModeSet, *, title: str = "") -> Figure:
+    """Without delay: frequency versus gain (C-modes dotted); with delay: root loci in the plane."""
+    fig, ax = plt.subplots(figsize=(8.5, 5.0))
+    g = track.gains_kg_m
+    if track.delay_s == 0:
+        for j in range(track.roots.shape[1]):
+            ax.plot(g, np.abs(track.roots[:, j]) / (2 * np.pi), lw=1.6, label=f"U{j + 1}")
+        for wn in constrained.freq_hz:
+            ax.axhline(wn, color="grey", ls=":", lw=0.9)
+        ax.set_xlabel("feedback gain K (kg m)")
+        ax.set_ylabel("modified frequency (Hz)")
+        ax.set_title(
+            (title + "\n" if title else "")
+            + "no delay: roots stay on the axis; C-modes (dotted) fixed",
+            fontsize=9,
+        )
+    else:
+        for j in range(track.roots.shape[1]):
+            r = track.roots[:, j]
+            line = ax.plot(r.real, r.imag, lw=1.4, label=f"U{j + 1}")[0]
+            ax.plot(
+                track.open_loop[j].real, track.open_loop[j].imag, "o", color=line.get_color(), ms=5
+            )
+            ax.plot(r[0].real, r[0].imag, "<", color=line.get_color(), ms=6)
+            ax.plot(r[-1].real, r[-1].imag, ">", color=line.get_color(), ms=6)
+        ax.axvline(0, color="grey", lw=0.9)
+        ax.set_xlabel("real (1/s)")
+        ax.set_ylabel("imaginary (rad/s)")
+        ax.set_title(
+            (title + "\n" if title else "")
+            + f"delay {track.delay_s:g} s: o K = 0, < K = {g[0]:g}, "
+            f"> K = {g[-1]:g} kg m",
+            fontsize=9,
+        )
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
     fig.tight_layout()
     return fig

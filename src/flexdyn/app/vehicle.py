@@ -34,7 +34,15 @@ __all__ = [
 ]
 
 #: Analyses a vehicle file may ask for in ``[vehicle] analyses``.
-ANALYSES = ("beam_modes", "blending", "modal_errors", "autopilot", "inertance", "array_modes")
+ANALYSES = (
+    "beam_modes",
+    "blending",
+    "modal_errors",
+    "autopilot",
+    "inertance",
+    "array_modes",
+    "modification",
+)
 
 #: Names of the vehicles shipped inside the package (``flexdyn/data``).
 EMBEDDED_VEHICLES = ("booster", "saturn_class", "hermes")

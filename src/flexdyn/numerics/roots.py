@@ -141,7 +141,9 @@ def newton(
         step = -fa / d
         mag = np.abs(step)
         big = mag > cap[act]
-        step = np.where(big, step * (cap[act] / np.where(big, mag, 1.0)), step)
+        shrink = np.ones(mag.shape)
+        np.divide(cap[act], mag, out=shrink, where=big)
+        step = step * shrink
         znew = za + step
         fnew = f(znew)
         for _ in range(20):  # damping: halve the step while |f| grows by much

@@ -8,7 +8,11 @@ from flexdyn.app.sections.autopilot import autopilot_section
 from flexdyn.app.sections.beam_modes import beam_modes_section
 from flexdyn.app.sections.blending import blending_section
 from flexdyn.app.sections.modal_errors import modal_errors_section
-from flexdyn.app.sections.spacecraft import array_modes_section, inertance_section
+from flexdyn.app.sections.spacecraft import (
+    array_modes_section,
+    inertance_section,
+    modification_section,
+)
 from flexdyn.app.vehicle import Vehicle
 
 __all__ = ["SECTIONS"]
@@ -21,4 +25,5 @@ SECTIONS: dict[str, tuple[str, Callable[[Vehicle], str]]] = {
     "autopilot": ("Pitch autopilot with bending modes", autopilot_section),
     "inertance": ("Exact inertance of the spacecraft", inertance_section),
     "array_modes": ("Constrained and unconstrained modes", array_modes_section),
+    "modification": ("Active modification by acceleration feedback", modification_section),
 }

@@ -8,7 +8,7 @@ from flexdyn.app.html import figure, note, table
 from flexdyn.app.plots import plot_array_mode_shapes, plot_inertance, to_svg
 from flexdyn.app.vehicle import Vehicle
 
-__all__ = ["array_modes_section", "inertance_section"]
+__all__ = ["array_modes_section", "inertance_section", "modification_section"]
 
 ASSUMED = (
     "Parameter values are ASSUMED (the report's Table 1 is lost); results illustrate the "
@@ -84,3 +84,62 @@ def array_modes_section(v: Vehicle) -> str:
             ),
         ]
     )
+
+
+def modification_section(v: Vehicle) -> str:
+    """Acceleration feedback: frequency versus gain, root loci with 1 s and 2 s delays, one-mode model."""
+    from flexdyn.app.plots import plot_modification
+    from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
+    from flexdyn.control.modification import one_mode_comparison, track_modes
+
+    d = v.require_arrays()
+    sc = d.spacecraft()
+    arr = d.array
+    x, y = (
+        d.accelerometer_xy_m
+        if d.accelerometer_xy_m is not None
+        else (arr.width_m / 2, arr.length_m)
+    )
+    gains = np.linspace(-88.96, 88.96, 41)
+    c = sc.modes("constrained", n=5)
+    parts = [
+        note(ASSUMED, kind="warning") if "assumed" in v.title.lower() else "",
+        f"<p>Accelerometer at x = {x:.4g} m, y = {y:.4g} m; gains K from {gains[0]:g} to "
+        f"{gains[-1]:g} kg m (N m of hub torque per m/s&sup2;).</p>",
+    ]
+    rows = []
+    for t in (0.0, 1.0, 2.0):
+        ms = ModifiedSpacecraft(sc, Accelerometer(x, y), FeedbackLaw.delayed(0.0, t))
+        tr = track_modes(ms, gains, n_modes=5)
+        parts.append(
+            figure(
+                to_svg(plot_modification(tr, c, title=f"{v.title}, case {d.case}")),
+                f"First five modified unconstrained modes, delay {t:g} s.",
+            )
+        )
+        ranges = tr.stable_gain_ranges()
+        rows.append(
+            [
+                f"{t:g}",
+                ", ".join(str(int(tr.stable[:, j].sum())) for j in range(5)),
+                "; ".join(f"[{a:g}, {b:g}]" for a, b in ranges) if ranges else "none",
+            ]
+        )
+    parts.append(
+        table(
+            ["delay (s)", "gains (of 41) with mode 1..5 strictly stable", "all five stable"],
+            rows,
+            caption="Stability of the tracked modes",
+        )
+    )
+    cmp = one_mode_comparison(ModifiedSpacecraft(sc, Accelerometer(x, y), FeedbackLaw()), gains)
+    parts.append(
+        note(
+            f"One-mode modal model: 'rigidization' (pole-zero cancellation) at K = "
+            f"{cmp.rigidization_gain_one_mode:.4g} kg m; the exact model cancels only the first pair, at "
+            f"K = {cmp.rigidization_gain_exact:.4g} kg m, where modes 2-4 remain at "
+            + ", ".join(f"{w:.4g}" for w in cmp.higher_modes_at_rigidization)
+            + " rad/s: the craft is not rigid."
+        )
+    )
+    return "\n".join(parts)

@@ -1,0 +1,73 @@
+"""Tracking delayed closed-loop roots versus finding them afresh with cxroots.
+
+Five modified unconstrained modes of the Hermes model (case A, delay 1 s) over
+201 gains by certified continuation, against cxroots searching a rectangle that
+holds the same five roots, timed on 10 of the gains: seconds per gain.
+
+    python benchmarks/bench_modification.py
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from flexdyn.app.vehicle import embedded_path, load_vehicle
+from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
+from flexdyn.control.modification import track_modes
+
+
+def main() -> None:
+    d = load_vehicle(embedded_path("hermes")).require_arrays()
+    sc = d.spacecraft("A")
+    acc = Accelerometer(*d.accelerometer_xy_m)
+    ms = ModifiedSpacecraft(sc, acc, FeedbackLaw.delayed(0.0, 1.0))
+    gains = np.linspace(-88.96, 88.96, 201)
+    t0 = time.perf_counter()
+    tr = track_modes(ms, gains, n_modes=5)
+    t_track = time.perf_counter() - t0
+    per_gain = t_track / gains.size
+    print(
+        f"flexdyn continuation, 5 roots x {gains.size} gains: {t_track:.2f} s = {per_gain * 1e3:.1f} ms per gain"
+    )
+    try:
+        import cxroots
+    except ImportError:
+        print("cxroots not installed (pip install cxroots): comparison skipped")
+        return
+    spacing = math.pi / sc.transit_time_s
+    picks = np.linspace(0, gains.size - 1, 10).astype(int)
+    times, diffs = [], []
+    for k in picks:
+        law = ms.with_law(FeedbackLaw.delayed(float(gains[k]), 1.0))
+        roots = tr.roots[k]
+        lo, hi = 0.5 * abs(roots[0].imag), abs(roots[-1].imag) + 0.4 * spacing
+        re_lo = min(-0.6, 1.5 * roots.real.min())
+        re_hi = max(0.5, 1.5 * roots.real.max())
+        rect = cxroots.Rectangle([re_lo, re_hi], [lo, hi])
+        t0 = time.perf_counter()
+        try:
+            found = rect.roots(
+                lambda s, law=law: law.characteristic(np.asarray(s, dtype=complex), "none")
+            )
+        except RuntimeError as exc:
+            print(f"  gain {gains[k]:8.2f}: cxroots failed ({str(exc).splitlines()[0]})")
+            continue
+        times.append(time.perf_counter() - t0)
+        got = np.array(found.roots)
+        diffs.append(max(np.min(np.abs(got - r)) for r in roots))
+        print(
+            f"  gain {gains[k]:8.2f}: cxroots {len(got)} roots in {times[-1]:.2f} s "
+            f"(max distance to tracked {diffs[-1]:.1e})"
+        )
+    if times:
+        print(
+            f"cxroots: {np.mean(times):.2f} s per gain; ratio cxroots / flexdyn per gain: "
+            f"{np.mean(times) / per_gain:.0f} x"
+        )
+
+
+if __name__ == "__main__":
+    main()
