@@ -91,7 +91,7 @@ def test_csv_without_sensors(capsys, booster, tmp_path):
 
 def test_check(capsys):
     code, out, _ = run(capsys, "check")
-    assert code == 0 and "19.3" in out and "autopilot rate_ratio_s (SI): 0.8025" in out
+    assert code == 0 and "19.3" in out and "autopilot rate_ratio_s (s): 0.8025" in out
     code, out, _ = run(capsys, "check", "--json")
     d = json.loads(out)
     assert d["sensors"]["stations_m"] == [19.3, 48.1, 69.7]

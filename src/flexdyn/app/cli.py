@@ -80,7 +80,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--kind", choices=["attitude", "rate", "accel"], help="sensor kind")
     p.add_argument("--x-cg", metavar="X", help="centre-of-gravity station for accelerometers")
     p.add_argument("--modes", nargs="+", type=int, metavar="J", help="modes to reject (1-based)")
-    _common(p)
+    _common(p, plot=True)
     p.set_defaults(run=_cmd_blend)
 
     p = sub.add_parser(

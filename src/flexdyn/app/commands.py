@@ -111,7 +111,7 @@ def _cmd_check(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 def _cmd_blend(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     from flexdyn.sensing.blending import Blender
 
-    model, stations, kind, x_cg, _ = _model_and_layout(args.vehicle)
+    model, stations, kind, x_cg, v = _model_and_layout(args.vehicle)
     stations = _stations_option(args, stations)
     kind = args.kind or kind
     if args.x_cg is not None:
@@ -125,6 +125,27 @@ def _cmd_blend(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     else:
         b = Blender.attitude(model, stations, modes=args.modes)
     d = b.to_dict()
+    if args.plot:
+        if kind == "accel":
+            raise InputError(
+                "--plot draws the gyro extraction comparison; it needs --kind attitude or rate"
+            )
+        from flexdyn.app.plots import plot_extraction
+        from flexdyn.sim.extraction import compare_extraction
+
+        w_rigid = 0.8
+        if v is not None and v.autopilot is not None:
+            from flexdyn.control.autopilot import PitchLoop
+
+            w_rigid = PitchLoop(v.autopilot).rigid_body_mode()[0]
+        res = compare_extraction(
+            model.select(args.modes) if args.modes else model,
+            b.stations_m,
+            rigid_freq_rad_s=w_rigid,
+            nose_station_m=v.nose_station_m if v is not None else None,
+        )
+        _save_plot(plot_extraction(res), args.plot)
+        d["rms_error_rad"] = res.rms_error_rad
     width = max(len(c) for c in b.channels)
     lines = [
         f"{kind} sensors at "
@@ -140,7 +161,7 @@ def _cmd_blend(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 def _cmd_report(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     from flexdyn.app.report import write_report
 
-    summary = write_report(args.vehicles or None, args.out)
+    summary = write_report(args.vehicles or None, args.out, progress=not (args.json or args.quiet))
     text = f"report written to {summary['index']} ({summary['seconds']:.1f} s)"
     return summary, text
 
@@ -503,7 +524,14 @@ def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     tr = track_modes(ms, gains, n_modes=args.modes)
     w_next = sc.modes("unconstrained", n=args.modes + 1).omega_rad_s[-1]
     counts = []
-    for k, g in enumerate(tr.gains_kg_m):  # one certified count per gain
+    from flexdyn.app.progress import track
+
+    steps = track(
+        list(enumerate(tr.gains_kg_m)),
+        description="certifying",
+        enabled=not (args.json or args.quiet),
+    )
+    for k, g in steps:  # one certified count per gain
         top = 0.5 * (float(np.max(np.abs(tr.roots[k]))) + float(w_next))
         counts.append(
             rhp_count(ms.with_law(ms.law.with_gain(float(g))), re_max=3.0, im_max=top).total

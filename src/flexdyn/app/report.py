@@ -20,6 +20,7 @@ from typing import Any
 
 from flexdyn._version import __version__
 from flexdyn.app.html import esc, note, table
+from flexdyn.app.progress import track
 from flexdyn.app.sections import SECTIONS
 from flexdyn.app.vehicle import EMBEDDED_VEHICLES, Vehicle, embedded_path, load_vehicle
 
@@ -54,6 +55,29 @@ def _page(title: str, body: str) -> str:
     )
 
 
+_UNITS = {
+    "control_effectiveness": "1/s^2",
+    "force_coefficients": "1/s^2",
+    "inertia_coefficients": "-",
+    "omega_rad_s": "rad/s",
+    "damping_ratio": "-",
+    "filter_break_rad_s": "rad/s",
+    "servo_break_rad_s": "rad/s",
+    "attitude_gain": "rad/rad",
+    "rate_ratio_s": "s",
+    "tension_n": "N",
+    "area_density_kg_m2": "kg/m^2",
+    "width_m": "m",
+    "length_m": "m",
+    "tip_mass_kg": "kg",
+    "root_mass_kg": "kg",
+    "tip_spring_nm_rad": "N m/rad",
+    "root_spring_nm_rad": "N m/rad",
+    "tip_damper_nms_rad": "N m s/rad",
+    "root_damper_nms_rad": "N m s/rad",
+}
+
+
 def vehicle_parameters(v: Vehicle) -> list[list[str]]:
     """Rows (quantity, value) describing the vehicle, SI units."""
     if v.arrays is not None:
@@ -66,7 +90,9 @@ def vehicle_parameters(v: Vehicle) -> list[list[str]]:
                 f"{d.hub_inertia_kg_m2:.6g} / {d.hub_inertia_without_roots_kg_m2:.6g}",
             ],
         ]
-        rows += [[f"array {k} (SI)", f"{val:.6g}"] for k, val in asdict(arr).items()]
+        rows += [
+            [f"array {k} ({_UNITS.get(k, 'SI')})", f"{val:.6g}"] for k, val in asdict(arr).items()
+        ]
         rows.append(["a l, wave transit time (s)", f"{arr.transit_time_s:.6g}"])
         if d.accelerometer_xy_m is not None:
             rows.append(
@@ -90,17 +116,17 @@ def vehicle_parameters(v: Vehicle) -> list[list[str]]:
     if v.autopilot is not None:
         for key, val in v.autopilot.to_dict().items():
             shown = ", ".join(f"{x:g}" for x in val) if isinstance(val, list) else f"{val:g}"
-            rows.append([f"autopilot {key} (SI)", shown])
+            rows.append([f"autopilot {key} ({_UNITS.get(key, 'SI')})", shown])
     return rows
 
 
-def render_vehicle(v: Vehicle) -> tuple[str, list[dict[str, Any]]]:
+def render_vehicle(v: Vehicle, *, progress: bool = False) -> tuple[str, list[dict[str, Any]]]:
     """The HTML page of one vehicle and the status of each of its sections."""
     status: list[dict[str, Any]] = []
     parts = [f"<p>Source: {esc(v.source)}<br>Vehicle file: <code>{esc(v.path)}</code></p>"]
     params = vehicle_parameters(v)
     parts.append("<h2 id='parameters'>Parameters</h2>" + table(["quantity", "value"], params))
-    for name in v.analyses:
+    for name in track(v.analyses, description=f"{v.name}", enabled=progress):
         if name not in SECTIONS:
             continue
         title, build = SECTIONS[name]
@@ -128,7 +154,10 @@ def render_vehicle(v: Vehicle) -> tuple[str, list[dict[str, Any]]]:
 
 
 def write_report(
-    vehicle_paths: Sequence[str | os.PathLike[str]] | None, out_dir: str | os.PathLike[str]
+    vehicle_paths: Sequence[str | os.PathLike[str]] | None,
+    out_dir: str | os.PathLike[str],
+    *,
+    progress: bool = False,
 ) -> dict[str, Any]:
     """Write the report of each vehicle (default: the embedded ones) to ``out_dir``.
 
@@ -150,7 +179,7 @@ def write_report(
     pages: list[dict[str, Any]] = []
     try:
         for v in vehicles:
-            html, status = render_vehicle(v)
+            html, status = render_vehicle(v, progress=progress)
             fname = f"{v.name}.html"
             (tmp / fname).write_text(html, encoding="utf-8")
             pages.append({"name": v.name, "title": v.title, "file": fname, "sections": status})

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 import tomllib
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -18,10 +18,10 @@ from typing import Any
 import numpy as np
 
 from flexdyn.app.units import quantity_to_si
+from flexdyn.app.vehicle_structures import _StructureReaders
 from flexdyn.control.autopilot import PitchLoopParameters
 from flexdyn.exceptions import InputError
-from flexdyn.structures.beam import Beam, BeamModes, LumpedMass
-from flexdyn.structures.membrane import CASES, MembraneArray
+from flexdyn.structures.beam import Beam, BeamModes
 from flexdyn.structures.modal import ModalModel
 from flexdyn.structures.spacecraft import SpacecraftDescription
 
@@ -48,6 +48,26 @@ ANALYSES = (
 EMBEDDED_VEHICLES = ("booster", "saturn_class", "hermes")
 
 SENSOR_KINDS = ("attitude", "rate", "accel")
+
+#: ``[settings.<analysis>]`` keys: name -> (kind, dimension); kind is "int", "float", "list".
+SETTINGS: dict[str, dict[str, tuple[str, str]]] = {
+    "modal_errors": {
+        "levels_percent": ("list", ""),
+        "samples": ("int", ""),
+        "spread": ("float", ""),
+    },
+    "autopilot": {"x_max": ("float", ""), "level_percent": ("float", "")},
+    "array_modes": {"n": ("int", "")},
+    "modification": {
+        "gain_min": ("float", "[mass]*[length]"),
+        "gain_max": ("float", "[mass]*[length]"),
+        "n_gains": ("int", ""),
+        "delays": ("list", "[time]"),
+    },
+    "beam_modes": {},
+    "blending": {},
+    "inertance": {"n_modes": ("int", "")},
+}
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,6 +96,8 @@ class Vehicle:
         The finite-element beam and its modes when ``[structure] type = "beam"``.
     arrays : SpacecraftDescription or None
         Hub and membrane arrays when ``[structure] type = "membrane-arrays"``.
+    settings : mapping
+        Per-analysis settings from ``[settings.<analysis>]`` (validated, SI).
     analyses : tuple of str
         The analyses that apply to this vehicle.
     source : str
@@ -95,8 +117,13 @@ class Vehicle:
     beam: Beam | None = None
     beam_modes: BeamModes | None = None
     arrays: SpacecraftDescription | None = None
+    settings: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     source: str = ""
     raw: Mapping[str, Any] = field(default_factory=dict, repr=False)
+
+    def setting(self, analysis: str, key: str, default: Any) -> Any:
+        """A value of ``[settings.<analysis>]``, or ``default``."""
+        return self.settings.get(analysis, {}).get(key, default)
 
     def require_modes(self) -> ModalModel:
         """The modal model of a launch vehicle; a clear error for a spacecraft."""
@@ -187,7 +214,7 @@ def load_vehicle(path: str | os.PathLike[str] | None = None) -> Vehicle:
     return r.vehicle(doc)
 
 
-class _Reader:
+class _Reader(_StructureReaders):
     """Reads one file's tables, naming ``file: [table] key`` in every error."""
 
     def __init__(self, label: str, folder: Path) -> None:
@@ -276,7 +303,7 @@ class _Reader:
 
     # ------------------------------------------------------------------ sections
     def vehicle(self, doc: Mapping[str, Any]) -> Vehicle:
-        known = {"vehicle", "structure", "sensors", "autopilot"}
+        known = {"vehicle", "structure", "sensors", "autopilot", "settings"}
         for key in doc:
             if key not in known:
                 raise InputError(f"{self.label}: unknown table [{key}]; allowed: {sorted(known)}")
@@ -288,9 +315,11 @@ class _Reader:
                 f"{self.where('vehicle', 'analyses')} = {analyses!r}: each entry must be one of "
                 f"{list(ANALYSES)}"
             )
+        settings = self.settings(self.table(doc, "settings", required=False))
         st = self.table(doc, "structure")
         if st.get("type") == "membrane-arrays":
-            return self.spacecraft_vehicle(doc, head, name, analyses, st)
+            v = self.spacecraft_vehicle(doc, head, name, analyses, st)
+            return replace(v, settings=settings)
         modes, beam, beam_modes = self.structure(st)
         sensors = self.table(doc, "sensors")
         kind = self.text(sensors, "sensors", "kind", "attitude")
@@ -324,91 +353,41 @@ class _Reader:
             analyses=tuple(analyses),
             beam=beam,
             beam_modes=beam_modes,
+            settings=settings,
             source=self.text(head, "vehicle", "source", ""),
             raw=doc,
         )
 
-    def spacecraft_vehicle(
-        self,
-        doc: Mapping[str, Any],
-        head: Mapping[str, Any],
-        name: str,
-        analyses: list[str],
-        st: Mapping[str, Any],
-    ) -> Vehicle:
-        s, w = "structure", "structure.array"
-        at = st.get("array")
-        if not isinstance(at, dict):
-            raise InputError(f"{self.label}: the [{w}] table is missing")
-        root_spring = self.qty(
-            at, w, "root_spring", "[force]*[length]", default=None, positive=True
-        )
-        try:
-            array = MembraneArray(
-                tension_n=self.qty(at, w, "tension", "[force]", positive=True),
-                area_density_kg_m2=self.qty(
-                    at, w, "area_density", "[mass]/[length]**2", positive=True
-                ),
-                width_m=self.qty(at, w, "width", "[length]", positive=True),
-                length_m=self.qty(at, w, "length", "[length]", positive=True),
-                tip_mass_kg=self.qty(at, w, "tip_mass", "[mass]", default=0.0, nonnegative=True),
-                tip_spring_nm_rad=self.qty(
-                    at, w, "tip_spring", "[force]*[length]", default=0.0, nonnegative=True
-                ),
-                tip_damper_nms_rad=self.qty(
-                    at, w, "tip_damper", "[force]*[length]*[time]", default=0.0, nonnegative=True
-                ),
-                root_mass_kg=self.qty(at, w, "root_mass", "[mass]", default=0.0, nonnegative=True),
-                root_spring_nm_rad=float("inf") if root_spring is None else root_spring,
-                root_damper_nms_rad=self.qty(
-                    at, w, "root_damper", "[force]*[length]*[time]", default=0.0, nonnegative=True
-                ),
-            )
-        except InputError as exc:
-            raise InputError(f"{self.label}: [{w}] {exc}") from exc
-        case = self.text(st, s, "case", "A")
-        if case not in CASES:
-            raise InputError(f"{self.where(s, 'case')} = {case!r}: allowed {list(CASES)}")
-        count = self.get(st, s, "count", 2)
-        if not isinstance(count, int) or isinstance(count, bool) or count < 1:
-            raise InputError(f"{self.where(s, 'count')} = {count!r}: must be a whole number >= 1")
-        hub = self.qty(st, s, "hub_inertia", "[mass]*[length]**2", positive=True)
-        hub_nr = self.qty(
-            st, s, "hub_inertia_without_roots", "[mass]*[length]**2", default=None, positive=True
-        )
-        if hub_nr is None:
-            hub_nr = hub - count * array.norm * array.root_mass_kg
-        sensors = self.table(doc, "sensors", required=False)
-        acc = None
-        if "accelerometer_x" in sensors or "accelerometer_y" in sensors:
-            acc = (
-                self.qty(sensors, "sensors", "accelerometer_x", "[length]"),
-                self.qty(sensors, "sensors", "accelerometer_y", "[length]", nonnegative=True),
-            )
-        desc = SpacecraftDescription(
-            array=array,
-            count=count,
-            hub_inertia_kg_m2=hub,
-            hub_inertia_without_roots_kg_m2=hub_nr,
-            case=case,
-            accelerometer_xy_m=acc,
-        )
-        try:
-            desc.spacecraft(case)
-        except InputError as exc:
-            raise InputError(f"{self.where(s, 'case')} = {case!r}: {exc}") from exc
-        return Vehicle(
-            name=name,
-            title=self.text(head, "vehicle", "title", name),
-            path=self.label,
-            modes=None,
-            sensor_kind=self.text(sensors, "sensors", "kind", "accel"),
-            stations_m=(),
-            analyses=tuple(analyses),
-            arrays=desc,
-            source=self.text(head, "vehicle", "source", ""),
-            raw=doc,
-        )
+    def settings(self, t: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+        out: dict[str, dict[str, Any]] = {}
+        for analysis, table in t.items():
+            if analysis not in SETTINGS:
+                raise InputError(
+                    f"{self.label}: [settings.{analysis}]: unknown analysis; allowed {sorted(SETTINGS)}"
+                )
+            if not isinstance(table, dict):
+                raise InputError(f"{self.label}: [settings.{analysis}] must be a table")
+            where = f"settings.{analysis}"
+            vals: dict[str, Any] = {}
+            for key, raw in table.items():
+                if key not in SETTINGS[analysis]:
+                    allowed = sorted(SETTINGS[analysis]) or "none"
+                    raise InputError(
+                        f"{self.where(where, key)}: unknown setting; allowed: {allowed}"
+                    )
+                kind, dim = SETTINGS[analysis][key]
+                if kind == "int":
+                    if not isinstance(raw, int) or isinstance(raw, bool) or raw < 1:
+                        raise InputError(
+                            f"{self.where(where, key)} = {raw!r}: must be a whole number >= 1"
+                        )
+                    vals[key] = raw
+                elif kind == "float":
+                    vals[key] = self.qty(table, where, key, dim)
+                else:
+                    vals[key] = self.qtys(table, where, key, dim)
+            out[analysis] = vals
+        return out
 
     def structure(self, t: Mapping[str, Any]) -> tuple[ModalModel, Beam | None, BeamModes | None]:
         kind = self.text(t, "structure", "type", "modal-table")
@@ -448,69 +427,6 @@ class _Reader:
             None,
             None,
         )
-
-    def beam(self, t: Mapping[str, Any]) -> tuple[ModalModel, Beam, BeamModes]:
-        s = "structure"
-        x = self.qtys(t, s, "stations", "[length]")
-        assert x is not None
-        n = len(x)
-        mass = self.qtys(t, s, "mass_per_length", "[mass]/[length]", n=n, nonnegative=True) or ()
-        ei = self.qtys(t, s, "bending_stiffness", "[force]*[length]**2", n=n, positive=True) or ()
-        kga = self.qtys(t, s, "shear_stiffness", "[force]", default=None, n=n, positive=True)
-        rho_i = self.qtys(
-            t, s, "rotary_inertia", "[mass]*[length]", default=None, n=n, nonnegative=True
-        )
-        n_el = self.get(t, s, "n_elements", 200)
-        n_modes = self.get(t, s, "n_modes", 3)
-        for key, val in (("n_elements", n_el), ("n_modes", n_modes)):
-            if not isinstance(val, int) or isinstance(val, bool) or val < 1:
-                raise InputError(f"{self.where(s, key)} = {val!r}: must be a whole number >= 1")
-        lumped = []
-        items = self.get(t, s, "lumped", [])
-        if not isinstance(items, list):
-            raise InputError(
-                f"{self.where(s, 'lumped')} must be an array of tables ([[structure.lumped]])"
-            )
-        for k, item in enumerate(items):
-            where = f"structure.lumped[{k}]"
-            if not isinstance(item, dict):
-                raise InputError(f"{self.label}: [{where}] must be a table")
-            lumped.append(
-                LumpedMass(
-                    x_m=self.qty(item, where, "station", "[length]"),
-                    mass_kg=self.qty(item, where, "mass", "[mass]", nonnegative=True),
-                    inertia_kg_m2=self.qty(
-                        item, where, "inertia", "[mass]*[length]**2", default=0.0, nonnegative=True
-                    ),
-                    name=self.text(item, where, "name", ""),
-                )
-            )
-        norm = self.text(t, s, "normalization", "mass")
-        if norm not in ("mass", "station"):
-            raise InputError(
-                f"{self.where(s, 'normalization')} = {norm!r}: allowed 'mass', 'station'"
-            )
-        ref = self.qty(t, s, "reference_station", "[length]", default=None)
-        zeta = self.qty(t, s, "damping_ratio", "", default=None, nonnegative=True)
-        try:
-            beam = Beam.from_distribution(
-                x,
-                mass_per_length=mass,
-                ei=ei,
-                kga=kga,
-                rotary_inertia=rho_i,
-                n_elements=n_el,
-                lumped=lumped,
-            )
-            modes = beam.modes(n_modes)
-            model = modes.to_modal_model(
-                normalization="station" if norm == "station" else "mass",
-                reference_station_m=ref,
-                damping_ratio=zeta,
-            )
-        except InputError as exc:
-            raise InputError(f"{self.label}: [structure] {exc}") from exc
-        return model, beam, modes
 
     def autopilot(self, t: Mapping[str, Any], modes: ModalModel) -> PitchLoopParameters:
         n = modes.n_modes

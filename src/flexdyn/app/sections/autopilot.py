@@ -42,11 +42,13 @@ def autopilot_section(v: Vehicle) -> str:
     ]
     psi = v.require_modes().slopes_at(np.asarray(v.stations_m))
     if psi.shape[1] == 2:
-        cases = sign_cases(psi, level_percent=10.0)
+        level = float(v.setting("autopilot", "level_percent", 10.0))
+        x_max = float(v.setting("autopilot", "x_max", 50.0))
+        cases = sign_cases(psi, level_percent=level)
         loci, rows = [], []
         for c in cases:
             case_loop = PitchLoop(v.autopilot, c.a)
-            locus = case_loop.root_locus(x_max=50.0)
+            locus = case_loop.root_locus(x_max=x_max)
             loci.append((f"{c.signs}: {c.group.label} at {c.level_percent:+g} %", locus))
             for b in bending_branches(locus):
                 rows.append(

@@ -19,7 +19,13 @@ def modal_errors_section(v: Vehicle) -> str:
     nose = v.nose_station_m if v.nose_station_m is not None else m.span_m[1]
     psi = m.slopes_at(np.asarray(v.stations_m))
     psi_n = m.slopes_at(nose)
-    t = grouped_table(psi, psi_n)
+    levels = v.setting("modal_errors", "levels_percent", None)
+    samples = int(v.setting("modal_errors", "samples", 200_000))
+    t = (
+        grouped_table(psi, psi_n)
+        if levels is None
+        else grouped_table(psi, psi_n, levels_percent=levels)
+    )
     t10 = grouped_table(psi, psi_n, levels_percent=[-10.0, 10.0])
     reps, _ = independent_groups(*psi.shape)
     g, lv, j, _ = t.worst()
@@ -37,9 +43,9 @@ def modal_errors_section(v: Vehicle) -> str:
         ["same-sign groups, ±10 %", t10.max_display, "exact (all groups)"],
         ["same-sign groups, ±50 %", t.max_display, f"{g.label}, {lv:+g} %, mode {j + 1}"],
     ]
-    for u in (0.1, 0.5):
+    for u in sorted({0.1, float(v.setting("modal_errors", "spread", 0.5))}):
         wc = worst_case(psi, psi_n, lower=-u, upper=u)
-        mc = monte_carlo(psi, psi_n, n_samples=200_000, spread=u, seed=0)
+        mc = monte_carlo(psi, psi_n, n_samples=samples, spread=u, seed=0)
         p = mc.percentiles()
         where = (
             "exact (vertex enumeration)"
@@ -49,7 +55,7 @@ def modal_errors_section(v: Vehicle) -> str:
         rows.append([f"independent errors, worst case ±{100 * u:g} %", wc.bound, where])
         rows.append(
             [
-                f"independent uniform errors ±{100 * u:g} %, 200,000 samples",
+                f"independent uniform errors ±{100 * u:g} %, {samples:,} samples",
                 float(p[1]),
                 f"95th percentile (median {p[0]:.4f}, 99th {p[2]:.4f})",
             ]

@@ -100,7 +100,12 @@ def modification_section(v: Vehicle) -> str:
         if d.accelerometer_xy_m is not None
         else (arr.width_m / 2, arr.length_m)
     )
-    gains = np.linspace(-88.96, 88.96, 41)
+    gains = np.linspace(
+        float(v.setting("modification", "gain_min", -88.96)),
+        float(v.setting("modification", "gain_max", 88.96)),
+        int(v.setting("modification", "n_gains", 41)),
+    )
+    delays = [0.0, *v.setting("modification", "delays", (1.0, 2.0))]
     c = sc.modes("constrained", n=5)
     parts = [
         note(ASSUMED, kind="warning") if "assumed" in v.title.lower() else "",
@@ -108,7 +113,7 @@ def modification_section(v: Vehicle) -> str:
         f"{gains[-1]:g} kg m (N m of hub torque per m/s&sup2;).</p>",
     ]
     rows = []
-    for t in (0.0, 1.0, 2.0):
+    for t in delays:
         ms = ModifiedSpacecraft(sc, Accelerometer(x, y), FeedbackLaw.delayed(0.0, t))
         tr = track_modes(ms, gains, n_modes=5)
         parts.append(
@@ -127,9 +132,9 @@ def modification_section(v: Vehicle) -> str:
         )
     parts.append(
         table(
-            ["delay (s)", "gains (of 41) with mode 1..5 strictly stable", "all five stable"],
+            ["delay (s)", "gains with mode 1..5 strictly stable", "all five stable"],
             rows,
-            caption="Stability of the tracked modes",
+            caption=f"Stability of the tracked modes ({gains.size} gains)",
         )
     )
     cmp = one_mode_comparison(ModifiedSpacecraft(sc, Accelerometer(x, y), FeedbackLaw()), gains)

@@ -1,0 +1,180 @@
+"""Vehicle-file readers for the computed structures: free-free beams and hub-and-arrays spacecraft.
+
+A mixin of :class:`flexdyn.app.vehicle._Reader` (which provides ``qty``, ``qtys``,
+``text``, ``get``, ``table``, ``where`` and ``label``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
+
+from flexdyn.exceptions import InputError
+from flexdyn.structures.beam import Beam, BeamModes, LumpedMass
+from flexdyn.structures.membrane import CASES, MembraneArray
+from flexdyn.structures.modal import ModalModel
+from flexdyn.structures.spacecraft import SpacecraftDescription
+
+if TYPE_CHECKING:
+    from flexdyn.app.vehicle import Vehicle
+
+__all__ = ["_StructureReaders"]
+
+
+class _StructureReaders:
+    """Beam and membrane-array sections of a vehicle file."""
+
+    label: str
+    qty: Any
+    qtys: Any
+    text: Any
+    get: Any
+    table: Any
+    where: Any
+
+    def beam(self, t: Mapping[str, Any]) -> tuple[ModalModel, Beam, BeamModes]:
+        s = "structure"
+        x = self.qtys(t, s, "stations", "[length]")
+        assert x is not None
+        n = len(x)
+        mass = self.qtys(t, s, "mass_per_length", "[mass]/[length]", n=n, nonnegative=True) or ()
+        ei = self.qtys(t, s, "bending_stiffness", "[force]*[length]**2", n=n, positive=True) or ()
+        kga = self.qtys(t, s, "shear_stiffness", "[force]", default=None, n=n, positive=True)
+        rho_i = self.qtys(
+            t, s, "rotary_inertia", "[mass]*[length]", default=None, n=n, nonnegative=True
+        )
+        n_el = self.get(t, s, "n_elements", 200)
+        n_modes = self.get(t, s, "n_modes", 3)
+        for key, val in (("n_elements", n_el), ("n_modes", n_modes)):
+            if not isinstance(val, int) or isinstance(val, bool) or val < 1:
+                raise InputError(f"{self.where(s, key)} = {val!r}: must be a whole number >= 1")
+        lumped = []
+        items = self.get(t, s, "lumped", [])
+        if not isinstance(items, list):
+            raise InputError(
+                f"{self.where(s, 'lumped')} must be an array of tables ([[structure.lumped]])"
+            )
+        for k, item in enumerate(items):
+            where = f"structure.lumped[{k}]"
+            if not isinstance(item, dict):
+                raise InputError(f"{self.label}: [{where}] must be a table")
+            lumped.append(
+                LumpedMass(
+                    x_m=self.qty(item, where, "station", "[length]"),
+                    mass_kg=self.qty(item, where, "mass", "[mass]", nonnegative=True),
+                    inertia_kg_m2=self.qty(
+                        item, where, "inertia", "[mass]*[length]**2", default=0.0, nonnegative=True
+                    ),
+                    name=self.text(item, where, "name", ""),
+                )
+            )
+        norm = self.text(t, s, "normalization", "mass")
+        if norm not in ("mass", "station"):
+            raise InputError(
+                f"{self.where(s, 'normalization')} = {norm!r}: allowed 'mass', 'station'"
+            )
+        ref = self.qty(t, s, "reference_station", "[length]", default=None)
+        zeta = self.qty(t, s, "damping_ratio", "", default=None, nonnegative=True)
+        try:
+            beam = Beam.from_distribution(
+                x,
+                mass_per_length=mass,
+                ei=ei,
+                kga=kga,
+                rotary_inertia=rho_i,
+                n_elements=n_el,
+                lumped=lumped,
+            )
+            modes = beam.modes(n_modes)
+            model = modes.to_modal_model(
+                normalization="station" if norm == "station" else "mass",
+                reference_station_m=ref,
+                damping_ratio=zeta,
+            )
+        except InputError as exc:
+            raise InputError(f"{self.label}: [structure] {exc}") from exc
+        return model, beam, modes
+
+    def spacecraft_vehicle(
+        self,
+        doc: Mapping[str, Any],
+        head: Mapping[str, Any],
+        name: str,
+        analyses: list[str],
+        st: Mapping[str, Any],
+    ) -> Vehicle:
+        s, w = "structure", "structure.array"
+        at = st.get("array")
+        if not isinstance(at, dict):
+            raise InputError(f"{self.label}: the [{w}] table is missing")
+        root_spring = self.qty(
+            at, w, "root_spring", "[force]*[length]", default=None, positive=True
+        )
+        try:
+            array = MembraneArray(
+                tension_n=self.qty(at, w, "tension", "[force]", positive=True),
+                area_density_kg_m2=self.qty(
+                    at, w, "area_density", "[mass]/[length]**2", positive=True
+                ),
+                width_m=self.qty(at, w, "width", "[length]", positive=True),
+                length_m=self.qty(at, w, "length", "[length]", positive=True),
+                tip_mass_kg=self.qty(at, w, "tip_mass", "[mass]", default=0.0, nonnegative=True),
+                tip_spring_nm_rad=self.qty(
+                    at, w, "tip_spring", "[force]*[length]", default=0.0, nonnegative=True
+                ),
+                tip_damper_nms_rad=self.qty(
+                    at, w, "tip_damper", "[force]*[length]*[time]", default=0.0, nonnegative=True
+                ),
+                root_mass_kg=self.qty(at, w, "root_mass", "[mass]", default=0.0, nonnegative=True),
+                root_spring_nm_rad=float("inf") if root_spring is None else root_spring,
+                root_damper_nms_rad=self.qty(
+                    at, w, "root_damper", "[force]*[length]*[time]", default=0.0, nonnegative=True
+                ),
+            )
+        except InputError as exc:
+            raise InputError(f"{self.label}: [{w}] {exc}") from exc
+        case = self.text(st, s, "case", "A")
+        if case not in CASES:
+            raise InputError(f"{self.where(s, 'case')} = {case!r}: allowed {list(CASES)}")
+        count = self.get(st, s, "count", 2)
+        if not isinstance(count, int) or isinstance(count, bool) or count < 1:
+            raise InputError(f"{self.where(s, 'count')} = {count!r}: must be a whole number >= 1")
+        hub = self.qty(st, s, "hub_inertia", "[mass]*[length]**2", positive=True)
+        hub_nr = self.qty(
+            st, s, "hub_inertia_without_roots", "[mass]*[length]**2", default=None, positive=True
+        )
+        if hub_nr is None:
+            hub_nr = hub - count * array.norm * array.root_mass_kg
+        sensors = self.table(doc, "sensors", required=False)
+        acc = None
+        if "accelerometer_x" in sensors or "accelerometer_y" in sensors:
+            acc = (
+                self.qty(sensors, "sensors", "accelerometer_x", "[length]"),
+                self.qty(sensors, "sensors", "accelerometer_y", "[length]", nonnegative=True),
+            )
+        desc = SpacecraftDescription(
+            array=array,
+            count=count,
+            hub_inertia_kg_m2=hub,
+            hub_inertia_without_roots_kg_m2=hub_nr,
+            case=case,
+            accelerometer_xy_m=acc,
+        )
+        try:
+            desc.spacecraft(case)
+        except InputError as exc:
+            raise InputError(f"{self.where(s, 'case')} = {case!r}: {exc}") from exc
+        from flexdyn.app.vehicle import Vehicle
+
+        return Vehicle(
+            name=name,
+            title=self.text(head, "vehicle", "title", name),
+            path=self.label,
+            modes=None,
+            sensor_kind=self.text(sensors, "sensors", "kind", "accel"),
+            stations_m=(),
+            analyses=tuple(analyses),
+            arrays=desc,
+            source=self.text(head, "vehicle", "source", ""),
+            raw=doc,
+        )
