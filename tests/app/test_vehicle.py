@@ -129,19 +129,21 @@ def test_bad_toml_and_missing_file(tmp_path):
 
 def test_settings_tables(tmp_path):
     p = _copy(tmp_path)
-    p.write_text(p.read_text() + '\n[settings.modal_errors]\nsamples = 500\nspread = 0.2\n'
-                 '[settings.modification]\ngain_min = "-20 lbf*s^2"\n')
+    p.write_text(
+        p.read_text() + "\n[settings.modal_errors]\nsamples = 500\nspread = 0.2\n"
+        '[settings.modification]\ngain_min = "-20 lbf*s^2"\n'
+    )
     v = load_vehicle(p)
     assert v.setting("modal_errors", "samples", 0) == 500
     assert v.setting("modification", "gain_min", 0) == pytest.approx(-20 * LBF)
     assert v.setting("autopilot", "x_max", 7.0) == 7.0
-    p.write_text(p.read_text() + '[settings.modal_errors2]\nx = 1\n')
+    p.write_text(p.read_text() + "[settings.modal_errors2]\nx = 1\n")
     with pytest.raises(InputError, match=r"\[settings.modal_errors2\]: unknown analysis"):
         load_vehicle(p)
 
 
 def test_unknown_setting_key(tmp_path):
     p = _copy(tmp_path)
-    p.write_text(p.read_text() + '\n[settings.modal_errors]\nsamplez = 5\n')
+    p.write_text(p.read_text() + "\n[settings.modal_errors]\nsamplez = 5\n")
     with pytest.raises(InputError, match=r"\[settings.modal_errors\] samplez: unknown setting"):
         load_vehicle(p)
