@@ -447,10 +447,14 @@ class Spacecraft:
         a[0, 1] = 1.0
         b[1, 0] = 1.0 / i_tot
         c[0, 0] = 1.0
+        zeta = unconstrained.damping_ratio[:n_modes]
         for j in range(n_modes):
             r = 2 + 2 * j
             a[r, r + 1] = 1.0
             a[r + 1, r] = -(w[j] ** 2)
+            a[r + 1, r + 1] = (
+                -2.0 * zeta[j] * w[j]
+            )  # modal damping of the exact root (0 if undamped)
             b[r + 1, 0] = k[j] / i_tot
             c[0, r] = 1.0
         return control.ss(a, b, c, np.zeros((1, 1)))
