@@ -105,3 +105,36 @@ def test_modify_no_delay_and_errors(capsys):
     assert code == 2 and "--gain" in err
     code, _, err = run(capsys, "modify", "--delay", "-1")
     assert code == 2 and "--delay" in err
+
+
+def test_simulate_json(capsys, tmp_path):
+    out_csv = tmp_path / "run.csv"
+    code, out, err = run(
+        capsys,
+        "simulate",
+        "--duration",
+        "200",
+        "--case",
+        "C",
+        "--gain",
+        "-40",
+        "--delay",
+        "1",
+        "--json",
+        "--out",
+        str(out_csv),
+        "--plot",
+        str(tmp_path / "sim.png"),
+    )
+    assert code == 0, err
+    d = json.loads(out)
+    assert len(d["modes"]) == 5 and d["saturation_time_s"] == 0.0
+    for m in d["modes"]:
+        for key in ("predicted", "identified"):
+            assert set(m[key]) == {"freq_hz", "damping_ratio"}
+        assert m["identified"]["freq_hz"] == pytest.approx(m["predicted"]["freq_hz"], rel=1e-2)
+    assert out_csv.read_text().startswith("t_s,") and (tmp_path / "sim.png").stat().st_size > 1000
+    code, _, err = run(capsys, "simulate", "--duration", "-1")
+    assert code == 2 and "--duration" in err
+    code, _, err = run(capsys, "simulate", "--delay", "0.3")
+    assert code == 2 and "whole number of samples" in err

@@ -164,3 +164,19 @@ def test_quantised_pwm_close_to_average(hermes):
     dead_zone = 0.5 / (PARAMS.sensor_gain * PARAMS.acea_gain / PARAMS.acea_ratio)
     assert np.abs(q.theta_rad[q.t_s > 200]).max() < 1.5 * dead_zone
     assert math.isfinite(q.saturation_time_s)
+
+
+def test_inner_loop_identified_against_sampled_prediction(hermes):
+    """Case C with the delayed acceleration loop (stable sign): identified = predicted (linear
+    sampled-data closed loop); the continuous-time exact roots are close but miss sampling."""
+    from flexdyn.sim.study import run_experiment
+
+    d, _ = hermes
+    s = SimulationSettings(duration_s=400.0, ground_gain_bits_per_mg=-40.0, ground_delay_s=1.0)
+    exp = run_experiment(d.spacecraft("C"), d.accelerometer_xy_m, PARAMS, s, n_modes=5)
+    assert exp.result.saturation_time_s == 0.0
+    for p, i in zip(exp.predicted, exp.identified, strict=True):
+        assert i["freq_hz"] == pytest.approx(p["freq_hz"], rel=4e-3)  # AR(2) fit on q_n: 0.2 % on mode 1
+        assert i["damping_ratio"] == pytest.approx(p["damping_ratio"], rel=0.05, abs=3e-4)
+    for p, c in zip(exp.predicted, exp.continuous, strict=True):
+        assert c["freq_hz"] == pytest.approx(p["freq_hz"], rel=1e-2)  # sampling shifts mode 1 by 0.5 %

@@ -27,6 +27,7 @@ from flexdyn.app.commands import (
     _cmd_modify,
     _cmd_place,
     _cmd_report,
+    _cmd_simulate,
 )
 from flexdyn.exceptions import FlexdynError
 
@@ -213,6 +214,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--modes", type=int, default=5, help="modes tracked (default 5)")
     _common(p, plot=True)
     p.set_defaults(run=_cmd_modify)
+
+    p = sub.add_parser(
+        "simulate",
+        help="nonlinear sampled-data simulation of the attitude loop with thruster pulses",
+        epilog="example: flexdyn simulate --duration 600 --gain 20 --delay 1 --out run.csv --json",
+    )
+    p.add_argument(
+        "vehicle", nargs="?", help="vehicle file with [attitude] and [simulation] (default: Hermes)"
+    )
+    p.add_argument("--case", choices=["A", "B", "C", "D", "E", "general"], help="report's case")
+    p.add_argument("--duration", type=float, help="simulated time, s")
+    p.add_argument("--gain", type=float, help="inner-loop gain Kbar, bits per milli-g")
+    p.add_argument("--delay", type=float, help="ground-loop delay, s (whole samples)")
+    p.add_argument("--modes", type=int, help="flexible modes simulated")
+    p.add_argument("--out", metavar="FILE", help="write the histories as CSV")
+    _common(p, plot=True)
+    p.set_defaults(run=_cmd_simulate)
 
     p = sub.add_parser(
         "report",

@@ -26,6 +26,7 @@ __all__ = [
     "_cmd_modify",
     "_cmd_place",
     "_cmd_report",
+    "_cmd_simulate",
 ]
 
 
@@ -572,4 +573,82 @@ def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         + (", ".join(f"[{a:g}, {b:g}]" for a, b in ranges) if ranges else "none")
     )
     lines.append(f"certified right-half-plane roots: min {min(counts)}, max {max(counts)}")
+    return out, "\n".join(lines)
+
+
+def simulation_settings(v: Vehicle, **override: Any) -> Any:
+    """SimulationSettings from a vehicle's ``[simulation]`` table, with overrides (None ignored)."""
+    from flexdyn.sim.attitude import SimulationSettings
+
+    t = v.simulation
+    kw: dict[str, Any] = {
+        "duration_s": t.get("duration", 600.0),
+        "sample_s": t.get("sample_period", 0.25),
+        "filter_order": int(t.get("filter_order", 2)),
+        "filter_tau_s": t.get("filter_tau", 0.2),
+        "ground_gain_bits_per_mg": t.get("ground_gain", 0.0),
+        "ground_delay_s": t.get("ground_delay", 0.0),
+        "thruster_torque_nm": t.get("thruster_torque", 0.677909),
+        "pulse_width_s": t.get("pulse_width", 0.3),
+        "n_pulses": int(t.get("n_pulses", 4)),
+    }
+    if v.attitude is not None:
+        kw["pwm_levels"] = int(v.attitude.pwm_max_bits)
+    kw.update({k: val for k, val in override.items() if val is not None})
+    return SimulationSettings(**kw)
+
+
+def _cmd_simulate(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn.app.progress import track
+    from flexdyn.sim.study import run_experiment
+
+    v, sc, case = _spacecraft_vehicle(args)
+    if v.attitude is None:
+        raise InputError(f"{v.path}: the vehicle has no [attitude] table")
+    if args.duration is not None and not args.duration > 0:
+        raise InputError("--duration must be positive")
+    if args.delay is not None and args.delay < 0:
+        raise InputError("--delay must be >= 0 s")
+    n_modes = args.modes if args.modes is not None else int(v.simulation.get("modes", 5))
+    if n_modes < 1:
+        raise InputError("--modes must be at least 1")
+    settings = simulation_settings(
+        v, duration_s=args.duration, ground_gain_bits_per_mg=args.gain, ground_delay_s=args.delay
+    )
+    d = v.require_arrays()
+    acc = d.accelerometer_xy_m or (d.array.width_m / 2, d.array.length_m)
+    bar = None
+    if not (args.json or args.quiet):
+        total = round(settings.duration_s / settings.sample_s)
+        steps = iter(track(range(total // 500 + 1), description="simulating", enabled=True))
+
+        def bar(done: int, total: int) -> None:
+            next(steps, None)
+
+    exp = run_experiment(sc, acc, v.attitude, settings, n_modes=n_modes, progress=bar)
+    out = exp.to_dict()
+    out.update(vehicle=v.name, title=v.title, case=case, duration_s=settings.duration_s)
+    if args.out:
+        _write_text(args.out, exp.result.to_csv())
+    if args.plot:
+        from flexdyn.app.plots import plot_simulation
+
+        _save_plot(plot_simulation(exp.result, title=f"{v.title}, case {case}"), args.plot)
+    lines = [
+        f"{v.title}, case {case}: {settings.duration_s:g} s, {n_modes} modes, inner gain "
+        f"{settings.ground_gain_bits_per_mg:g} bits/milli-g (K = {exp.feedback_gain_kg_m:.4g} kg m), "
+        f"delay {settings.ground_delay_s:g} s",
+        f"omitted modes: truncated attitude response within {exp.result.plant.omitted_error:.2%} "
+        f"up to {exp.result.plant.omitted_band_rad_s:.3g} rad/s",
+        " mode   predicted Hz   zeta      identified Hz   zeta",
+    ]
+    for j, (p, i) in enumerate(zip(exp.predicted, exp.identified, strict=True)):
+        lines.append(
+            f" {j + 1:4d}   {p['freq_hz']:11.6f}  {p['damping_ratio']:8.5f}   "
+            f"{i['freq_hz']:11.6f}  {i['damping_ratio']:8.5f}"
+        )
+    lines.append(
+        f"time in saturation: {exp.result.saturation_time_s:g} s; largest attitude "
+        f"{np.abs(exp.result.theta_rad).max():.4g} rad"
+    )
     return out, "\n".join(lines)

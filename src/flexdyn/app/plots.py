@@ -23,9 +23,12 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
+from flexdyn.control.filters import Butterworth, DiscreteFilter
 from flexdyn.control.modification import RootTrack
+from flexdyn.control.passive import DamperStudy
 from flexdyn.control.rootlocus import RootLocus
 from flexdyn.sensing.modal_errors import GroupedTable
+from flexdyn.sim.attitude import SimulationResult
 from flexdyn.sim.extraction import ExtractionComparison
 from flexdyn.structures.modal import ModalModel
 from flexdyn.structures.spacecraft import ModeSet, Spacecraft
@@ -34,13 +37,16 @@ FloatArray = NDArray[np.float64]
 
 __all__ = [
     "plot_array_mode_shapes",
+    "plot_dampers",
     "plot_error_table",
     "plot_extraction",
+    "plot_filters",
     "plot_inertance",
     "plot_mode_shapes",
     "plot_modification",
     "plot_root_locus",
     "plot_sign_cases",
+    "plot_simulation",
     "resonance_grid",
     "save",
     "to_svg",
@@ -319,6 +325,85 @@ def plot_modification(track: RootTrack, constrained: ModeSet, *, title: str = ""
             fontsize=9,
         )
     ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def plot_simulation(result: SimulationResult, *, title: str = "") -> Figure:
+    """Attitude, wheel torque and modal coordinates of a simulated run."""
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7.5), sharex=True)
+    t = result.t_s
+    axes[0].plot(t, np.rad2deg(result.theta_rad), "k", lw=1.2)
+    axes[0].set_ylabel("hub attitude (deg)")
+    axes[1].step(t, result.torque_nm, where="post", lw=0.9)
+    if result.saturated.any():
+        axes[1].fill_between(
+            t,
+            0,
+            1,
+            where=result.saturated,
+            color="C3",
+            alpha=0.2,
+            transform=axes[1].get_xaxis_transform(),
+            label="saturated",
+        )
+        axes[1].legend(fontsize=8)
+    axes[1].set_ylabel("wheel torque (N m)")
+    for j in range(result.modal.shape[1]):
+        axes[2].plot(t, result.modal[:, j], lw=0.8, label=f"q{j + 1}")
+    axes[2].set_ylabel("modal coordinates (rad)")
+    axes[2].set_xlabel("time (s)")
+    axes[2].legend(fontsize=7, ncol=5)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[0].set_title(title or "simulation", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_filters(filters: dict[str, DiscreteFilter], analog: Butterworth) -> Figure:
+    """Magnitude and phase of the analog Butterworth and its discrete equivalents up to Nyquist."""
+    dt = next(iter(filters.values())).dt_s
+    w = np.linspace(1e-3, np.pi / dt * 0.999, 600)
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    h = analog.response(w)
+    ax1.plot(w, 20 * np.log10(np.abs(h)), "k", lw=2, label="analog")
+    ax2.plot(w, np.rad2deg(np.unwrap(np.angle(h))), "k", lw=2)
+    for name, f in filters.items():
+        hd = f.response(w)
+        ax1.plot(w, 20 * np.log10(np.abs(hd)), lw=1.2, label=name)
+        ax2.plot(w, np.rad2deg(np.unwrap(np.angle(hd))), lw=1.2)
+    ax1.set_ylabel("magnitude (dB)")
+    ax2.set_ylabel("phase (deg)")
+    ax2.set_xlabel("frequency (rad/s), up to Nyquist")
+    ax1.set_title(
+        f"Butterworth order {analog.order}, cutoff {analog.cutoff_rad_s:g} rad/s, T = {dt:g} s",
+        fontsize=10,
+    )
+    ax1.legend(fontsize=8)
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def plot_dampers(study: DamperStudy) -> Figure:
+    """Damping ratio of the first modes versus the tip damper."""
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    c = study.damper_nms_rad
+    for j in range(study.damping_ratio.shape[1]):
+        ax.semilogx(c[1:], study.damping_ratio[1:, j], lw=1.4, label=f"U{j + 1}")
+    ax.axvline(study.best_damper_nms_rad, color="grey", ls=":", lw=1)
+    ax.set_xlabel("tip damper c'_t (N m s/rad)")
+    ax.set_ylabel("damping ratio")
+    ax.set_title(
+        "best for mode 1: c'_t = "
+        + f"{study.best_damper_nms_rad:.4g} N m s/rad "
+        + ("(critically damped)" if study.critical else f"(zeta = {study.best_damping_ratio:.3f})"),
+        fontsize=10,
+    )
+    ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     fig.tight_layout()
     return fig

@@ -19,6 +19,7 @@ import numpy as np
 
 from flexdyn.app.units import quantity_to_si
 from flexdyn.app.vehicle_structures import _StructureReaders
+from flexdyn.control.attitude import AttitudeParameters
 from flexdyn.control.autopilot import PitchLoopParameters
 from flexdyn.exceptions import InputError
 from flexdyn.structures.beam import Beam, BeamModes
@@ -42,6 +43,8 @@ ANALYSES = (
     "inertance",
     "array_modes",
     "modification",
+    "attitude",
+    "simulation",
 )
 
 #: Names of the vehicles shipped inside the package (``flexdyn/data``).
@@ -67,6 +70,8 @@ SETTINGS: dict[str, dict[str, tuple[str, str]]] = {
     "beam_modes": {},
     "blending": {},
     "inertance": {"n_modes": ("int", "")},
+    "attitude": {},
+    "simulation": {},
 }
 
 
@@ -98,6 +103,10 @@ class Vehicle:
         Hub and membrane arrays when ``[structure] type = "membrane-arrays"``.
     settings : mapping
         Per-analysis settings from ``[settings.<analysis>]`` (validated, SI).
+    attitude : AttitudeParameters or None
+        Attitude-loop blocks (``[attitude]``).
+    simulation : mapping
+        ``[simulation]`` values in SI (duration, sample period, filter, ground loop, thruster pulses).
     analyses : tuple of str
         The analyses that apply to this vehicle.
     source : str
@@ -118,6 +127,8 @@ class Vehicle:
     beam_modes: BeamModes | None = None
     arrays: SpacecraftDescription | None = None
     settings: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    attitude: AttitudeParameters | None = None
+    simulation: Mapping[str, Any] = field(default_factory=dict)
     source: str = ""
     raw: Mapping[str, Any] = field(default_factory=dict, repr=False)
 
@@ -303,7 +314,15 @@ class _Reader(_StructureReaders):
 
     # ------------------------------------------------------------------ sections
     def vehicle(self, doc: Mapping[str, Any]) -> Vehicle:
-        known = {"vehicle", "structure", "sensors", "autopilot", "settings"}
+        known = {
+            "vehicle",
+            "structure",
+            "sensors",
+            "autopilot",
+            "settings",
+            "attitude",
+            "simulation",
+        }
         for key in doc:
             if key not in known:
                 raise InputError(f"{self.label}: unknown table [{key}]; allowed: {sorted(known)}")
@@ -319,7 +338,12 @@ class _Reader(_StructureReaders):
         st = self.table(doc, "structure")
         if st.get("type") == "membrane-arrays":
             v = self.spacecraft_vehicle(doc, head, name, analyses, st)
-            return replace(v, settings=settings)
+            return replace(
+                v,
+                settings=settings,
+                attitude=self.attitude_table(doc),
+                simulation=self.simulation_table(doc),
+            )
         modes, beam, beam_modes = self.structure(st)
         sensors = self.table(doc, "sensors")
         kind = self.text(sensors, "sensors", "kind", "attitude")
@@ -357,6 +381,67 @@ class _Reader(_StructureReaders):
             source=self.text(head, "vehicle", "source", ""),
             raw=doc,
         )
+
+    def attitude_table(self, doc: Mapping[str, Any]) -> AttitudeParameters | None:
+        t = self.table(doc, "attitude", required=False)
+        if not t:
+            return None
+        a = "attitude"
+        allowed = {
+            "sensor_gain",
+            "sensor_delay",
+            "acea_gain",
+            "acea_tau",
+            "acea_ratio",
+            "pwm_gain",
+            "pwm_max",
+            "wheel_gain",
+        }
+        for key in t:
+            if key not in allowed:
+                raise InputError(f"{self.where(a, key)}: unknown key; allowed: {sorted(allowed)}")
+        try:
+            return AttitudeParameters(
+                sensor_gain=self.qty(t, a, "sensor_gain", "", positive=True),
+                sensor_delay_s=self.qty(
+                    t, a, "sensor_delay", "[time]", default=0.0, nonnegative=True
+                ),
+                acea_gain=self.qty(t, a, "acea_gain", "", positive=True),
+                acea_tau_s=self.qty(t, a, "acea_tau", "[time]", positive=True),
+                acea_ratio=self.qty(t, a, "acea_ratio", "", positive=True),
+                pwm_gain_v_per_bit=self.qty(t, a, "pwm_gain", "", positive=True),
+                pwm_max_bits=self.qty(t, a, "pwm_max", "", positive=True),
+                wheel_gain_nm_per_v=self.qty(t, a, "wheel_gain", "[current]*[time]", positive=True),
+            )
+        except InputError as exc:
+            raise InputError(f"{self.label}: [attitude] {exc}") from exc
+
+    def simulation_table(self, doc: Mapping[str, Any]) -> dict[str, Any]:
+        t = self.table(doc, "simulation", required=False)
+        w = "simulation"
+        spec = {
+            "duration": "[time]",
+            "sample_period": "[time]",
+            "filter_tau": "[time]",
+            "ground_gain": "",
+            "ground_delay": "[time]",
+            "thruster_torque": "[force]*[length]",
+            "pulse_width": "[time]",
+        }
+        ints = {"modes", "filter_order", "n_pulses"}
+        out: dict[str, Any] = {}
+        for key, raw in t.items():
+            if key in ints:
+                if not isinstance(raw, int) or isinstance(raw, bool) or raw < 0:
+                    raise InputError(f"{self.where(w, key)} = {raw!r}: must be a whole number >= 0")
+                out[key] = raw
+            elif key in spec:
+                out[key] = self.qty(t, w, key, spec[key], nonnegative=True)
+            else:
+                raise InputError(
+                    f"{self.where(w, key)}: unknown key; allowed: {sorted(set(spec) | ints)}"
+                )
+        return out
 
     def settings(self, t: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
         out: dict[str, dict[str, Any]] = {}

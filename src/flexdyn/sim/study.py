@@ -1,0 +1,170 @@
+"""One simulated experiment of the Hermes attitude loop, with the modes it should show.
+
+Builds the modal plant, runs :func:`~flexdyn.sim.attitude.simulate`, identifies
+each mode's frequency and damping from the free decay, and predicts them from
+the exact closed loop (analog Butterworth and ``e^{-Ts}`` in the acceleration
+path; the sampling adds about half a sample of delay that the prediction
+leaves out).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from flexdyn.control.attitude import AttitudeLoop, AttitudeParameters
+from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
+from flexdyn.control.filters import Butterworth
+from flexdyn.sim.attitude import (
+    ModalPlant,
+    SimulationResult,
+    SimulationSettings,
+    identify_modes,
+    simulate,
+)
+from flexdyn.structures.spacecraft import Spacecraft
+
+__all__ = ["Experiment", "run_experiment", "sampled_loop"]
+
+
+@dataclass(frozen=True, eq=False)
+class Experiment:
+    """A run with its predicted and identified modes.
+
+    Attributes
+    ----------
+    result : SimulationResult
+    predicted : list of dict
+        Per flexible mode: ``freq_hz``, ``damping_ratio`` of the linear sampled-data closed
+        loop (the simulation's linear limit; poles ``z`` mapped by ``s = ln z / T``).
+    continuous : list of dict
+        The same from the exact continuous-time loop (no sampling effects).
+    identified : list of dict
+        The same identified from the simulated histories.
+    feedback_gain_kg_m : float
+        ``K = Kbar K_p K_T / g_milli`` of the inner loop.
+    """
+
+    result: SimulationResult
+    predicted: list[dict[str, float]]
+    identified: list[dict[str, float]]
+    feedback_gain_kg_m: float
+    continuous: list[dict[str, float]]
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready: ``modes`` (predicted and identified) and ``saturation_time_s``."""
+        return {
+            "modes": [
+                {"mode": j + 1, "predicted": p, "identified": i}
+                for j, (p, i) in enumerate(zip(self.predicted, self.identified, strict=True))
+            ],
+            "saturation_time_s": self.result.saturation_time_s,
+            "feedback_gain_kg_m": self.feedback_gain_kg_m,
+            "omitted_modes_error": self.result.plant.omitted_error,
+            "omitted_modes_band_rad_s": self.result.plant.omitted_band_rad_s,
+            "max_attitude_rad": float(np.abs(self.result.theta_rad).max()),
+        }
+
+
+def run_experiment(
+    sc: Spacecraft,
+    accel_xy_m: tuple[float, float],
+    params: AttitudeParameters,
+    settings: SimulationSettings,
+    *,
+    n_modes: int = 5,
+    progress=None,
+) -> Experiment:
+    """Simulate, identify and predict (see the module docstring)."""
+    plant = ModalPlant.from_spacecraft(sc, n_modes, accel_xy_m=accel_xy_m)
+    result = simulate(plant, params, settings, progress=progress)
+    identified = identify_modes(result)
+    k = (
+        settings.ground_gain_bits_per_mg
+        * params.pwm_gain_v_per_bit
+        * params.wheel_gain_nm_per_v
+        / settings.g_milli_m_s2
+    )
+    filt = Butterworth.from_time_constant(settings.filter_order, settings.filter_tau_s).to_control()
+    law = (
+        FeedbackLaw.from_lti(filt, gain_kg_m=k, delay_s=settings.ground_delay_s)
+        if k
+        else FeedbackLaw()
+    )
+    loop = AttitudeLoop(params, ModifiedSpacecraft(sc, Accelerometer(*accel_xy_m), law))
+    poles = loop.poles(n_modes=n_modes).flexible
+    continuous = [_mode(z) for z in poles]
+    zd = sampled_loop(plant, params, settings).poles()
+    sd = np.log(zd.astype(complex)) / settings.sample_s
+    sd = sd[sd.imag > 0]
+    predicted = [_mode(sd[int(np.argmin(np.abs(sd - z)))]) for z in poles]
+    return Experiment(
+        result=result,
+        predicted=predicted,
+        identified=identified,
+        feedback_gain_kg_m=float(k),
+        continuous=continuous,
+    )
+
+
+def _mode(z: complex) -> dict[str, float]:
+    return {"freq_hz": float(abs(z) / (2 * np.pi)), "damping_ratio": float(-z.real / abs(z))}
+
+
+def sampled_loop(plant: ModalPlant, params: AttitudeParameters, settings: SimulationSettings):
+    """The simulation's linear limit as a discrete-time python-control system (input: thruster torque).
+
+    Plant by ZOH, the accelerometer sampled just before each new torque, Earth sensor
+    delayed by whole samples, ACEA by Tustin, the accelerometer path through the
+    discrete Butterworth, the ground delay and ``Kbar``, averaged pulse-width modulation.
+    """
+    import control
+
+    dt = settings.sample_s
+    a, b, c, d = plant.matrices()
+    pd = control.c2d(control.ss(a, b[:, None], c, d[:, None]), dt, method="zoh")
+    n = a.shape[0]
+    aa = np.block([[pd.A, np.zeros((n, 1))], [np.zeros((1, n)), np.zeros((1, 1))]])
+    bb = np.vstack([pd.B, [[1.0]]])
+    cc = np.hstack([c, np.array([[0.0], [d[1]]])])
+    plant_d = control.ss(aa, bb, cc, np.zeros((2, 1)), dt, inputs="u", outputs=["theta", "acc"])
+    n_sens = round(params.sensor_delay_s / dt)
+    sensor = control.tf(
+        [params.sensor_gain], [1.0] + [0.0] * n_sens, dt, inputs="theta", outputs="meas"
+    )
+    acea = control.c2d(
+        control.tf(
+            [params.acea_gain * params.acea_tau_s, params.acea_gain],
+            [params.acea_tau_s, params.acea_ratio],
+        ),
+        dt,
+        method="tustin",
+    )
+    acea = control.tf(-acea.num[0][0], acea.den[0][0], dt, inputs="meas", outputs="y_att")
+    filt = (
+        Butterworth.from_time_constant(settings.filter_order, settings.filter_tau_s)
+        .discrete(dt)
+        .to_control()
+    )
+    n_delay = round(settings.ground_delay_s / dt)
+    delay = control.tf([1.0], [1.0] + [0.0] * n_delay, dt)
+    acc_path = control.tf(
+        filt * delay * (settings.ground_gain_bits_per_mg / settings.g_milli_m_s2),
+        inputs="acc",
+        outputs="y_acc",
+    )
+    wheel = control.tf(
+        [params.wheel_gain_nm_per_v * params.pwm_gain_v_per_bit],
+        [1],
+        dt,
+        inputs="cmd",
+        outputs="tq",
+    )
+    cmd = control.summing_junction(["y_att", "y_acc"], "cmd", dt=dt)
+    total = control.summing_junction(["tq", "thr"], "u", dt=dt)
+    return control.interconnect(
+        [plant_d, sensor, acea, acc_path, wheel, cmd, total],
+        inputs="thr",
+        outputs=["theta", "acc", "cmd"],
+    )
