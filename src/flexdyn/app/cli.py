@@ -17,16 +17,18 @@ import numpy as np
 
 from flexdyn._version import __version__
 from flexdyn.app.commands import (
-    _cmd_array_modes,
     _cmd_autopilot,
     _cmd_blend,
     _cmd_check,
     _cmd_errors,
-    _cmd_inertance,
     _cmd_modes,
-    _cmd_modify,
     _cmd_place,
     _cmd_report,
+)
+from flexdyn.app.commands_spacecraft import (
+    _cmd_array_modes,
+    _cmd_inertance,
+    _cmd_modify,
     _cmd_simulate,
 )
 from flexdyn.exceptions import FlexdynError

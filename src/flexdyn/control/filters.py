@@ -78,7 +78,7 @@ class Butterworth:
     Examples
     --------
     >>> f = Butterworth.from_time_constant(2, 0.2)
-    >>> round(abs(f.response(5.0)), 6)  # -3 dB at the cutoff 1/tau
+    >>> round(float(abs(f.response(5.0))), 6)  # -3 dB at the cutoff 1/tau
     0.707107
     """
 

@@ -333,6 +333,8 @@ def simulate(
 
     def thruster(t0: float, t1: float) -> list[tuple[float, float]]:
         """Breakpoints in [t0, t1) with the thruster torque on each piece."""
+        if t0 >= excitation_end or all(t1 <= p0 or t0 >= p1 for p0, p1 in pulses):
+            return [(t1 - t0, 0.0)]  # the usual case: no thruster edge or pulse in this piece
         cuts = {t0, t1}
         for p0, p1 in pulses:
             for tt in (p0, p1):
@@ -379,11 +381,12 @@ def simulate(
     h_wheel = 0.0
     for k in range(n_samples):  # the controller is sequential by nature: one sample at a time
         t = k * dt
-        theta = float(c[0] @ x)
-        acc = float(c[1] @ x + d[1] * torque_prev)  # sampled just before the new torque
+        y_out = c @ x
+        theta = float(y_out[0])
+        acc = float(y_out[1] + d[1] * torque_prev)  # sampled just before the new torque
         hist_theta[k], hist_acc[k] = theta, acc
         hist_q[k] = x[2::2]
-        theta_buffer = np.roll(theta_buffer, 1)
+        theta_buffer[1:] = theta_buffer[:-1]
         theta_buffer[0] = theta
         delayed = (1 - sens_frac) * theta_buffer[sens_whole] + sens_frac * theta_buffer[
             sens_whole + 1
@@ -393,12 +396,12 @@ def simulate(
         y = b0 * err + b1 * e_prev - a1 * y_prev
         e_prev, y_prev = err, y
         acc_f, zf = _sosfilt_step(sos, zf, acc / settings.g_milli_m_s2)
-        acc_buffer = np.roll(acc_buffer, 1)
+        acc_buffer[1:] = acc_buffer[:-1]
         acc_buffer[0] = acc_f
         u = y + settings.ground_gain_bits_per_mg * acc_buffer[n_delay_t]
         hist_u[k] = u
         saturated = abs(u) > params.pwm_max_bits
-        u_sat = float(np.clip(u, -params.pwm_max_bits, params.pwm_max_bits))
+        u_sat = min(max(u, -params.pwm_max_bits), params.pwm_max_bits)
         # modulator -> wheel torque pieces over this sample
         if settings.pwm_average:
             pieces = [(dt, params.wheel_gain_nm_per_v * params.pwm_gain_v_per_bit * u_sat)]

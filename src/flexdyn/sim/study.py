@@ -95,8 +95,9 @@ def run_experiment(
     loop = AttitudeLoop(params, ModifiedSpacecraft(sc, Accelerometer(*accel_xy_m), law))
     poles = loop.poles(n_modes=n_modes).flexible
     continuous = [_mode(z) for z in poles]
-    zd = sampled_loop(plant, params, settings).poles()
-    sd = np.log(zd.astype(complex)) / settings.sample_s
+    zd = np.asarray(sampled_loop(plant, params, settings).poles(), dtype=complex)
+    zd = zd[np.abs(zd) > 1e-12]  # z = 0: the pure sample delays, not modes
+    sd = np.log(zd) / settings.sample_s
     sd = sd[sd.imag > 0]
     predicted = [_mode(sd[int(np.argmin(np.abs(sd - z)))]) for z in poles]
     return Experiment(

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from flexdyn.app.sections.attitude import attitude_section, simulation_section
 from flexdyn.app.sections.autopilot import autopilot_section
 from flexdyn.app.sections.beam_modes import beam_modes_section
 from flexdyn.app.sections.blending import blending_section
@@ -26,4 +27,6 @@ SECTIONS: dict[str, tuple[str, Callable[[Vehicle], str]]] = {
     "inertance": ("Exact inertance of the spacecraft", inertance_section),
     "array_modes": ("Constrained and unconstrained modes", array_modes_section),
     "modification": ("Active modification by acceleration feedback", modification_section),
+    "attitude": ("Attitude control loop", attitude_section),
+    "simulation": ("Nonlinear sampled-data simulation", simulation_section),
 }

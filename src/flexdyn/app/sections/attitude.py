@@ -1,0 +1,149 @@
+"""Report sections: the attitude loop (filters, poles, margins, passive damper) and the simulation."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from flexdyn.app.html import figure, note, table
+from flexdyn.app.plots import plot_dampers, plot_filters, plot_simulation, to_svg
+from flexdyn.app.vehicle import Vehicle
+from flexdyn.exceptions import InputError
+
+__all__ = ["attitude_section", "simulation_section"]
+
+
+def _fmt(z: complex) -> str:
+    return f"{z.real:.5f} {z.imag:+.5f}j"
+
+
+def attitude_section(v: Vehicle) -> str:
+    """Rigid-controller poles: rigid craft, flexible craft, flexible craft with the inner loop."""
+    from flexdyn.app.commands_spacecraft import simulation_settings
+    from flexdyn.app.sections.spacecraft import ASSUMED
+    from flexdyn.control.attitude import AttitudeLoop
+    from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
+    from flexdyn.control.filters import Butterworth
+    from flexdyn.control.passive import damper_study
+
+    if v.attitude is None:
+        raise InputError(f"{v.path}: no [attitude] table")
+    d = v.require_arrays()
+    sc = d.spacecraft()
+    acc = Accelerometer(*(d.accelerometer_xy_m or (d.array.width_m / 2, d.array.length_m)))
+    s = simulation_settings(v)
+    butter = Butterworth.from_time_constant(s.filter_order, s.filter_tau_s)
+    filters = {m: butter.discrete(s.sample_s, m) for m in ("bilinear", "impulse", "zoh")}
+    parts = [
+        note(ASSUMED, kind="warning") if "assumed" in v.title.lower() else "",
+        figure(
+            to_svg(plot_filters(filters, butter)),
+            "Accelerometer anti-aliasing filter: analog Butterworth and its discrete equivalents.",
+        ),
+    ]
+    k_inner = 40.0 * v.attitude.pwm_gain_v_per_bit * v.attitude.wheel_gain_nm_per_v / s.g_milli_m_s2
+    filt = butter.to_control()
+    cases = [
+        ("flexible, no inner loop", FeedbackLaw()),
+        (
+            f"inner loop K = {k_inner:.3g} kg m, T = {s.ground_delay_s:g} s",
+            FeedbackLaw.from_lti(filt, gain_kg_m=k_inner, delay_s=s.ground_delay_s),
+        ),
+        (
+            f"inner loop K = {-k_inner:.3g} kg m, T = {s.ground_delay_s:g} s",
+            FeedbackLaw.from_lti(filt, gain_kg_m=-k_inner, delay_s=s.ground_delay_s),
+        ),
+    ]
+    base = AttitudeLoop(v.attitude, ModifiedSpacecraft(sc, acc, FeedbackLaw()))
+    rows = [
+        [
+            "rigid spacecraft",
+            ", ".join(_fmt(z) for z in base.rigid_poles() if z.imag >= 0),
+            "-",
+            "-",
+        ]
+    ]
+    for label, law in cases:
+        loop = AttitudeLoop(v.attitude, ModifiedSpacecraft(sc, acc, law))
+        lp = loop.poles(n_modes=5)
+        rows.append(
+            [
+                label,
+                ", ".join(_fmt(z) for z in lp.rigid if z.imag >= 0),
+                ", ".join(f"{-z.real / abs(z):+.4f}" for z in lp.flexible),
+                "yes" if lp.stable else "NO",
+            ]
+        )
+    parts.append(
+        table(
+            [
+                "configuration",
+                "rigid-controller poles (1/s)",
+                "damping of flexible modes 1-5",
+                "stable",
+            ],
+            rows,
+            caption=f"Attitude-loop poles, case {d.case} (certified counts)",
+        )
+    )
+    m = base.margins()
+    parts.append(
+        f"<p>Exact Nyquist margins (no inner loop): gain margin {m.gain_margin:.4g}, smallest phase "
+        f"margin {m.phase_margin_deg:.4g}&deg; over {m.gain_crossover_rad_s.size} gain crossings "
+        f"(the rigid-body crossover at {m.gain_crossover_rad_s[0]:.4g} rad/s).</p>"
+    )
+    study = damper_study(d.spacecraft("B"), np.geomspace(1e-3, 10.0, 50), n_modes=3)
+    parts.append("<h3>Passive tip damper (case C)</h3>")
+    parts.append(
+        figure(
+            to_svg(plot_dampers(study)),
+            "Damping ratio of the first three modes versus the tip damper.",
+        )
+    )
+    return "\n".join(parts)
+
+
+def simulation_section(v: Vehicle) -> str:
+    """A simulated thruster-pulse experiment: histories, identified against predicted modes."""
+    from flexdyn.app.commands_spacecraft import simulation_settings
+    from flexdyn.sim.study import run_experiment
+
+    if v.attitude is None:
+        raise InputError(f"{v.path}: no [attitude] table")
+    d = v.require_arrays()
+    acc = d.accelerometer_xy_m or (d.array.width_m / 2, d.array.length_m)
+    rows = []
+    parts = []
+    for case, gain in (("C", 0.0), ("C", -40.0)):
+        s = simulation_settings(v, ground_gain_bits_per_mg=gain)
+        exp = run_experiment(
+            d.spacecraft(case), acc, v.attitude, s, n_modes=int(v.simulation.get("modes", 5))
+        )
+        if gain == 0.0:
+            parts.append(
+                figure(
+                    to_svg(plot_simulation(exp.result, title=f"{v.title}, case {case}")),
+                    "Thruster pulses, then free decay under the attitude loop.",
+                )
+            )
+        for j, (p, i) in enumerate(zip(exp.predicted, exp.identified, strict=True)):
+            rows.append(
+                [
+                    f"{case}, Kbar = {gain:g}",
+                    j + 1,
+                    p["freq_hz"],
+                    i["freq_hz"],
+                    p["damping_ratio"],
+                    i["damping_ratio"],
+                ]
+            )
+        rows.append(
+            [f"{case}, Kbar = {gain:g}", "saturation (s)", exp.result.saturation_time_s, "", "", ""]
+        )
+    parts.append(
+        table(
+            ["run", "mode", "predicted Hz", "identified Hz", "predicted zeta", "identified zeta"],
+            rows,
+            caption="Modes identified from the simulated histories against the linear prediction",
+        )
+    )
+    return "\n".join(parts)
