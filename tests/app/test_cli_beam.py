@@ -58,3 +58,35 @@ def test_place_commands(capsys):
 def test_user_errors(capsys, argv, match):
     code, _, err = run(capsys, *argv)
     assert code == 2 and match in err
+
+
+def test_sweep_cli(capsys, tmp_path):
+    study = tmp_path / "s.toml"
+    from flexdyn.app.study_file import default_study_path
+
+    text = (
+        default_study_path()
+        .read_text()
+        .replace("samples = 20000", "samples = 500")
+        .replace("chunk_size = 5000", "chunk_size = 400")
+    )
+    study.write_text(text.replace('vehicle = "booster"', 'vehicle = "booster"'))
+    code, out, err = run(
+        capsys,
+        "sweep",
+        str(study),
+        "--out",
+        str(tmp_path / "r"),
+        "--json",
+        "--plot",
+        str(tmp_path / "h.png"),
+    )
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["cases"] == 1500 and 0 <= d["probability_unstable"] <= 1
+    lo, hi = d["probability_unstable_ci"]
+    assert lo <= d["probability_unstable"] <= hi
+    code, out, _ = run(capsys, "sweep", str(study), "--out", str(tmp_path / "r"), "--resume")
+    assert code == 0 and "0 computed" in out
+    code, _, err = run(capsys, "sweep", str(study), "--out", str(tmp_path / "r"))
+    assert code == 2 and "--resume" in err

@@ -32,13 +32,15 @@ def test_report_writes_index_and_pages(built):
         "blending",
         "modal_errors",
         "autopilot",
+        "sweeps",
     }
+    assert {p["name"] for p in summary["pages"]} == {"booster", "saturn_class", "hermes"}
 
 
 def test_rewrite_replaces_whole_folder(tmp_path, monkeypatch):
     """Rewriting replaces the folder whole and leaves no temporary folders behind."""
-    monkeypatch.setitem(sections.SECTIONS, "modal_errors", ("x", lambda v: "<p>x</p>"))
-    monkeypatch.setitem(sections.SECTIONS, "autopilot", ("y", lambda v: "<p>y</p>"))
+    for name in list(sections.SECTIONS):
+        monkeypatch.setitem(sections.SECTIONS, name, (name, lambda v: "<p>x</p>"))
     out = tmp_path / "rep"
     write_report(None, out)
     (out / "stale.txt").write_text("old")
@@ -51,8 +53,9 @@ def test_failing_analysis_is_shown_and_others_kept(tmp_path, monkeypatch):
     def broken(v):
         raise RuntimeError("deliberate failure")
 
+    for name in list(sections.SECTIONS):
+        monkeypatch.setitem(sections.SECTIONS, name, (name, lambda v: "<p>kept</p>"))
     monkeypatch.setitem(sections.SECTIONS, "blending", ("Blending", broken))
-    monkeypatch.setitem(sections.SECTIONS, "modal_errors", ("x", lambda v: "<p>kept</p>"))
     summary = write_report(None, tmp_path / "rep")
     page = (tmp_path / "rep" / "booster.html").read_text()
     assert "deliberate failure" in page and "Parameters" in page and "kept" in page
@@ -61,7 +64,7 @@ def test_failing_analysis_is_shown_and_others_kept(tmp_path, monkeypatch):
 
 
 def test_report_cli_json(tmp_path, capsys, monkeypatch):
-    for name in ("blending", "modal_errors", "autopilot"):
+    for name in list(sections.SECTIONS):
         monkeypatch.setitem(sections.SECTIONS, name, (name, lambda v: "<p>z</p>"))
     code = main(["report", "--out", str(tmp_path / "r"), "--json"])
     assert code == 0

@@ -27,7 +27,7 @@ def test_embedded_booster_in_si(booster):
     assert ap.damping_ratio == (0.005, 0.005)
     assert (ap.filter_break_rad_s, ap.servo_break_rad_s) == (17.5, 30.0)
     assert (ap.attitude_gain, ap.rate_ratio_s) == (0.75, 0.8025)
-    assert booster.analyses == ("blending", "modal_errors", "autopilot")
+    assert booster.analyses == ("blending", "modal_errors", "autopilot", "sweeps")
 
 
 @pytest.mark.parametrize(

@@ -176,7 +176,11 @@ def test_inner_loop_identified_against_sampled_prediction(hermes):
     exp = run_experiment(d.spacecraft("C"), d.accelerometer_xy_m, PARAMS, s, n_modes=5)
     assert exp.result.saturation_time_s == 0.0
     for p, i in zip(exp.predicted, exp.identified, strict=True):
-        assert i["freq_hz"] == pytest.approx(p["freq_hz"], rel=4e-3)  # AR(2) fit on q_n: 0.2 % on mode 1
+        assert i["freq_hz"] == pytest.approx(
+            p["freq_hz"], rel=4e-3
+        )  # AR(2) fit on q_n: 0.2 % on mode 1
         assert i["damping_ratio"] == pytest.approx(p["damping_ratio"], rel=0.05, abs=3e-4)
     for p, c in zip(exp.predicted, exp.continuous, strict=True):
-        assert c["freq_hz"] == pytest.approx(p["freq_hz"], rel=1e-2)  # sampling shifts mode 1 by 0.5 %
+        assert c["freq_hz"] == pytest.approx(
+            p["freq_hz"], rel=1e-2
+        )  # sampling shifts mode 1 by 0.5 %

@@ -31,6 +31,7 @@ from flexdyn.app.commands_spacecraft import (
     _cmd_modify,
     _cmd_simulate,
 )
+from flexdyn.app.commands_sweep import _cmd_sweep
 from flexdyn.exceptions import FlexdynError
 
 __all__ = ["main"]
@@ -233,6 +234,25 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="FILE", help="write the histories as CSV")
     _common(p, plot=True)
     p.set_defaults(run=_cmd_simulate)
+
+    p = sub.add_parser(
+        "sweep",
+        help="Monte Carlo and grid studies in batched chunks, locally or on a Dask cluster",
+        epilog="example: flexdyn sweep study.toml --workers 2 --out results --json",
+    )
+    p.add_argument(
+        "study", nargs="?", help="study file (default: the embedded booster Monte Carlo)"
+    )
+    p.add_argument(
+        "--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://10.0.0.5:8786"
+    )
+    p.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
+    p.add_argument("--out", default="sweep-results", help="results folder (default sweep-results)")
+    p.add_argument(
+        "--resume", action="store_true", help="keep finished chunks in --out, compute the rest"
+    )
+    _common(p, plot=True)
+    p.set_defaults(run=_cmd_sweep)
 
     p = sub.add_parser(
         "report",

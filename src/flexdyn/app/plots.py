@@ -11,7 +11,7 @@ import io
 import os
 import re
 from pathlib import Path
-from typing import cast
+from typing import Any, cast
 
 import matplotlib
 
@@ -32,6 +32,7 @@ from flexdyn.sim.attitude import SimulationResult
 from flexdyn.sim.extraction import ExtractionComparison
 from flexdyn.structures.modal import ModalModel
 from flexdyn.structures.spacecraft import ModeSet, Spacecraft
+from flexdyn.sweep.summary import SweepSummary
 
 FloatArray = NDArray[np.float64]
 
@@ -47,6 +48,7 @@ __all__ = [
     "plot_root_locus",
     "plot_sign_cases",
     "plot_simulation",
+    "plot_sweep",
     "resonance_grid",
     "save",
     "to_svg",
@@ -405,5 +407,29 @@ def plot_dampers(study: DamperStudy) -> Figure:
     )
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def plot_sweep(table: dict[str, NDArray[Any]], summary: SweepSummary, *, title: str = "") -> Figure:
+    """Distributions of the sweep's figures of merit."""
+    metrics = [k for k in table if k.startswith("m_") and k != "m_stable"]
+    fig, axes = plt.subplots(1, len(metrics), figsize=(3.4 * len(metrics), 3.4))
+    axes = np.atleast_1d(axes)
+    ok = np.asarray(table.get("error", np.array([""] * table["case"].size)), dtype=str) == ""
+    for ax, key in zip(axes, metrics, strict=True):
+        v = np.asarray(table[key], dtype=float)[ok]
+        v = v[np.isfinite(v)]
+        ax.hist(v, bins=60, color="C0", alpha=0.8)
+        if key == "m_max_real":
+            ax.axvline(0.0, color="C3", lw=1.2)
+        ax.set_title(key[2:], fontsize=9)
+        ax.grid(alpha=0.3)
+    lo, hi = summary.probability_unstable_ci
+    fig.suptitle(
+        f"{title}: P(unstable) = {summary.probability_unstable:.3%} [{lo:.3%}, {hi:.3%}], "
+        f"{summary.cases:,} cases",
+        fontsize=10,
+    )
     fig.tight_layout()
     return fig

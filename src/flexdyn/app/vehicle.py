@@ -45,6 +45,7 @@ ANALYSES = (
     "modification",
     "attitude",
     "simulation",
+    "sweeps",
 )
 
 #: Names of the vehicles shipped inside the package (``flexdyn/data``).
@@ -72,6 +73,7 @@ SETTINGS: dict[str, dict[str, tuple[str, str]]] = {
     "inertance": {"n_modes": ("int", "")},
     "attitude": {},
     "simulation": {},
+    "sweeps": {"samples": ("int", "")},
 }
 
 

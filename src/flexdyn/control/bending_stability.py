@@ -59,7 +59,11 @@ class BatchStability:
 
 
 def batch_stability(
-    params: PitchLoopParameters, error_coefficients: ArrayLike, *, gain: float | ArrayLike = 1.0
+    params: PitchLoopParameters,
+    error_coefficients: ArrayLike,
+    *,
+    gain: float | ArrayLike = 1.0,
+    per_mode: bool = True,
 ) -> BatchStability:
     """Closed-loop roots for many ``a`` vectors (and gains) in one batched eigenvalue call.
 
@@ -69,6 +73,9 @@ def batch_stability(
     error_coefficients : array_like, shape (..., n_modes)
     gain : float or array_like broadcasting with ``(...)``
         Loop-gain multipliers.
+    per_mode : bool
+        Also assign a root to each bending mode (``mode_real``; a small assignment per
+        case); False leaves ``mode_real`` as ``nan`` and is fully vectorised.
 
     Returns
     -------
@@ -91,6 +98,12 @@ def batch_stability(
     c = (c0 + a @ cj) * x[..., None]
     acl = amat - b[:, None] * c[..., None, :]
     poles = np.linalg.eigvals(acl).astype(complex)
+    if not per_mode:
+        return BatchStability(
+            poles=poles,
+            mode_real=np.full((*poles.shape[:-1], params.n_modes), np.nan),
+            max_real=np.max(poles.real, axis=-1),
+        )
     ref, names = base.open_loop_poles()
     bend = [k for k, name in enumerate(names) if name.startswith("bending") and ref[k].imag > 0]
     upper = np.where(poles.imag > 1e-9, poles, np.nan + 0j)

@@ -14,6 +14,7 @@ from flexdyn.app.sections.spacecraft import (
     inertance_section,
     modification_section,
 )
+from flexdyn.app.sections.sweep import sweep_section
 from flexdyn.app.vehicle import Vehicle
 
 __all__ = ["SECTIONS"]
@@ -29,4 +30,5 @@ SECTIONS: dict[str, tuple[str, Callable[[Vehicle], str]]] = {
     "modification": ("Active modification by acceleration feedback", modification_section),
     "attitude": ("Attitude control loop", attitude_section),
     "simulation": ("Nonlinear sampled-data simulation", simulation_section),
+    "sweeps": ("Monte Carlo sweep", sweep_section),
 }

@@ -1,0 +1,1 @@
+"""Studies at scale: Monte Carlo and grids, in batched chunks, on local processes or a Dask cluster."""

@@ -1,0 +1,114 @@
+"""Summaries of a sweep: probability of instability with its confidence interval, percentiles,
+worst cases and their parameters."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.stats import beta
+
+from flexdyn.exceptions import InputError
+
+__all__ = ["SweepSummary", "clopper_pearson", "summarize"]
+
+
+def clopper_pearson(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Exact (Clopper-Pearson) binomial confidence interval for ``k`` events in ``n`` trials."""
+    if n < 1:
+        return (0.0, 1.0)
+    a = 1 - confidence
+    lo = 0.0 if k == 0 else float(beta.ppf(a / 2, k, n - k + 1))
+    hi = 1.0 if k == n else float(beta.ppf(1 - a / 2, k + 1, n - k))
+    return lo, hi
+
+
+@dataclass(frozen=True, eq=False)
+class SweepSummary:
+    """The figures an engineer signs off on."""
+
+    cases: int
+    failed_cases: int
+    probability_unstable: float
+    probability_unstable_ci: tuple[float, float]
+    percentiles: dict[str, dict[str, float]]
+    worst: dict[str, list[dict[str, float]]]
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready summary."""
+        return {
+            "cases": self.cases,
+            "failed_cases": self.failed_cases,
+            "probability_unstable": self.probability_unstable,
+            "probability_unstable_ci": list(self.probability_unstable_ci),
+            "percentiles": self.percentiles,
+            "worst": self.worst,
+        }
+
+
+def summarize(
+    table: Mapping[str, NDArray[Any]],
+    parameters: Sequence[str],
+    *,
+    worst_by: Sequence[str] = (),
+    n_worst: int = 5,
+    confidence: float = 0.95,
+) -> SweepSummary:
+    """Summaries of a results table (see :func:`~flexdyn.sweep.run.load_results`).
+
+    ``stable`` (0/1) gives the probability of instability among the cases that ran;
+    each metric ``m_<name>`` gets its 1st, 50th, 95th, 99th percentiles and maximum;
+    ``worst_by`` metrics list their largest cases with the parameters.
+    """
+    if "case" not in table:
+        raise InputError("not a sweep table (no 'case' column)")
+    n = int(table["case"].size)
+    err = np.asarray(table.get("error", np.array([""] * n)), dtype=str)
+    ok = err == ""
+    pct: dict[str, dict[str, float]] = {}
+    for key, vals in table.items():
+        if not key.startswith("m_"):
+            continue
+        v = np.asarray(vals, dtype=float)[ok]
+        v = v[np.isfinite(v)]
+        if v.size:
+            q = np.percentile(v, [1, 50, 95, 99])
+            pct[key[2:]] = {
+                "p1": float(q[0]),
+                "p50": float(q[1]),
+                "p95": float(q[2]),
+                "p99": float(q[3]),
+                "max": float(v.max()),
+            }
+    if "m_stable" in table:
+        st = np.asarray(table["m_stable"], dtype=float)[ok]
+        k_unst = int(np.sum(st < 0.5))
+        n_ok = int(ok.sum())
+        prob = k_unst / n_ok if n_ok else float("nan")
+        ci = clopper_pearson(k_unst, n_ok, confidence)
+    else:
+        prob, ci = float("nan"), (float("nan"), float("nan"))
+    worst: dict[str, list[dict[str, float]]] = {}
+    for metric in worst_by:
+        v = np.asarray(table[f"m_{metric}"], dtype=float)
+        v = np.where(ok & np.isfinite(v), v, -np.inf)
+        idx = np.argsort(v)[::-1][:n_worst]
+        worst[metric] = [
+            {
+                "case": float(table["case"][i]),
+                metric: float(v[i]),
+                **{p: float(table[p][i]) for p in parameters},
+            }
+            for i in idx
+        ]
+    return SweepSummary(
+        cases=n,
+        failed_cases=int((~ok).sum()),
+        probability_unstable=prob,
+        probability_unstable_ci=ci,
+        percentiles=pct,
+        worst=worst,
+    )
