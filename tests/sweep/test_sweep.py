@@ -21,16 +21,15 @@ def small():
     return replace(study, n_samples=400, chunk_size=300)  # 3 gains x 400 = 1200 cases, 4 chunks
 
 
-def _same(a, b):
-    assert a.keys() == b.keys()
-    for k in a:
-        np.testing.assert_array_equal(a[k], b[k])
+def _same(a, b) -> bool:
+    """Bit-for-bit equal tables."""
+    return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
 
 
 def test_local_processes_identical(small, tmp_path):
     run_sweep(small, tmp_path / "one")
     run_sweep(small, tmp_path / "two", workers=2)
-    _same(load_results(tmp_path / "one"), load_results(tmp_path / "two"))
+    assert _same(load_results(tmp_path / "one"), load_results(tmp_path / "two"))
 
 
 @pytest.mark.slow
@@ -44,7 +43,7 @@ def test_dask_local_cluster_identical(small, tmp_path):
         distributed.Client(cluster) as client,
     ):
         run_sweep(small, tmp_path / "dask", scheduler=client)
-    _same(load_results(tmp_path / "local"), load_results(tmp_path / "dask"))
+    assert _same(load_results(tmp_path / "local"), load_results(tmp_path / "dask"))
 
 
 def test_killed_and_resumed_equals_uninterrupted(small, tmp_path):
@@ -56,7 +55,7 @@ def test_killed_and_resumed_equals_uninterrupted(small, tmp_path):
         run_sweep(small, tmp_path / "cut")
     again = run_sweep(small, tmp_path / "cut", resume=True)
     assert len(again.skipped) == 2 and len(again.computed) == small.n_chunks - 2
-    _same(load_results(tmp_path / "full"), load_results(tmp_path / "cut"))
+    assert _same(load_results(tmp_path / "full"), load_results(tmp_path / "cut"))
 
 
 class _RaisesOnCase:
