@@ -11,8 +11,8 @@ import pytest
 
 from flexdyn.app.vehicle import embedded_path, load_vehicle
 from flexdyn.control.attitude import AttitudeParameters
-from flexdyn.control.filters import Butterworth
 from flexdyn.sim.attitude import ModalPlant, SimulationSettings, identify_modes, simulate
+from flexdyn.sim.study import sampled_loop
 
 PARAMS = AttitudeParameters(57.2958, 0.25, 2.5, 105.0, 10.0, 0.05, 127.0, 0.0542327)
 
@@ -23,57 +23,10 @@ def hermes():
     return d, ModalPlant.from_spacecraft(d.spacecraft("C"), 5, accel_xy_m=d.accelerometer_xy_m)
 
 
-def _python_control_loop(plant, params, settings):
-    """The same linear loop assembled by python-control from its own discretisations."""
-    dt = settings.sample_s
-    a, b, c, d = plant.matrices()
-    pd = control.c2d(control.ss(a, b[:, None], c, d[:, None]), dt, method="zoh")
-    n = a.shape[0]
-    # the accelerometer is sampled just before the new torque: y_A = C_A x + D_A u_prev
-    aa = np.block([[pd.A, np.zeros((n, 1))], [np.zeros((1, n)), np.zeros((1, 1))]])
-    bb = np.vstack([pd.B, [[1.0]]])
-    cc = np.hstack([c, np.array([[0.0], [d[1]]])])
-    plant_d = control.ss(aa, bb, cc, np.zeros((2, 1)), dt, inputs="u", outputs=["theta", "acc"])
-    sensor = control.tf([params.sensor_gain], [1, 0], dt, inputs="theta", outputs="meas")
-    acea = control.c2d(
-        control.tf(
-            [params.acea_gain * params.acea_tau_s, params.acea_gain],
-            [params.acea_tau_s, params.acea_ratio],
-        ),
-        dt,
-        method="tustin",
-    )
-    acea = control.tf(-acea.num[0][0], acea.den[0][0], dt, inputs="meas", outputs="y_att")
-    filt = (
-        Butterworth.from_time_constant(settings.filter_order, settings.filter_tau_s)
-        .discrete(dt)
-        .to_control()
-    )
-    n_delay = round(settings.ground_delay_s / dt)
-    delay = control.tf([1.0], [1.0] + [0.0] * n_delay, dt)
-    acc_path = control.tf(
-        filt * delay * (settings.ground_gain_bits_per_mg / settings.g_milli_m_s2),
-        inputs="acc",
-        outputs="y_acc",
-    )
-    wheel = control.tf(
-        [params.wheel_gain_nm_per_v * params.pwm_gain_v_per_bit],
-        [1],
-        dt,
-        inputs="cmd",
-        outputs="tq",
-    )
-    cmd = control.summing_junction(["y_att", "y_acc"], "cmd", dt=dt)
-    total = control.summing_junction(["tq", "thr"], "u", dt=dt)
-    return control.interconnect(
-        [plant_d, sensor, acea, acc_path, wheel, cmd, total],
-        inputs="thr",
-        outputs=["theta", "acc", "cmd"],
-    )
-
-
 def test_linear_limit_matches_python_control(hermes):
-    """No saturation, no quantisation, averaged pulses, sample-aligned thruster pulses."""
+    """No saturation, no quantisation, averaged pulses, sample-aligned thruster pulses: the event
+    stepper (cached matrix exponentials, pulse and thruster edges) against python-control's own
+    ZOH discretisation, Tustin ACEA, interconnection and forced_response of the same loop."""
     _, plant = hermes
     params = replace(PARAMS, pwm_max_bits=1e12)
     s = SimulationSettings(
@@ -87,7 +40,7 @@ def test_linear_limit_matches_python_control(hermes):
         pulse_spacing_s=5.0,
     )
     res = simulate(plant, params, s)
-    sys = _python_control_loop(plant, params, s)
+    sys = sampled_loop(plant, params, s)  # python-control's c2d, tustin and interconnect
     t = res.t_s
     thr = np.zeros(t.size)
     for i in range(s.n_pulses):
