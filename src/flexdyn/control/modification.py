@@ -215,7 +215,6 @@ def delay_margin(
     spacing = math.pi / sc.transit_time_s
     w_top = omega_max_rad_s or 12 * spacing
     base = modified.with_law(modified.law.with_gain(0.0))
-    x = modified.accelerometer.x_m
     law = FeedbackLaw(modified.law.gain_kg_m, 0.0, modified.law.lti, modified.law.func)
     loop = modified.with_law(law)
 
@@ -238,7 +237,6 @@ def delay_margin(
         phase = np.angle(-xkr[0] / z[0])  # e^{-j w T} = -Z/(xKR)  =>  w T = arg(-xKR/Z)
         t = (phase % (2 * np.pi)) / w
         crossings.append((float(w), float(t)))
-    del x
     if not crossings:
         return DelayMargin(float("inf"), float("nan"), ())
     w_best, t_best = min(crossings, key=lambda c: c[1])

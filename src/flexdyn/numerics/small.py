@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["cond2_small", "frobenius_cond", "inv_small", "lambda_max_sym"]
+__all__ = ["cond2_small", "inv_small", "lambda_max_sym"]
 
 FloatArray = NDArray[np.float64]
 
@@ -62,13 +62,6 @@ def inv_small(h: FloatArray) -> tuple[FloatArray, FloatArray]:
         adj *= 1.0 / det
     inv = adj.T.reshape(h.shape)
     return inv, det.reshape(h.shape[:-2])
-
-
-def frobenius_cond(h: FloatArray, inv: FloatArray) -> FloatArray:
-    """``||h||_F ||h^-1||_F``, a cheap bound: ``cond_2 <= cond_F <= k cond_2`` for k x k."""
-    return np.asarray(
-        np.sqrt(np.einsum("...ij,...ij->...", h, h) * np.einsum("...ij,...ij->...", inv, inv))
-    )
 
 
 def lambda_max_sym(a: FloatArray) -> FloatArray:

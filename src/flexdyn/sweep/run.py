@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import json
 import os
-import traceback
 from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
@@ -225,7 +224,3 @@ def load_results(out_dir: str | os.PathLike[str]) -> dict[str, NDArray[Any]]:
     table = {k: np.concatenate([p[k] for p in parts]) for k in keys}
     order = np.argsort(table["case"], kind="stable")
     return {k: v[order] for k, v in table.items()}
-
-
-def describe_error() -> str:  # pragma: no cover - used in debugging only
-    return traceback.format_exc()
