@@ -231,14 +231,12 @@ def delay_margin(
         return np.asarray(np.log(np.abs(z) + 1e-300) - np.log(np.abs(xkr) + 1e-300))
 
     ws = bracket_roots(h, grid)
-    crossings = []
-    for w in ws:
-        z, xkr = parts(np.array([w]))
-        phase = np.angle(-xkr[0] / z[0])  # e^{-j w T} = -Z/(xKR)  =>  w T = arg(-xKR/Z)
-        t = (phase % (2 * np.pi)) / w
-        crossings.append((float(w), float(t)))
-    if not crossings:
+    if ws.size == 0:
         return DelayMargin(float("inf"), float("nan"), ())
+    z, xkr = parts(ws)  # all crossings in one evaluation
+    phase = np.angle(-xkr / z)  # e^{-j w T} = -Z/(xKR)  =>  w T = arg(-xKR/Z)
+    delays = (phase % (2 * np.pi)) / ws
+    crossings = list(zip(ws.tolist(), delays.tolist(), strict=True))
     w_best, t_best = min(crossings, key=lambda c: c[1])
     return DelayMargin(t_best, w_best, tuple(crossings))
 
