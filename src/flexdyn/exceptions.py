@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 __all__ = [
+    "ContourError",
     "ConvergenceError",
     "FlexdynError",
     "InputError",
@@ -49,3 +50,17 @@ class SingularLayoutError(FlexdynError, ValueError):
 
 class ConvergenceError(FlexdynError, ArithmeticError):
     """An iterative computation (root, eigenvalue, optimisation) that did not converge."""
+
+
+class ContourError(ConvergenceError):
+    """A zero of the function lies on, or closer than the sampling can resolve to, a contour.
+
+    Attributes
+    ----------
+    z : complex
+        Where on the contour the sampling stopped (move the contour away from it).
+    """
+
+    def __init__(self, message: str, *, z: complex) -> None:
+        super().__init__(message)
+        self.z = complex(z)

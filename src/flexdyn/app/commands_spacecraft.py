@@ -9,7 +9,7 @@ import numpy as np
 
 from flexdyn.app.commands import _save_plot, _write_text
 from flexdyn.app.vehicle import Vehicle, load_vehicle
-from flexdyn.exceptions import InputError
+from flexdyn.exceptions import ConvergenceError, InputError
 
 __all__ = [
     "_cmd_array_modes",
@@ -154,7 +154,7 @@ def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     ms = ModifiedSpacecraft(sc, Accelerometer(x, y), FeedbackLaw.delayed(0.0, args.delay))
     tr = track_modes(ms, gains, n_modes=args.modes)
     w_next = sc.modes("unconstrained", n=args.modes + 1).omega_rad_s[-1]
-    counts = []
+    counts: list[int | None] = []
     from flexdyn.app.progress import track
 
     steps = track(
@@ -162,11 +162,16 @@ def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         description="certifying",
         enabled=not (args.json or args.quiet),
     )
+    on_axis: list[int | None] = []
     for k, g in steps:  # one certified count per gain
         top = 0.5 * (float(np.max(np.abs(tr.roots[k]))) + float(w_next))
-        counts.append(
-            rhp_count(ms.with_law(ms.law.with_gain(float(g))), re_max=3.0, im_max=top).total
-        )
+        try:
+            c = rhp_count(ms.with_law(ms.law.with_gain(float(g))), re_max=3.0, im_max=top)
+            counts.append(c.total)
+            on_axis.append(c.on_axis)
+        except ConvergenceError:  # say so; never guess a count
+            counts.append(None)
+            on_axis.append(None)
     out = tr.to_dict()
     out.update(
         vehicle=v.name,
@@ -174,6 +179,7 @@ def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         case=case,
         accelerometer_m=[x, y],
         rhp_certified=counts,
+        rhp_on_axis=on_axis,
         modes_order="by frequency at zero gain",
     )
     if args.plot:
@@ -202,7 +208,19 @@ def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         "gains with every tracked mode stable: "
         + (", ".join(f"[{a:g}, {b:g}]" for a, b in ranges) if ranges else "none")
     )
-    lines.append(f"certified right-half-plane roots: min {min(counts)}, max {max(counts)}")
+    known = [c for c in counts if c is not None]
+    lines.append(
+        "certified right-half-plane roots: "
+        + (f"min {min(known)}, max {max(known)}" if known else "none certified")
+        + (
+            f"; {len(counts) - len(known)} gains could not be certified"
+            if len(known) < len(counts)
+            else ""
+        )
+    )
+    div = [float(g) for g, row in zip(tr.gains_kg_m, tr.divergent, strict=True) if row.any()]
+    if div:
+        lines.append(f"divergence (a real root s > 0) from K = {div[0]:g} kg m")
     return out, "\n".join(lines)
 
 

@@ -163,24 +163,33 @@ class BendingBranch:
         }
 
 
-def bending_branches(locus: RootLocus) -> tuple[BendingBranch, ...]:
-    """Classify the upper-half-plane bending branches of a pitch-loop root locus."""
+def bending_branches(locus: RootLocus, *, nominal: float = 1.0) -> tuple[BendingBranch, ...]:
+    """Classify the upper-half-plane bending branches of a pitch-loop root locus.
+
+    The verdict at the nominal gain is read at that exact gain, which the locus
+    must hold (:func:`~flexdyn.control.rootlocus.root_locus` always adds gain 1);
+    crossings are those of the upper-half-plane branch only (its conjugate crosses
+    at the same gain).
+    """
+    hit = np.flatnonzero(locus.gains == nominal)
+    if hit.size == 0:
+        raise InputError(
+            f"the root locus does not hold the nominal gain {nominal:g}; include it in its gains"
+        )
+    i1 = int(hit[0])
     out = []
-    i1 = int(np.argmin(np.abs(locus.gains - 1.0)))
     labels = sorted({lab for lab in locus.labels if lab.startswith("bending")})
     for lab in labels:
         idx = [k for k, name in enumerate(locus.labels) if name == lab]
         k = max(idx, key=lambda kk: locus.roots[0, kk].imag)  # the upper-half-plane one
         r = locus.roots[:, k]
-        gains = tuple(c.gain for c in locus.crossings if c.label == lab and c.omega_rad_s > 0)
-        first = min(
-            (c.gain for c in locus.crossings if c.label == lab and c.direction == "unstable"),
-            default=float("inf"),
-        )
+        mine = [c for c in locus.crossings if c.branch in (k, -1) and c.label == lab]
+        gains = tuple(c.gain for c in mine)
+        first = min((c.gain for c in mine if c.direction == "unstable"), default=float("inf"))
         if r[0].real > 0:
             first = 0.0
         verdict = (
-            "stays in the left half-plane" if np.isinf(first) else f"unstable from gain {first:.3g}"
+            "stays in the left half-plane" if np.isinf(first) else f"unstable from gain {first:.5g}"
         )
         out.append(
             BendingBranch(

@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from flexdyn.control.feedback import FeedbackLaw, ModifiedSpacecraft
 from flexdyn.exceptions import InputError
-from flexdyn.numerics.roots import Rectangle, argument_count, bracket_roots, continue_roots
+from flexdyn.numerics.roots import bracket_roots, continue_roots, half_plane_count
 
 __all__ = [
     "DelayMargin",
@@ -70,6 +70,22 @@ class RootTrack:
         """Strictly in the right half-plane."""
         return np.asarray(self.roots.real > self.neutral_tol * np.abs(self.roots))
 
+    @property
+    def divergent(self) -> NDArray[np.bool_]:
+        """Unstable and real (``s > 0``): the mode has collapsed through ``s = 0`` (divergence)."""
+        return np.asarray(
+            self.unstable & (np.abs(self.roots.imag) <= self.neutral_tol * np.abs(self.roots))
+        )
+
+    @property
+    def status(self) -> NDArray[np.str_]:
+        """Per gain and mode: ``"stable"``, ``"neutral"``, ``"flutter"`` or ``"divergence"``."""
+        out = np.full(self.roots.shape, "neutral", dtype="<U10")
+        out[self.stable] = "stable"
+        out[self.unstable] = "flutter"
+        out[self.divergent] = "divergence"
+        return out
+
     def stable_gain_ranges(self) -> list[tuple[float, float]]:
         """Gain intervals (between grid points) where every tracked root is strictly stable."""
         ok = np.all(self.stable, axis=1)
@@ -93,6 +109,7 @@ class RootTrack:
                 for j in range(self.roots.shape[1])
             ],
             "stable": [self.stable[:, j].tolist() for j in range(self.roots.shape[1])],
+            "status": [self.status[:, j].tolist() for j in range(self.roots.shape[1])],
             "stable_gain_ranges": self.stable_gain_ranges(),
         }
 
@@ -114,7 +131,10 @@ def track_modes(
     z0 = sc.modes("unconstrained", n=n_modes).roots
 
     def f(z: ComplexArray, k: float) -> ComplexArray:
-        return modified.with_law(modified.law.with_gain(k)).characteristic(z)
+        # one analytic scale (e^{-a l s}) everywhere: disc moments at branch points need it;
+        # the trivial zero at s = 0 divided out, so a mode that collapses onto it
+        # (divergence, K -> -I/x) meets its own conjugate there and leaves along the real axis
+        return modified.with_law(modified.law.with_gain(k)).characteristic(z, "right") / z
 
     roots = np.empty((g.size, n_modes), dtype=complex)
     pos, neg = g[g >= 0], g[g < 0][::-1]
@@ -122,7 +142,7 @@ def track_modes(
         if part.size == 0:
             continue
         path = np.concatenate([[0.0], part])
-        res = continue_roots(f, z0, path, scale=spacing)
+        res = continue_roots(f, z0, path, scale=spacing, conjugate=True)
         vals = res.roots[1:]
         roots[np.flatnonzero(sel)] = vals if part is pos else vals[::-1]
     return RootTrack(gains_kg_m=g, roots=roots, delay_s=modified.law.delay_s, open_loop=z0)
@@ -130,24 +150,31 @@ def track_modes(
 
 @dataclass(frozen=True)
 class RhpCount:
-    """Roots of the characteristic function with ``Re s > 0`` in a region, certified.
+    """Closed-loop roots right of, and on, the imaginary axis in a region, certified.
 
     Attributes
     ----------
     total : int
-        ``2 * upper + real`` (the roots come in conjugate pairs).
+        ``2 * upper + real``: roots with ``Re s > band`` (the roots come in conjugate pairs).
     upper : int
-        In ``0 < Re s < re_max``, ``0 < Im s < im_max``.
+        In ``band < Re s < re_max``, ``band < Im s < im_max``.
     real : int
-        On the positive real axis (divergence), ``0 < s < re_max``.
+        On the positive real axis (divergence), ``band < s < re_max``.
+    on_axis : int
+        Neutral roots, ``|Re s| <= band``, ``band < Im s < im_max`` (upper half only):
+        counted apart, never as unstable.
     region : tuple of float
-        ``(re_max, im_max)`` in 1/s.
+        ``(re_max, im_max)`` in 1/s, as certified (edges moved off roots, if any).
+    band : float
+        Half-width of the strip that counts as the imaginary axis, 1/s.
     """
 
     total: int
     upper: int
     real: int
+    on_axis: int
     region: tuple[float, float]
+    band: float
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready count."""
@@ -155,30 +182,45 @@ class RhpCount:
             "total": self.total,
             "upper": self.upper,
             "real": self.real,
+            "on_axis": self.on_axis,
             "re_max": self.region[0],
             "im_max": self.region[1],
+            "axis_band": self.band,
             "certified": True,
         }
 
 
-def rhp_count(modified: ModifiedSpacecraft, *, re_max: float, im_max: float) -> RhpCount:
+def rhp_count(
+    modified: ModifiedSpacecraft, *, re_max: float, im_max: float, axis_tol: float = 1e-9
+) -> RhpCount:
     """Certified count of closed-loop roots with ``Re s > 0`` in ``(0, re_max) x (-im_max, im_max)``.
 
-    The contour runs just right of the imaginary axis (at ``1e-9`` of the mode
-    spacing), with the analytic scaling ``e^{-a l s}``; a root closer to the axis
-    than that is reported through the ConvergenceError of the count.
+    Roots within ``axis_tol`` of the mode spacing of the imaginary axis are the
+    normal case of an undamped craft: they are counted apart as ``on_axis`` and never
+    as unstable (see :func:`flexdyn.numerics.roots.half_plane_count`). The contours use
+    the analytic scaling ``e^{-a l s}``.
+
+    Raises
+    ------
+    ConvergenceError
+        If the region cannot be certified (say so; do not guess a count).
     """
-    if re_max <= 0 or im_max <= 0:
-        raise InputError("re_max and im_max must be positive")
+    if not (re_max > 0 and im_max > 0 and np.isfinite(re_max) and np.isfinite(im_max)):
+        raise InputError(f"re_max and im_max must be positive and finite (got {re_max}, {im_max})")
     spacing = math.pi / modified.spacecraft.transit_time_s
-    eps = 1e-9 * spacing
 
     def g(z: ComplexArray) -> ComplexArray:
         return modified.characteristic(z, "right")
 
-    upper = argument_count(g, Rectangle(eps, re_max, eps, im_max))
-    real = argument_count(g, Rectangle(eps, re_max, -eps, eps))
-    return RhpCount(total=2 * upper + real, upper=upper, real=real, region=(re_max, im_max))
+    c = half_plane_count(g, re_max=re_max, im_max=im_max, band=axis_tol * spacing, h=1e-6 * spacing)
+    return RhpCount(
+        total=c.total,
+        upper=c.upper,
+        real=c.real,
+        on_axis=c.on_axis,
+        region=(c.re_max, c.im_max),
+        band=c.band,
+    )
 
 
 @dataclass(frozen=True)

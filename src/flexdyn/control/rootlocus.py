@@ -61,12 +61,16 @@ class BranchCrossing:
         Crossing frequency, rad/s.
     direction : {"unstable", "stable"}
         ``"unstable"`` when the branch enters the right half-plane.
+    branch : int
+        Column of :attr:`RootLocus.roots` that crosses (a conjugate pair shares a
+        label but not a column).
     """
 
     label: str
     gain: float
     omega_rad_s: float
     direction: str
+    branch: int = -1
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready crossing."""
@@ -75,6 +79,7 @@ class BranchCrossing:
             "gain": self.gain,
             "omega_rad_s": self.omega_rad_s,
             "direction": self.direction,
+            "branch": self.branch,
         }
 
 
@@ -145,8 +150,10 @@ def root_locus(
     a, b, c : array_like
         Open-loop state-space matrices, shapes ``(n, n)``, ``(n,)``, ``(n,)``.
     gains : array_like, optional
-        Initial gains (0 is added); refined adaptively. Default: 0 and
-        ``n_initial`` logarithmic values from ``x_max * 1e-4`` to ``x_max``.
+        Initial gains (0 is added, and the nominal gain 1 when it lies in the range,
+        so the locus holds the closed-loop roots at the true gain, not a neighbour);
+        refined adaptively. Default: 0 and ``n_initial`` logarithmic values from
+        ``x_max * 1e-4`` to ``x_max``.
     x_max : float
         Largest gain multiplier of the default grid.
     n_initial : int
@@ -175,6 +182,8 @@ def root_locus(
         g = np.unique(np.concatenate([[0.0], np.asarray(gains, dtype=float).ravel()]))
         if np.any(g < 0):
             raise InputError("root-locus gains must be >= 0")
+    if g[-1] >= 1.0:
+        g = np.unique(np.concatenate([g, [1.0]]))
     scale = max(1.0, float(np.max(np.abs(np.linalg.eigvals(am)))))
     eig = closed_loop_eigenvalues(am, bv, cv, g)
     bad = _bad_intervals(eig[:-1], eig[1:], move_fraction, scale)
@@ -289,6 +298,7 @@ def _crossings(
                     gain=float(0.5 * (lo + hi)),
                     omega_rad_s=float(abs(z_lo.imag)),
                     direction="unstable" if re[i + 1, k] > 0 else "stable",
+                    branch=k,
                 )
             )
     out.sort(key=lambda cr: cr.gain)
