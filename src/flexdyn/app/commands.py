@@ -305,6 +305,11 @@ def _cmd_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         min(args.n, 2 * b.nodes_m.size - 3), fixed=[("w", b.nodes_m[0]), ("theta", b.nodes_m[0])]
     )
     gamma, eff = clamped.participation()
+    norm, ref = v.beam_normalization or ("mass", None)
+    # the generalised masses in the vehicle's own normalisation, for every mode shown
+    gm = md.to_modal_model(
+        normalization="station" if norm == "station" else "mass", reference_station_m=ref
+    ).generalized_mass_kg
     d = {
         "vehicle": v.name,
         "n_elements": b.n_elements,
@@ -313,7 +318,10 @@ def _cmd_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         "rigid_modes": md.n_rigid,
         "frequencies_rad_s": md.omega_rad_s.tolist(),
         "frequencies_hz": md.freq_hz.tolist(),
-        "generalized_mass_kg": md.generalized_mass_kg.tolist(),
+        "generalized_mass_kg": gm.tolist(),
+        "normalization": norm
+        if norm == "mass"
+        else f"unit deflection at {ref if ref is not None else float(b.nodes_m[0]):g} m",
         "roundoff_estimate": md.roundoff_estimate.tolist(),
         "clamped_at_base": {
             "frequencies_hz": clamped.freq_hz.tolist(),
@@ -327,17 +335,22 @@ def _cmd_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         _save_plot(plot_mode_shapes(v.require_modes(), title=v.title), args.plot)
     lines = [
         f"{v.title}: {b.n_elements} elements, mass {b.total_mass_kg:,.0f} kg, cg at {b.cg_m:.2f} m, "
-        f"{md.n_rigid} rigid modes removed",
+        f"{md.n_rigid} rigid modes removed; shapes normalised to {d['normalization']}",
         " mode   rad/s      Hz    gen. mass (kg)   clamped Hz   eff. mass clamped (kg)",
     ]
-    gm = v.require_modes().generalized_mass_kg
     for j in range(md.omega_rad_s.size):
-        gmj = f"{gm[j]:14.4g}" if gm is not None and j < gm.size else " " * 14
         lines.append(
-            f" {j + 1:4d} {md.omega_rad_s[j]:8.4f} {md.freq_hz[j]:8.4f} {gmj}   "
+            f" {j + 1:4d} {md.omega_rad_s[j]:8.4f} {md.freq_hz[j]:8.4f} {gm[j]:14.4g}   "
             f"{clamped.freq_hz[j]:10.4f}   {eff[j]:14.4g}"
         )
     return d, "\n".join(lines)
+
+
+def _worst_text(value: float) -> str:
+    """A worst-error cell: the number, ``unbounded`` (singular layout in the box) or ``n/a``."""
+    if np.isnan(value):
+        return "n/a"
+    return "unbounded" if np.isinf(value) else f"{value:.4g}"
 
 
 def _cmd_place(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
@@ -375,12 +388,13 @@ def _cmd_place(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     d = r.to_dict()
     lines = [
         f"{args.criterion}: {r.method} search, {r.n_evaluated:,} of {r.n_combinations:,} layouts scored",
-        " rank  stations (m)                 score       noise     cond   worst error",
+        " rank  stations (m)                 score       noise     cond   worst error"
+        + (f" (+-{100 * args.box:g} %)" if args.box else ""),
     ]
     for k in range(r.score.size):
         st = ", ".join(f"{x:g}" for x in r.stations_m[k])
         lines.append(
             f" {k + 1:4d}  {st:<26} {r.score[k]:10.4g} {r.noise_gain[k]:9.4f} "
-            f"{r.condition_number[k]:8.3g} {r.worst_error[k]:10.4g}"
+            f"{r.condition_number[k]:8.3g} {_worst_text(float(r.worst_error[k])):>10}"
         )
     return d, "\n".join(lines)

@@ -101,6 +101,9 @@ class Vehicle:
         Pitch-loop parameters, if the file has an ``[autopilot]`` section.
     beam, beam_modes : Beam, BeamModes or None
         The finite-element beam and its modes when ``[structure] type = "beam"``.
+    beam_normalization : tuple or None
+        ``(normalization, reference_station_m)`` of the beam's modal model
+        (``"mass"`` or ``"station"``), so every view of its modes uses one scaling.
     arrays : SpacecraftDescription or None
         Hub and membrane arrays when ``[structure] type = "membrane-arrays"``.
     settings : mapping
@@ -127,6 +130,7 @@ class Vehicle:
     analyses: tuple[str, ...] = ()
     beam: Beam | None = None
     beam_modes: BeamModes | None = None
+    beam_normalization: tuple[str, float | None] | None = None
     arrays: SpacecraftDescription | None = None
     settings: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     attitude: AttitudeParameters | None = None
@@ -346,7 +350,7 @@ class _Reader(_StructureReaders):
                 attitude=self.attitude_table(doc),
                 simulation=self.simulation_table(doc),
             )
-        modes, beam, beam_modes = self.structure(st)
+        modes, beam, beam_modes, beam_norm = self.structure(st)
         sensors = self.table(doc, "sensors")
         kind = self.text(sensors, "sensors", "kind", "attitude")
         if kind not in SENSOR_KINDS:
@@ -379,6 +383,7 @@ class _Reader(_StructureReaders):
             analyses=tuple(analyses),
             beam=beam,
             beam_modes=beam_modes,
+            beam_normalization=beam_norm,
             settings=settings,
             source=self.text(head, "vehicle", "source", ""),
             raw=doc,
@@ -476,7 +481,9 @@ class _Reader(_StructureReaders):
             out[analysis] = vals
         return out
 
-    def structure(self, t: Mapping[str, Any]) -> tuple[ModalModel, Beam | None, BeamModes | None]:
+    def structure(
+        self, t: Mapping[str, Any]
+    ) -> tuple[ModalModel, Beam | None, BeamModes | None, tuple[str, float | None] | None]:
         kind = self.text(t, "structure", "type", "modal-table")
         if kind == "beam":
             return self.beam(t)
@@ -511,6 +518,7 @@ class _Reader(_StructureReaders):
                 damping_ratio=zeta,
                 names=tuple(names) if names else model.names,
             ),
+            None,
             None,
             None,
         )

@@ -32,7 +32,9 @@ class _StructureReaders:
     table: Any
     where: Any
 
-    def beam(self, t: Mapping[str, Any]) -> tuple[ModalModel, Beam, BeamModes]:
+    def beam(
+        self, t: Mapping[str, Any]
+    ) -> tuple[ModalModel, Beam, BeamModes, tuple[str, float | None]]:
         s = "structure"
         x = self.qtys(t, s, "stations", "[length]")
         assert x is not None
@@ -93,7 +95,7 @@ class _StructureReaders:
             )
         except InputError as exc:
             raise InputError(f"{self.label}: [structure] {exc}") from exc
-        return model, beam, modes
+        return model, beam, modes, (norm, ref)
 
     def spacecraft_vehicle(
         self,

@@ -47,7 +47,10 @@ class PlacementResult:
     score : ndarray, shape (top,)
         The criterion of each layout.
     noise_gain, condition_number, worst_error : ndarray, shape (top,)
-        Every figure for the ranked layouts (``worst_error`` nan for accelerometers).
+        Every figure for the ranked layouts: ``worst_error`` is the exact worst display
+        bound over the error box (``inf`` when the box holds a singular layout), computed
+        for the ranked layouts whatever the criterion; nan (not applicable) for
+        accelerometers or without a nose station.
     criterion : str
     method : {"exhaustive", "optimiser"}
     n_evaluated : int
@@ -130,6 +133,12 @@ class _Scorer:
         if worst and self.kind != "accel":
             werr = self.worst(idx)
         return noise, cond, werr
+
+    def ranked_worst(self, idx: NDArray[np.intp], werr: FloatArray, worst: bool) -> FloatArray:
+        """The worst error of the ranked layouts: computed for them when the search did not."""
+        if worst or self.kind == "accel" or self.nose is None or idx.shape[0] == 0:
+            return werr
+        return self.worst(idx)
 
     def worst(self, idx: NDArray[np.intp]) -> FloatArray:
         assert self.nose is not None
@@ -227,7 +236,7 @@ def place_sensors(
             score=score[order],
             noise_gain=noise[order],
             condition_number=cond[order],
-            worst_error=werr[order],
+            worst_error=scorer.ranked_worst(combos[order], werr[order], worst),
             criterion=criterion,
             method="exhaustive",
             n_evaluated=n_comb,
@@ -285,7 +294,7 @@ def _optimise(
         score=np.array([b[1] for b in best]),
         noise_gain=noise,
         condition_number=cond,
-        worst_error=werr,
+        worst_error=scorer.ranked_worst(idx, werr, worst),
         criterion=criterion,
         method="optimiser",
         n_evaluated=len(seen),

@@ -412,7 +412,8 @@ class MembraneArray:
 
         The boundary equations with ``theta = 0`` have the null vector
         ``(A, B) = (z_r, eps q P)`` (rigid root: ``(1, 0)``, i.e. ``sin(Omega* y / l)``);
-        the shape is scaled to a largest absolute value of 1.
+        the shape is scaled so that its largest value along the array is ``+1``
+        (a real shape for an undamped array, whatever the phase of the null vector).
         """
         y = np.asarray(y_m, dtype=float)
         k = 12.0 / self.width_m**2
@@ -428,5 +429,6 @@ class MembraneArray:
             coef_a, coef_b = z_r, q * self.tension_n
         shape = coef_a * np.sinh(q * y) + coef_b * np.cosh(q * y)
         dense = np.linspace(0.0, self.length_m, 257)
-        peak = np.max(np.abs(coef_a * np.sinh(q * dense) + coef_b * np.cosh(q * dense)))
+        values = coef_a * np.sinh(q * dense) + coef_b * np.cosh(q * dense)
+        peak = values[int(np.argmax(np.abs(values)))]
         return np.asarray(shape / peak)

@@ -61,6 +61,25 @@ class Appendage(Protocol):
         ...
 
 
+def _nearest_other(r: ComplexArray, pool: ComplexArray, *, same: bool) -> FloatArray:
+    """Distance from each root to the nearest root of ``pool`` (excluding itself when ``same``).
+
+    Roots are ordered by frequency, so the nearest lies among the neighbours in that
+    order: two on each side are checked (linear in the number of roots).
+    """
+    order = np.argsort(pool.imag)
+    srt = pool[order]
+    pos = np.searchsorted(srt.imag, r.imag)
+    best = np.full(r.size, np.inf)
+    for off in (-2, -1, 0, 1, 2):
+        j = np.clip(pos + off, 0, srt.size - 1)
+        d = np.abs(srt[j] - r)
+        if same:
+            d = np.where(d == 0, np.inf, d)
+        best = np.minimum(best, d)
+    return best
+
+
 @dataclass(frozen=True, eq=False)
 class ModeSet:
     """Poles or zeros of the whole-vehicle inertance.
@@ -361,24 +380,47 @@ class Spacecraft:
         ``1/I_e = (1/I) [1 + sum k_n s^2/(s^2 + w_n^2)]`` (theory §9). Real parts are returned.
         """
         r = np.asarray(roots, dtype=complex)
-        if r.size == 0:
-            return np.zeros(0)
-        gaps = np.abs(r[:, None] - r[None, :]) + np.diag(np.full(r.size, np.inf))
-        near = np.minimum(gaps.min(axis=1), np.abs(r))
-        other = self.modes_other(kind, r)
-        if other.size:
-            near = np.minimum(near, np.min(np.abs(r[:, None] - other[None, :]), axis=1))
-        rad = 0.3 * near
-        theta = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
-        pts = r[:, None] + rad[:, None] * np.exp(1j * theta)[None, :]
-        fun = self.inertance(pts) if kind == "constrained" else 1.0 / self.inertance(pts)
-        res = np.mean(fun * (pts - r[:, None]), axis=1)  # residue in s
-        lim = 2.0 * r * res  # (s^2 - r^2) f -> 2 r Res; s^2 + w^2 with r = j w
+        lim = 2.0 * r * self.residues(kind, r)  # (s^2 - r^2) f -> 2 r Res; s^2 + w^2 with r = j w
         i_tot = self.rigid_inertia_kg_m2
         w2 = -(r**2)
         if kind == "constrained":
             return np.asarray((lim / (i_tot * w2)).real)
         return np.asarray((-i_tot * lim / w2).real)
+
+    def residues(self, kind: Kind, roots: ArrayLike) -> ComplexArray:
+        """Complex residues of ``I_e`` (constrained) or ``1/I_e`` (unconstrained) at the roots.
+
+        A 64-point trapezoidal rule on a circle of 0.3 times the distance to the
+        nearest other root of either kind (exponentially accurate). Linear in the
+        number of roots: the neighbours are found in frequency order.
+
+        Parameters
+        ----------
+        kind : {"constrained", "unconstrained"}
+        roots : array_like of complex, shape (n,)
+            Upper-half-plane roots, 1/s.
+
+        Returns
+        -------
+        ndarray of complex, shape (n,)
+            kg m^2 / s (constrained) or 1/(kg m^2 s) (unconstrained).
+        """
+        r = np.asarray(roots, dtype=complex)
+        if r.size == 0:
+            return np.zeros(0, dtype=complex)
+        near = np.minimum(_nearest_other(r, r, same=True), np.abs(r))
+        other = self.modes_other(kind, r)
+        if other.size:
+            near = np.minimum(near, _nearest_other(r, other, same=False))
+        rad = 0.3 * near
+        theta = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
+        out = np.empty(r.size, dtype=complex)
+        for lo in range(0, r.size, 512):  # blocks keep the (n, 64) evaluation small
+            rb, radb = r[lo : lo + 512], rad[lo : lo + 512]
+            pts = rb[:, None] + radb[:, None] * np.exp(1j * theta)[None, :]
+            fun = self.inertance(pts) if kind == "constrained" else 1.0 / self.inertance(pts)
+            out[lo : lo + 512] = np.mean(fun * (pts - rb[:, None]), axis=1)
+        return out
 
     def modes_other(self, kind: Kind, roots: ComplexArray) -> ComplexArray:
         """Roots of the other kind near the given ones (for contour radii); empty if not needed."""
@@ -462,19 +504,50 @@ class Spacecraft:
     def truncation_error(
         self, constrained: ModeSet, n_values: Sequence[int], omega_rad_s: ArrayLike
     ) -> FloatArray:
-        """Largest relative error ``|I_N - I_e| / |I_e|`` over ``omega`` of each N-mode truncation."""
-        w = np.asarray(omega_rad_s, dtype=float)
-        exact = self.inertance(1j * w)
-        out = []
-        for n_modes in n_values:  # a handful of N; each response is one batched evaluation
-            k = constrained.gains[:n_modes]
-            wn = constrained.omega_rad_s[:n_modes]
-            s2 = -(w**2)
-            approx = self.rigid_inertia_kg_m2 * (
-                1 - np.sum(k[:, None] * s2 / (s2 + wn[:, None] ** 2), axis=0)
-            )
-            out.append(float(np.max(np.abs(approx - exact) / np.abs(exact))))
-        return np.asarray(out)
+        """Largest relative error ``|I_N - I_e| / |I_e|`` over ``omega`` of each N-mode truncation.
+
+        ``I_N(s) = I + s^2 sum_{n<=N} [rho_n/(s - p_n) + conj(rho_n)/(s - conj p_n)]``
+        with ``rho_n = Res_{p_n} I_e / p_n^2``: the Mittag-Leffler expansion of
+        ``(I_e(s) - I)/s^2``, exact in the limit for damped craft too (it reduces to
+        ``I [1 - sum K_n s^2/(s^2 + W_n^2)]`` without damping); its tail falls as ``N^-3``.
+        """
+        s = 1j * np.asarray(omega_rad_s, dtype=float)
+        return np.asarray(
+            [
+                float(np.max(np.abs(e)))
+                for e in self.truncation_error_at(constrained, n_values, s)
+            ]
+        )
+
+    def truncation_error_at(
+        self, constrained: ModeSet, n_values: Sequence[int], s: ArrayLike
+    ) -> list[ComplexArray]:
+        """Complex relative errors ``(I_N - I_e)/I_e`` at any ``s`` (see :meth:`truncation_error`).
+
+        Parameters
+        ----------
+        constrained : ModeSet
+            At least ``max(n_values)`` constrained modes.
+        n_values : sequence of int
+        s : array_like of complex, shape (m,)
+            1/s; away from the poles.
+
+        Returns
+        -------
+        list of ndarray of complex, each shape (m,)
+        """
+        s = np.atleast_1d(np.asarray(s, dtype=complex))
+        if max(n_values) > constrained.roots.size or min(n_values) < 1:
+            raise InputError(f"N must be between 1 and {constrained.roots.size} (modes given)")
+        exact = self.inertance(s)
+        p = constrained.roots
+        rho = self.residues("constrained", p) / p**2
+        terms = s**2 * (
+            rho[:, None] / (s[None, :] - p[:, None])
+            + np.conj(rho)[:, None] / (s[None, :] - np.conj(p)[:, None])
+        )
+        partial = self.rigid_inertia_kg_m2 + np.cumsum(terms, axis=0)
+        return [(partial[n - 1] - exact) / exact for n in n_values]
 
     def frequency_response(self, omega_rad_s: ArrayLike):
         """The exact ``I_e(j omega)`` as a python-control ``FrequencyResponseData``."""
