@@ -310,6 +310,7 @@ def _cmd_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     gm = md.to_modal_model(
         normalization="station" if norm == "station" else "mass", reference_station_m=ref
     ).generalized_mass_kg
+    assert gm is not None  # the beam's modal model always carries them
     d = {
         "vehicle": v.name,
         "n_elements": b.n_elements,
