@@ -229,9 +229,7 @@ def test_undamped_constrained_shapes_are_real(craft):
         assert np.max(shape.real) == pytest.approx(1.0, abs=5e-3)
         ref = np.sin(c.w_star[k] * y / y[-1])
         ref = ref / np.max(np.abs(np.sin(c.w_star[k] * np.linspace(0, 1, 257))))
-        np.testing.assert_allclose(
-            shape.real, ref * np.sign(ref[np.argmax(np.abs(ref))]), atol=1e-10
-        )
+        np.testing.assert_allclose(shape.real * np.sign(shape.real @ ref), ref, atol=1e-10)
 
 
 def test_rhp_count_refuses_when_it_cannot_certify(craft):

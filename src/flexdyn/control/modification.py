@@ -230,16 +230,35 @@ class DelayMargin:
     Attributes
     ----------
     delay_s : float
-        ``inf`` when no delay does.
+        ``inf`` when no delay does (within the band searched).
     omega_rad_s : float
         Frequency of that crossing.
     crossings : tuple of (float, float)
         Every ``(omega, smallest delay)`` where ``|Z(j w)| = |x K R(j w)|``.
+    omega_max_rad_s : float
+        Top of the band searched, rad/s.
+    converged : bool
+        False when doubling the band finds a smaller delay: the acceleration loop
+        does not roll off, crossings recur at higher modes and the exact margin
+        shrinks with the band; add a roll-off filter to the law, or read the margin
+        as that of the band only.
     """
 
     delay_s: float
     omega_rad_s: float
     crossings: tuple[tuple[float, float], ...]
+    omega_max_rad_s: float = float("nan")
+    converged: bool = True
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready margin."""
+        return {
+            "delay_s": self.delay_s,
+            "omega_rad_s": self.omega_rad_s,
+            "omega_max_rad_s": self.omega_max_rad_s,
+            "converged": self.converged,
+            "crossings": [list(c) for c in self.crossings],
+        }
 
 
 def delay_margin(
@@ -251,11 +270,20 @@ def delay_margin(
     ``|Z| = |x K R|``; at each such frequency the delay follows from the phase,
     ``T = arg(-x K R / Z) / w`` (mod ``2 pi / w``). Meaningful when the loop without
     delay is stable; for an undamped spacecraft its roots sit on the axis and the
-    margin is that of the first crossing found.
+    margin is that of the first crossing found. The band is searched on a grid of
+    1/64 of the mode spacing and searched again to twice its top: a smaller delay
+    there means the margin has not converged (the loop gain does not roll off), and
+    :attr:`DelayMargin.converged` says so.
     """
     sc = modified.spacecraft
     spacing = math.pi / sc.transit_time_s
     w_top = omega_max_rad_s or 12 * spacing
+    if not (np.isfinite(w_top) and w_top > 0):
+        raise InputError(f"omega_max_rad_s must be positive and finite, got {w_top}")
+    if w_top > 2000 * spacing:
+        raise InputError(
+            f"omega_max_rad_s = {w_top:g} rad/s spans more than 2000 modes; choose a smaller band"
+        )
     base = modified.with_law(modified.law.with_gain(0.0))
     law = FeedbackLaw(modified.law.gain_kg_m, 0.0, modified.law.lti, modified.law.func)
     loop = modified.with_law(law)
@@ -266,21 +294,27 @@ def delay_margin(
         xkr = loop.characteristic(s, "none") - z  # x K R
         return z, xkr
 
-    grid = np.linspace(1e-4 * spacing, w_top, 4000)
-
     def h(w: FloatArray) -> FloatArray:
         z, xkr = parts(w)
         return np.asarray(np.log(np.abs(z) + 1e-300) - np.log(np.abs(xkr) + 1e-300))
 
-    ws = bracket_roots(h, grid)
-    if ws.size == 0:
-        return DelayMargin(float("inf"), float("nan"), ())
-    z, xkr = parts(ws)  # all crossings in one evaluation
-    phase = np.angle(-xkr / z)  # e^{-j w T} = -Z/(xKR)  =>  w T = arg(-xKR/Z)
-    delays = (phase % (2 * np.pi)) / ws
-    crossings = list(zip(ws.tolist(), delays.tolist(), strict=True))
+    def search(lo: float, hi: float) -> list[tuple[float, float]]:
+        grid = np.linspace(lo, hi, max(64, int(64 * (hi - lo) / spacing)) + 1)
+        ws = bracket_roots(h, grid)
+        if ws.size == 0:
+            return []
+        z, xkr = parts(ws)  # all crossings in one evaluation
+        phase = np.angle(-xkr / z)  # e^{-j w T} = -Z/(xKR)  =>  w T = arg(-xKR/Z)
+        delays = (phase % (2 * np.pi)) / ws
+        return list(zip(ws.tolist(), delays.tolist(), strict=True))
+
+    crossings = search(1e-4 * spacing, w_top)
+    beyond = search(w_top, 2 * w_top)
+    if not crossings:
+        return DelayMargin(float("inf"), float("nan"), (), w_top, not beyond)
     w_best, t_best = min(crossings, key=lambda c: c[1])
-    return DelayMargin(t_best, w_best, tuple(crossings))
+    converged = not beyond or min(c[1] for c in beyond) >= t_best
+    return DelayMargin(t_best, w_best, tuple(crossings), w_top, converged)
 
 
 @dataclass(frozen=True, eq=False)

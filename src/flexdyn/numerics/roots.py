@@ -607,12 +607,17 @@ class ContinuationResult:
     branch_points : tuple of float
         Parameters of the steps across which two roots met (a double root) and
         were re-seeded from the roots of a small disc.
+    mates : ndarray of complex, shape (n_params, n_roots)
+        With ``conjugate=True``: where root ``k`` met its own conjugate and both
+        became real, the other (smaller) real root, followed from then on; nan
+        elsewhere. The pair is an over-critical mode (or a divergent one).
     """
 
     params: FloatArray
     roots: ComplexArray
     substeps: int
     branch_points: tuple[float, ...]
+    mates: ComplexArray | None = None
 
 
 def _separation(z: ComplexArray, scale: float, conjugate: bool) -> tuple[FloatArray, IntArray]:
@@ -639,8 +644,12 @@ def _reseed_pair(
     h: float,
     conjugate: bool,
     tol: float,
-) -> ComplexArray | None:
-    """Both roots of a close pair at the new parameter from a certified disc, or ``None``."""
+) -> tuple[ComplexArray, complex | None] | None:
+    """Both roots of a close pair at the new parameter from a certified disc, or ``None``.
+
+    Returns the new roots and, when a root met its own conjugate and both are now
+    real, the other real root (its *mate*).
+    """
     zi = pred[i]
     zj = np.conj(zi) if j < 0 else pred[j]
     centre = 0.5 * (zi + zj)
@@ -664,21 +673,28 @@ def _reseed_pair(
         # two real roots: follow the larger (divergence when it is positive)
         larger = np.array([complex(float(np.max(found.real)), 0.0)])
         new = upper[:1] if upper.size else larger
+        mate = None if upper.size else complex(float(np.min(found.real)), 0.0)
         idx = [i]
     else:
         a, b = found
         same = abs(a - zi) + abs(b - zj) <= abs(a - zj) + abs(b - zi)
         new = np.array([a, b] if same else [b, a])
+        mate = None
         idx = [i, j]
     gap = float(np.min(np.abs(found[:, None] - found[None, :]) + np.diag([np.inf, np.inf])))
     try:  # polish: quadratic convergence once the pair is resolved
         if gap > 1e-6 * scale:
             new = newton(g, new, tol=tol, max_step=gap / 3, h=h)
+            if mate is not None:
+                mate = complex(newton(g, np.array([mate]), tol=tol, max_step=gap / 3, h=h)[0])
     except ConvergenceError:
         pass
+    if j < 0 and not np.any(upper):  # real roots of a real function stay real
+        new = new.real + 0j
+        mate = None if mate is None else complex(mate.real, 0.0)
     out = pred.copy()
     out[idx] = new
-    return out
+    return out, mate
 
 
 def continue_roots(
@@ -741,6 +757,8 @@ def continue_roots(
     p = float(p_out[0])
     substeps = 0
     branches: list[float] = []
+    mates = np.full(z.size, np.nan + 0j)
+    mates_out = np.full((p_out.size, z.size), np.nan + 0j)
 
     for k in range(1, p_out.size):
         target = float(p_out[k])
@@ -765,7 +783,10 @@ def continue_roots(
                 except ConvergenceError:
                     ok = False
                 if ok:
-                    break
+                    new_mates = _follow_mates(g, mates, z_new, tol=tol, h=h)
+                    if new_mates is not None:
+                        break
+                    ok = False
                 i = int(np.argmin(sep))
                 if sep[i] < 0.3 * scale:  # a close pair: re-seed it from a certified disc
                     seeded = _reseed_pair(
@@ -780,6 +801,7 @@ def continue_roots(
                         tol=tol,
                     )
                     if seeded is not None:
+                        seeded, mate = seeded
                         rest = np.ones(z.size, dtype=bool)
                         rest[[i] if partner[i] < 0 else [i, int(partner[i])]] = False
                         try:
@@ -788,8 +810,12 @@ def continue_roots(
                                     g, pred[rest], tol=tol, max_step=sep[rest] / 3, h=h
                                 )
                             z_new, ok = seeded, True
-                            branches.append(p_new)
-                            break
+                            new_mates = _follow_mates(g, mates, z_new, tol=tol, h=h)
+                            if new_mates is not None:
+                                if mate is not None:
+                                    new_mates[i] = mate
+                                branches.append(p_new)
+                                break
                         except ConvergenceError:
                             pass
                 step *= 0.5
@@ -799,9 +825,33 @@ def continue_roots(
                     f"roots near {z.round(6).tolist()[:4]}"
                 )
             prev_z, prev_p = z, p
-            z, p = z_new, p_new
+            z, p, mates = z_new, p_new, new_mates
             substeps += 1
         out[k] = z
+        mates_out[k] = mates
     return ContinuationResult(
-        params=p_out, roots=out, substeps=substeps, branch_points=tuple(sorted(set(branches)))
+        params=p_out,
+        roots=out,
+        substeps=substeps,
+        branch_points=tuple(sorted(set(branches))),
+        mates=mates_out,
     )
+
+
+def _follow_mates(
+    g: ComplexFunction, mates: ComplexArray, z: ComplexArray, *, tol: float, h: float
+) -> ComplexArray | None:
+    """The mates (second real roots) polished at the new parameter; ``None`` if one is lost."""
+    have = np.isfinite(mates)
+    out = mates.copy()
+    if not np.any(have):
+        return out
+    cap = np.abs(mates[have] - z[have]) / 3
+    try:
+        new = newton(g, mates[have], tol=tol, max_step=cap, h=h)
+    except ConvergenceError:
+        return None
+    if np.any(np.abs(new - mates[have]) > cap + 1e-12):
+        return None
+    out[have] = new.real + 0j
+    return out

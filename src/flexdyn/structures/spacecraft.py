@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from flexdyn.exceptions import ConvergenceError, InputError
-from flexdyn.numerics.roots import Rectangle, argument_count, bracket_roots, newton
+from flexdyn.numerics.roots import Rectangle, argument_count, bracket_roots, continue_roots, newton
 from flexdyn.structures.membrane import MembraneArray
 
 __all__ = ["Appendage", "ModeSet", "Spacecraft", "SpacecraftDescription"]
@@ -95,6 +95,9 @@ class ModeSet:
         True when an argument-principle count equals the number of roots found.
     transit_time_s : float
         ``a l`` of the first appendage (``w* = a l omega``).
+    mates : ndarray of complex, shape (n,), optional
+        For an over-critical mode (two real roots ``r_1 > r_2``, in ``roots`` and here),
+        its faster root ``r_2``; nan for oscillatory modes.
     """
 
     kind: str
@@ -102,11 +105,23 @@ class ModeSet:
     gains: FloatArray
     certified: bool
     transit_time_s: float
+    mates: ComplexArray | None = None
+
+    @property
+    def overdamped(self) -> NDArray[np.bool_]:
+        """Modes that are over-critical (two real roots)."""
+        if self.mates is None:
+            return np.zeros(self.roots.size, dtype=bool)
+        return np.asarray(np.isfinite(self.mates))
 
     @property
     def omega_rad_s(self) -> FloatArray:
-        """Undamped natural frequencies ``|s_n|``, rad/s."""
-        return np.asarray(np.abs(self.roots))
+        """Undamped natural frequencies ``|s_n|``, rad/s (``sqrt(r_1 r_2)`` when over-critical)."""
+        w = np.abs(self.roots)
+        if self.mates is not None:
+            over = self.overdamped
+            w = np.where(over, np.sqrt(np.abs(self.roots * np.where(over, self.mates, 1))), w)
+        return np.asarray(w)
 
     @property
     def freq_hz(self) -> FloatArray:
@@ -115,8 +130,13 @@ class ModeSet:
 
     @property
     def damping_ratio(self) -> FloatArray:
-        """``-Re s / |s|``."""
-        return np.asarray(-self.roots.real / np.abs(self.roots))
+        """``-Re s / |s|``; ``-(r_1 + r_2) / (2 sqrt(r_1 r_2)) > 1`` when over-critical."""
+        z = np.asarray(-self.roots.real / np.abs(self.roots))
+        if self.mates is not None:
+            over = self.overdamped
+            r2 = np.where(over, self.mates, 0).real
+            z = np.where(over, -(self.roots.real + r2) / (2 * self.omega_rad_s), z)
+        return np.asarray(z)
 
     @property
     def w_star(self) -> FloatArray:
@@ -132,6 +152,7 @@ class ModeSet:
             "damping_ratio": self.damping_ratio.tolist(),
             "gain": self.gains.tolist(),
             "roots": [[float(z.real), float(z.imag)] for z in self.roots],
+            "overdamped": self.overdamped.tolist(),
             "certified": self.certified,
         }
 
@@ -246,14 +267,30 @@ class Spacecraft:
 
     @property
     def undamped(self) -> bool:
-        """True when no appendage has a damper (roots on the imaginary axis)."""
+        """True when no appendage has a damper (roots on the imaginary axis).
+
+        Membrane arrays say so by their dampers; any other appendage is undamped when
+        its inertance is real on the imaginary axis (checked at a few frequencies).
+        """
         for a, _ in self.appendages:
-            if (
-                getattr(a, "tip_damper_nms_rad", 0.0) > 0
-                or getattr(a, "root_damper_nms_rad", 0.0) > 0
-            ):
+            if isinstance(a, MembraneArray):
+                if a.tip_damper_nms_rad > 0 or a.root_damper_nms_rad > 0:
+                    return False
+                continue
+            w = np.array([0.37, 1.1, 2.9, 7.3]) * math.pi / a.transit_time_s
+            val = np.asarray(a.inertance(1j * w), dtype=complex)
+            if np.any(np.abs(val.imag) > 1e-9 * np.maximum(np.abs(val), 1e-300)):
                 return False
         return True
+
+    @property
+    def _scalable_damping(self) -> bool:
+        """Every damped appendage is a membrane array, whose dampers can be scaled to zero."""
+        return all(
+            isinstance(a, MembraneArray)
+            or Spacecraft(self.hub_inertia_kg_m2, ((a, c),)).undamped
+            for a, c in self.appendages
+        )
 
     def _undamped_version(self) -> Spacecraft:
         apps = []
@@ -297,16 +334,21 @@ class Spacecraft:
                     break
                 w_top *= 1.5
             roots = np.asarray(1j * (omegas if n is None else omegas[:n]), dtype=np.complex128)
-        else:
+            mates = np.full(roots.size, np.nan + 0j)
+        elif self._scalable_damping:
             base = self._undamped_version().modes(kind, n=n, omega_max_rad_s=omega_max_rad_s)
-            roots = self._continue_damping(kind, base.roots, spacing)
-        certified = self._certify(kind, roots, spacing)
+            roots, mates = self._continue_damping(kind, base.roots, spacing)
+        else:  # a damped appendage of the user's: seeds from the minima of |f| on the axis
+            roots = self._roots_from_minima(kind, n, w_top, spacing)
+            mates = np.full(roots.size, np.nan + 0j)
+        certified = self._certify(kind, roots, mates, spacing)
         return ModeSet(
             kind=kind,
             roots=roots,
             gains=self.gains(kind, roots),
             certified=certified,
             transit_time_s=self.transit_time_s,
+            mates=mates,
         )
 
     def _func(self, kind: Kind, scale: Any = "auto") -> Callable[[Any], ComplexArray]:
@@ -330,17 +372,63 @@ class Spacecraft:
 
         return bracket_roots(g, grid)
 
-    def _continue_damping(self, kind: Kind, seeds: ComplexArray, spacing: float) -> ComplexArray:
-        """Newton continuation from the undamped roots as the dampers grow from 0 to their values."""
-        z = np.asarray(seeds, dtype=complex)
+    def _continue_damping(
+        self, kind: Kind, seeds: ComplexArray, spacing: float
+    ) -> tuple[ComplexArray, ComplexArray]:
+        """Continuation from the undamped roots as the dampers grow from 0 to their values.
+
+        A mode that turns over-critical (its root meets its conjugate on the negative
+        real axis) is followed onto the real axis: its slower real root takes its place
+        and the faster one is returned as its mate (nan for oscillatory modes).
+        """
         full = self
         undamped = self._undamped_version()
-        steps = 8
-        for t in np.linspace(0.0, 1.0, steps + 1)[1:]:
-            craft = full._scaled_damping(t, undamped)
-            f = craft._func(kind)
-            z = newton(f, z, max_step=0.25 * spacing, h=1e-6 * spacing)
-        return z[np.argsort(np.abs(z))]
+
+        def f(z: ComplexArray, t: float) -> ComplexArray:
+            return full._scaled_damping(t, undamped)._func(kind, "left")(z)
+
+        res = continue_roots(
+            f,
+            np.asarray(seeds, dtype=complex),
+            np.linspace(0.0, 1.0, 9),
+            scale=spacing,
+            conjugate=True,
+        )
+        z, mates = (
+            res.roots[-1],
+            (res.mates[-1] if res.mates is not None else np.full(seeds.size, np.nan + 0j)),
+        )
+        z = np.where(np.isfinite(mates), z.real + 0j, z)
+        order = np.argsort(np.abs(z))
+        return z[order], mates[order]
+
+    def _roots_from_minima(
+        self, kind: Kind, n: int | None, w_top: float, spacing: float
+    ) -> ComplexArray:
+        """Damped roots without a damping knob: Newton from each local minimum of ``|f(j w)|``.
+
+        Light or moderate damping leaves a minimum of the mode function on the axis
+        below each root; the certification count afterwards says whether any was missed.
+        """
+        f = self._func(kind, "left")
+        h = 1e-6 * spacing
+        for _ in range(8):
+            grid = np.arange(1e-6 * spacing, w_top + spacing / 64, spacing / 64)
+            mag = np.abs(f(1j * grid))
+            k = np.flatnonzero((mag[1:-1] < mag[:-2]) & (mag[1:-1] <= mag[2:])) + 1
+            found = np.zeros(0, dtype=complex)
+            if k.size:
+                z = newton(f, 1j * grid[k] - 1e-3 * spacing, max_step=0.25 * spacing, h=h)
+                z = z[(z.imag > 1e-9 * spacing) & (z.real < 0.1 * spacing)]
+                z = z[np.argsort(z.imag)]
+                keep = np.concatenate([[True], np.diff(z.imag) > 1e-7 * spacing]) if z.size else []
+                found = z[keep]
+            if n is None or found.size >= n:
+                return np.asarray(found if n is None else found[:n], dtype=np.complex128)
+            w_top *= 1.5
+        raise ConvergenceError(
+            f"found {found.size} of {n} damped {kind} modes from the minima of the mode function"
+        )
 
     def _scaled_damping(self, t: float, undamped: Spacecraft) -> Spacecraft:
         apps = []
@@ -354,20 +442,45 @@ class Spacecraft:
             apps.append((a, c))
         return replace(self, appendages=tuple(apps))
 
-    def _certify(self, kind: Kind, roots: ComplexArray, spacing: float) -> bool:
-        """Argument-principle count of zeros of the mode function in windows along the axis."""
+    def _certify(
+        self, kind: Kind, roots: ComplexArray, mates: ComplexArray, spacing: float
+    ) -> bool:
+        """Argument-principle counts of the mode function's zeros in windows along the axis.
+
+        Oscillatory roots are counted in windows above the real axis; over-critical
+        modes (two real roots each) in a band around the negative real axis.
+        """
         if roots.size == 0:
             return True
-        w = np.abs(roots.imag)
-        edges = np.concatenate([[0.5 * w[0]], 0.5 * (w[1:] + w[:-1]), [w[-1] + 0.5 * spacing]])
-        depth = max(0.1 * spacing, 1.5 * float(np.max(-roots.real, initial=0.0)))
+        real = np.isfinite(mates)
+        osc = roots[~real]
+        every = np.concatenate([roots, mates[real]])
+        depth = max(0.1 * spacing, 1.5 * float(np.max(-every.real, initial=0.0)))
         # one analytic scale for every contour: none inside |Re a l s| < 1, else e^{-lambda}
         f = self._func(kind, "none" if depth * self.transit_time_s < 1.0 else "left")
-        per = 16
-        count = 0
-        for i in range(0, w.size, per):  # windows of 16 roots keep each contour short
-            lo, hi = edges[i], edges[min(i + per, w.size)]
-            count += argument_count(f, Rectangle(-depth, 0.1 * spacing, lo, hi))
+        w = np.abs(osc.imag)
+        floor = 0.5 * float(w[0]) if w.size else 0.5 * spacing
+        try:
+            count = 0
+            if np.any(real):  # a band around the negative real axis holds the real pairs
+                gap = 0.5 * float(np.min(np.abs(every[np.abs(every.imag) < floor].real)))
+                pairs = argument_count(f, Rectangle(-depth, -gap, -floor, floor))
+                if pairs != 2 * int(np.sum(real)):
+                    return False
+                count += int(np.sum(real))
+                # the small box at the origin holds only the mode function's trivial zero, if any
+                f0 = abs(complex(f(np.array([0j]))[0]))
+                trivial = int(f0 <= 1e-12 * abs(complex(f(np.array([gap + 0j]))[0])))
+                if argument_count(f, Rectangle(-gap, 0.1 * spacing, -floor, floor)) != trivial:
+                    return False
+            if w.size:
+                edges = np.concatenate([[floor], 0.5 * (w[1:] + w[:-1]), [w[-1] + 0.5 * spacing]])
+                per = 16
+                for i in range(0, w.size, per):  # windows of 16 roots keep each contour short
+                    lo, hi = edges[i], edges[min(i + per, w.size)]
+                    count += argument_count(f, Rectangle(-depth, 0.1 * spacing, lo, hi))
+        except ConvergenceError:
+            return False
         return count == roots.size
 
     # ---------------------------------------------------------------- gains
@@ -513,10 +626,7 @@ class Spacecraft:
         """
         s = 1j * np.asarray(omega_rad_s, dtype=float)
         return np.asarray(
-            [
-                float(np.max(np.abs(e)))
-                for e in self.truncation_error_at(constrained, n_values, s)
-            ]
+            [float(np.max(np.abs(e))) for e in self.truncation_error_at(constrained, n_values, s)]
         )
 
     def truncation_error_at(
