@@ -30,12 +30,18 @@ def test_exact_poles_against_truncated_pade_model(hermes, case):
     loop = AttitudeLoop(PARAMS, ModifiedSpacecraft(sc, acc, FeedbackLaw()))
     lp = loop.poles(n_modes=5)
     assert lp.certified
-    if case == "A":
-        return  # undamped: no truncated modal model (damping needs the exact roots)
     u = sc.modes("unconstrained", n=20)
     tp = loop.truncated_poles(u, 20)
+    # undamped (A): the modal model is exact bar truncation, so the poles agree to round-off,
+    # including the marginal instability Re s ~ +4.8e-6 of mode 1 that the sensor delay causes;
+    # damped (C): the modal model's real gains miss the damping's phase, about 1e-3
+    tol = 1e-9 if case == "A" else 2e-3
     for z in np.concatenate([lp.rigid, lp.flexible]):
-        assert np.min(np.abs(tp - z)) < 2e-3 * max(abs(z), 0.05)
+        assert np.min(np.abs(tp - z)) < tol * max(abs(z), 0.05)
+    if case == "A":
+        near = tp[np.argmin(np.abs(tp - lp.flexible[0]))]
+        assert lp.flexible[0].real == pytest.approx(4.765e-6, rel=1e-3)
+        assert near.real == pytest.approx(lp.flexible[0].real, rel=1e-6)
 
 
 def test_rigid_controller_poles_and_margins(hermes):

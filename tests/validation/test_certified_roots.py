@@ -240,3 +240,55 @@ def test_rhp_count_refuses_when_it_cannot_certify(craft):
             lambda z: ms.characteristic(z, "right") * np.nan, re_max=1.0, im_max=2.0, band=1e-9
         )
     assert math.isfinite(rhp_count(ms, re_max=1.0, im_max=2.0).band)
+
+
+# ---------------------------------------------------------------- item 6: where numerics gave up
+def test_delay_margin_says_when_it_depends_on_the_band():
+    """Constant-gain acceleration feedback never rolls off: the margin shrank from 9.7 ms to 23 us
+    as the band grew, unflagged. It is now flagged; with a second-order roll-off it converges and
+    does not depend on the band."""
+    import control
+
+    from flexdyn.control.modification import delay_margin
+
+    d = load_vehicle(embedded_path("hermes")).require_arrays()
+    sc, acc = d.spacecraft("C"), Accelerometer(*d.accelerometer_xy_m)
+    raw = ModifiedSpacecraft(sc, acc, FeedbackLaw.constant(20.0))
+    assert not delay_margin(raw).converged
+    lp = control.tf([1.0], [0.5, 1.0]) ** 2
+    rolled = ModifiedSpacecraft(sc, acc, FeedbackLaw.from_lti(lp, gain_kg_m=20.0))
+    a, b = delay_margin(rolled), delay_margin(rolled, omega_max_rad_s=150.0)
+    assert a.converged and b.converged
+    assert a.delay_s == pytest.approx(b.delay_s, rel=1e-9)
+    at = rolled.with_law(FeedbackLaw.from_lti(lp, gain_kg_m=20.0, delay_s=a.delay_s))
+    g = at.characteristic(np.array([1j * a.omega_rad_s]))
+    assert abs(g[0]) < 1e-8 * abs(at.characteristic(np.array([1.01j * a.omega_rad_s]))[0])
+
+
+def test_over_critical_tip_damper_against_the_fe_pencil():
+    """c't = 3 N m s/rad, beyond critical (1.38): mode 1 is two real roots; modes() gives both,
+    certified, and each is an eigenvalue of the FE model's quadratic pencil (it failed or hung)."""
+    from dataclasses import replace
+
+    from scipy.linalg import eig
+
+    d = load_vehicle(embedded_path("hermes")).require_arrays()
+    sc0 = d.spacecraft("C")
+    arr = replace(sc0.appendages[0][0], tip_damper_nms_rad=3.0)
+    sc = replace(sc0, appendages=((arr, 2),))
+    u = sc.modes("unconstrained", n=4)
+    assert u.certified and u.overdamped.tolist() == [True, False, False, False]
+    assert u.damping_ratio[0] > 1 and np.all(u.damping_ratio[1:] < 1)
+    r1, r2 = u.roots[0], u.mates[0]
+    assert r1.imag == 0 and r2.imag == 0 and r2.real < r1.real < 0
+    m, cm, kk = membrane_fe.assemble(arr, 24)
+    m = m.copy()
+    m[0, 0] += 12.0 / arr.width_m**2 * sc.hub_inertia_kg_m2 / 2
+    n = m.shape[0]
+    ev = eig(
+        np.block([[np.zeros((n, n)), np.eye(n)], [-kk, -cm]]),
+        np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), m]]),
+        right=False,
+    )
+    for z in (r1, r2, *u.roots[1:]):
+        assert np.min(np.abs(ev - z)) < 1e-7 * abs(z)

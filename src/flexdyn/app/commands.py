@@ -211,10 +211,14 @@ def _cmd_errors(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         f"{mcd['display_bound_median']:.4f}, 95 % {mcd['display_bound_p95']:.4f}, "
         f"99 % {mcd['display_bound_p99']:.4f}",
     ]
+    how = {
+        "vertices": "exact, vertex enumeration",
+        "vertex-search": "a lower bound: vertex search",
+        "least-squares-search": "a lower bound: least-squares layout, vertices and local search",
+    }[wc.method]
     if np.isfinite(wc.bound):
-        lines.append(
-            f"exact worst case over the +-{pct:g} % box: {wc.bound:.4f} (vertex enumeration)"
-        )
+        word = "exact worst case" if wc.certified else "worst case found"
+        lines.append(f"{word} over the +-{pct:g} % box: {wc.bound:.4f} ({how})")
     else:
         lines.append(
             f"exact worst case over the +-{pct:g} % box: unbounded (the box contains a singular "

@@ -789,7 +789,7 @@ def continue_roots(
                     ok = False
                 i = int(np.argmin(sep))
                 if sep[i] < 0.3 * scale:  # a close pair: re-seed it from a certified disc
-                    seeded = _reseed_pair(
+                    reseed = _reseed_pair(
                         g,
                         z,
                         pred,
@@ -800,8 +800,8 @@ def continue_roots(
                         conjugate=conjugate,
                         tol=tol,
                     )
-                    if seeded is not None:
-                        seeded, mate = seeded
+                    if reseed is not None:
+                        seeded, mate = reseed
                         rest = np.ones(z.size, dtype=bool)
                         rest[[i] if partner[i] < 0 else [i, int(partner[i])]] = False
                         try:

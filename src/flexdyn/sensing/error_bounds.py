@@ -193,14 +193,17 @@ class WorstCase:
         0-based mode of the maximum.
     a : ndarray, shape (n_modes,)
         Error coefficients there.
-    method : {"vertices", "vertex-search"}
+    method : {"vertices", "vertex-search", "least-squares-search"}
         ``"vertices"``: exact (every vertex evaluated, sign of the determinant
         checked); ``"vertex-search"``: coordinate ascent over vertices from
-        random starts (a lower bound, for boxes with too many vertices).
+        random starts (a lower bound, for boxes with too many vertices);
+        ``"least-squares-search"``: more gyros than ``n + 1``, vertices plus a
+        bounded local search inside the box (a lower bound).
     certified : bool
         True when the result is proven the maximum.
     min_abs_det_ratio : float
-        ``min |det| / |det(nominal)|`` over the vertices: how close the box comes to singular.
+        ``min |det| / |det(nominal)|`` over the vertices: how close the box comes to
+        singular (least-squares layouts: the same ratio of smallest singular values).
     vertex_max : float
         The largest display bound at a vertex (equal to ``bound`` unless the box
         holds a singular layout, when it is what a vertex-only search would report).
@@ -273,6 +276,12 @@ def worst_case(
     if np.any(lo > hi) or np.any(lo <= -1):
         raise InputError("need -1 < lower <= upper for every slope error")
     free = np.flatnonzero((hi > lo).ravel())
+    if psi.ndim != 2 or psi.shape[0] < psi.shape[1] + 1:
+        raise InputError(
+            f"slopes must be (n_sensors, n_modes) with n_sensors >= n_modes + 1; got {psi.shape}"
+        )
+    if psi.shape[0] > psi.shape[1] + 1:
+        return _least_squares_worst(psi, nose, lo, hi, free, max_vertices, n_starts, seed)
     det0 = float(np.linalg.det(_psi_matrix(psi)))
     if free.size <= np.log2(max_vertices):
         bits = np.array(list(itertools.product((0, 1), repeat=free.size)), dtype=bool)
@@ -309,6 +318,72 @@ def worst_case(
             vertex_max=vertex_max,
         )
     return _vertex_search(psi, nose, lo, hi, free, n_starts, seed, det0)
+
+
+def _least_squares_worst(
+    psi: FloatArray,
+    nose: FloatArray,
+    lo: FloatArray,
+    hi: FloatArray,
+    free: NDArray[np.intp],
+    max_vertices: int,
+    n_starts: int,
+    seed: int,
+) -> WorstCase:
+    """Worst case of a least-squares layout (more gyros than ``n + 1``): a lower bound.
+
+    The least-squares error coefficients are not linear-fractional in each slope, so
+    the maximum over the box need not sit at a vertex: the vertices (all, or a random
+    sample of ``n_starts * 64``) are evaluated and the best few polished by bounded
+    L-BFGS-B over the box. Nearness to singular is the smallest singular value of
+    ``[1 psi]`` over the points tried, relative to the nominal one.
+    """
+    from scipy.optimize import minimize
+
+    rng = np.random.default_rng(seed)
+    lo_f, hi_f = lo.ravel(), hi.ravel()
+    if free.size <= min(np.log2(max_vertices), 16):
+        bits = np.array(list(itertools.product((0, 1), repeat=free.size)), dtype=bool)
+    else:
+        bits = rng.random((n_starts * 64, free.size)) < 0.5
+    err = np.tile(lo_f, (bits.shape[0], 1))
+    err[:, free] = np.where(bits, hi_f[free], lo_f[free])
+
+    def bound(e: FloatArray) -> FloatArray:
+        c = error_coefficients(
+            psi, psi * (1 + e.reshape(-1, *psi.shape)), nose_slopes=nose, on_singular="nan"
+        )
+        return np.asarray(np.nan_to_num(c.display_bound, nan=np.inf))
+
+    b = bound(err)
+    pts = [err[k] for k in np.argsort(-b)[: min(8, b.size)]]
+    best_b, best_e = float(np.max(b)), err[int(np.argmax(b))]
+    if np.isfinite(best_b):
+        for e0 in pts:  # local ascent inside the box from the best vertices
+            res = minimize(
+                lambda x: -float(bound(np.where(np.isin(np.arange(x.size), free), x, lo_f))[0]),
+                e0,
+                method="L-BFGS-B",
+                bounds=list(zip(lo_f, hi_f, strict=True)),
+            )
+            if -res.fun > best_b:
+                best_b, best_e = float(-res.fun), np.asarray(res.x)
+    sv0 = float(np.linalg.svd(_psi_matrix(psi), compute_uv=False)[-1])
+    tried = np.concatenate([err, best_e[None]])
+    sv = np.linalg.svd(_psi_matrix(psi * (1 + tried.reshape(-1, *psi.shape))), compute_uv=False)
+    e_best = best_e.reshape(psi.shape)
+    coef = error_coefficients(psi, psi * (1 + e_best), nose_slopes=nose, on_singular="nan")
+    assert coef.display is not None
+    return WorstCase(
+        bound=best_b,
+        errors=e_best,
+        mode=int(np.nanargmax(np.abs(coef.display))) if np.isfinite(best_b) else 0,
+        a=coef.a,
+        method="least-squares-search",
+        certified=False,
+        min_abs_det_ratio=float(np.min(sv[:, -1]) / sv0),
+        vertex_max=float(np.max(b)),
+    )
 
 
 def _psi_matrix(s: FloatArray) -> FloatArray:

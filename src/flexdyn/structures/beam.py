@@ -20,7 +20,7 @@ Sign convention of the output (NASA TN D-3109): the slope of the
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Literal
 
@@ -192,14 +192,31 @@ class Beam:
         """A beam from distributions tabulated at stations, meshed into ``n_elements``.
 
         Properties are interpolated linearly at element mid-points; the
-        tabulated stations and the lumped-mass stations are kept as nodes.
+        tabulated stations and the lumped-mass and spring stations are kept as
+        nodes. Nodes closer together than ``1e-6`` of the length (a mass at
+        "40 m" on a beam of "131.2336 ft", 40.0000013 m) are merged into one,
+        the beam's ends and the tabulated stations taking precedence, so that
+        unit round-off never makes a sliver element.
         """
         x = np.asarray(x_m, dtype=float)
         if x.ndim != 1 or x.size < 2 or np.any(np.diff(x) <= 0):
             raise InputError("distribution stations must be at least 2 strictly increasing values")
         base = np.linspace(x[0], x[-1], max(n_elements, 1) + 1)
-        extra = [lm.x_m for lm in lumped] + [s.x_m for s in springs]
-        nodes = np.unique(np.concatenate([base, x, extra]))
+        tol = 1e-6 * float(x[-1] - x[0])
+
+        def snap(v: float) -> float:  # a station within tol of an end is on that end
+            return (
+                float(x[0])
+                if abs(v - x[0]) <= tol
+                else float(x[-1])
+                if abs(v - x[-1]) <= tol
+                else v
+            )
+
+        lumped = [replace(lm, x_m=snap(lm.x_m)) for lm in lumped]
+        springs = [replace(sp, x_m=snap(sp.x_m)) for sp in springs]
+        extra = np.asarray([lm.x_m for lm in lumped] + [sp.x_m for sp in springs], dtype=float)
+        nodes = _merge_close([x, extra, base], tol)
         mid = 0.5 * (nodes[1:] + nodes[:-1])
 
         def at(v: ArrayLike | None, name: str) -> FloatArray | None:
@@ -455,3 +472,24 @@ class Beam:
         except Exception as exc:
             raise ConvergenceError(f"beam eigen-solution did not converge ({exc})") from exc
         return w2, vec
+
+
+def _merge_close(groups: Sequence[ArrayLike], tol: float) -> FloatArray:
+    """Sorted union of node sets, merging nodes closer than ``tol`` into one.
+
+    Groups are in order of precedence: of two close nodes, the one of the earlier
+    group is kept.
+    """
+    vals = np.concatenate([np.asarray(g, dtype=float).ravel() for g in groups])
+    prio = np.concatenate([np.full(np.size(g), k) for k, g in enumerate(groups)])
+    order = np.lexsort((prio, vals))
+    kept: list[float] = []
+    kept_prio: list[int] = []
+    for v, p in zip(vals[order].tolist(), prio[order].tolist(), strict=True):
+        if kept and v - kept[-1] <= tol:
+            if p < kept_prio[-1]:
+                kept[-1], kept_prio[-1] = v, p
+            continue
+        kept.append(v)
+        kept_prio.append(p)
+    return np.asarray(kept)

@@ -287,8 +287,7 @@ class Spacecraft:
     def _scalable_damping(self) -> bool:
         """Every damped appendage is a membrane array, whose dampers can be scaled to zero."""
         return all(
-            isinstance(a, MembraneArray)
-            or Spacecraft(self.hub_inertia_kg_m2, ((a, c),)).undamped
+            isinstance(a, MembraneArray) or Spacecraft(self.hub_inertia_kg_m2, ((a, c),)).undamped
             for a, c in self.appendages
         )
 
@@ -421,8 +420,8 @@ class Spacecraft:
                 z = newton(f, 1j * grid[k] - 1e-3 * spacing, max_step=0.25 * spacing, h=h)
                 z = z[(z.imag > 1e-9 * spacing) & (z.real < 0.1 * spacing)]
                 z = z[np.argsort(z.imag)]
-                keep = np.concatenate([[True], np.diff(z.imag) > 1e-7 * spacing]) if z.size else []
-                found = z[keep]
+                keep = np.concatenate([[True], np.diff(z.imag) > 1e-7 * spacing])
+                found = z[keep[: z.size]]
             if n is None or found.size >= n:
                 return np.asarray(found if n is None else found[:n], dtype=np.complex128)
             w_top *= 1.5
