@@ -288,15 +288,33 @@ def _cmd_simulate(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         f"delay {settings.ground_delay_s:g} s",
         f"omitted modes: truncated attitude response within {exp.result.plant.omitted_error:.2%} "
         f"up to {exp.result.plant.omitted_band_rad_s:.3g} rad/s",
-        " mode   predicted Hz   zeta      identified Hz   zeta",
+        " mode   predicted Hz   zeta      identified Hz   zeta     regime",
     ]
-    for j, (p, i) in enumerate(zip(exp.predicted, exp.identified, strict=True)):
+    regimes = exp.regimes or ("decay",) * len(exp.predicted)
+    for j, (p, i, r) in enumerate(zip(exp.predicted, exp.identified, regimes, strict=True)):
+        note = "" if r == "decay" else f"   {r}: the identified zeta is not a modal damping"
         lines.append(
             f" {j + 1:4d}   {p['freq_hz']:11.6f}  {p['damping_ratio']:8.5f}   "
-            f"{i['freq_hz']:11.6f}  {i['damping_ratio']:8.5f}"
+            f"{i['freq_hz']:11.6f}  {i['damping_ratio']:8.5f}{note}"
         )
     lines.append(
         f"time in saturation: {exp.result.saturation_time_s:g} s; largest attitude "
         f"{np.abs(exp.result.theta_rad).max():.4g} rad"
     )
+    osc = exp.oscillation
+    if osc is not None and osc.sustained:
+        lines.append(
+            f"limit cycle in the run: {osc.freq_hz:.5g} Hz, command amplitude "
+            f"{osc.amplitude_bits:.4g} bits"
+        )
+    for c in exp.limit_cycles:
+        lines.append(
+            f"describing function of the modulator predicts a stable limit cycle: {c.freq_hz:.5g} Hz, "
+            f"command {c.amplitude_bits:.4g} bits, attitude {c.attitude_amplitude_rad:.4g} rad"
+        )
+    if "saturated growth" in regimes and not exp.limit_cycles:
+        lines.append(
+            "unstable and saturated: no limit cycle is predicted (the describing function falls "
+            "as 1/amplitude), the oscillation keeps growing, slowly"
+        )
     return out, "\n".join(lines)

@@ -26,7 +26,13 @@ from flexdyn.control.feedback import ModifiedSpacecraft
 from flexdyn.control.frequency import Margins, frequency_grid, loop_margins
 from flexdyn.control.modification import track_modes
 from flexdyn.exceptions import ConvergenceError, InputError
-from flexdyn.numerics.roots import Rectangle, argument_count, newton
+from flexdyn.numerics.roots import (
+    Rectangle,
+    argument_count,
+    continue_roots,
+    newton,
+    roots_in_disc,
+)
 from flexdyn.structures.spacecraft import ModeSet
 
 __all__ = ["AttitudeLoop", "AttitudeParameters", "LoopPoles"]
@@ -186,15 +192,44 @@ class AttitudeLoop:
 
     # ---------------------------------------------------------------- poles
     def rigid_poles(self) -> ComplexArray:
-        """The three rigid-controller poles (delay-free cubic, then Newton with the delay)."""
+        """The three rigid-controller poles (delay-free cubic, then Newton with the delay).
+
+        When Newton cannot go straight to the delayed roots (two real roots that the
+        delay merges into a complex pair), they are continued in the delay from 0,
+        through the branch point.
+        """
         p = self.params
         i_eff = float(self.plant.inertance(np.array([1e-9j]))[0].real)
         k = p.torque_per_rad
         cubic = np.roots([p.acea_tau_s * i_eff, p.acea_ratio * i_eff, k * p.acea_tau_s, k])
-        z = newton(
-            self.rigid_characteristic, cubic, max_step=0.5 * float(np.abs(cubic).max()), h=1e-7
-        )
+        size = float(np.abs(cubic).max())
+        try:
+            z = newton(self.rigid_characteristic, cubic, max_step=0.5 * size, h=1e-7)
+        except ConvergenceError:
+
+            def f(s: ComplexArray, delay: float) -> ComplexArray:
+                return np.asarray(
+                    (p.acea_tau_s * s + p.acea_ratio) * i_eff * s**2
+                    + k * (p.acea_tau_s * s + 1) * np.exp(-delay * s)
+                )
+
+            path = np.linspace(0.0, p.sensor_delay_s, 17)
+            z = continue_roots(f, cubic.astype(complex), path, scale=size).roots[-1]
         return np.asarray(z[np.argsort(np.abs(z))])
+
+    def _rigid_on_full(self, rigid: ComplexArray, spacing: float) -> ComplexArray:
+        """The rigid poles moved onto the full characteristic: Newton, or when two of them are
+        nearly double (Newton stalls between them), the roots of a disc around the cluster."""
+        size = float(np.abs(rigid).max())
+        try:
+            return newton(self.characteristic, rigid, max_step=0.5 * size, h=1e-7)
+        except ConvergenceError:
+            centre = complex(np.mean(rigid).real, 0.0)
+            radius = min(3.0 * float(np.max(np.abs(rigid - centre))), 0.25 * spacing)
+            z = roots_in_disc(lambda w: self.characteristic(w, "none"), centre, radius)
+            if z.size != rigid.size:
+                raise
+            return np.asarray(z[np.argsort(np.abs(z))])
 
     def poles(self, *, n_modes: int = 5, unconstrained: ModeSet | None = None) -> LoopPoles:
         """Rigid and flexible closed-loop poles, seeded from the rigid loop and the modified
@@ -205,9 +240,7 @@ class AttitudeLoop:
         seeds = track_modes(self.plant, [self.plant.law.gain_kg_m], n_modes=n_modes).roots[0]
         h = 1e-6 * spacing
         flex = newton(self.characteristic, seeds, max_step=0.2 * spacing, h=h)
-        rigid_full = newton(
-            self.characteristic, rigid, max_step=0.5 * float(np.abs(rigid).max()), h=1e-7
-        )
+        rigid_full = self._rigid_on_full(rigid, spacing)
         allp = np.concatenate([rigid_full, flex])
         top = float(np.abs(flex.imag).max()) + 0.5 * spacing
         if unconstrained is not None and unconstrained.roots.size > n_modes:

@@ -10,6 +10,7 @@ leaves out).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -25,7 +26,10 @@ from flexdyn.sim.attitude import (
 )
 from flexdyn.structures.spacecraft import Spacecraft
 
-__all__ = ["Experiment", "run_experiment", "sampled_loop"]
+if TYPE_CHECKING:
+    from flexdyn.sim.limit_cycle import LimitCycle, SustainedOscillation
+
+__all__ = ["Experiment", "modulator_loop", "run_experiment", "sampled_loop"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -44,6 +48,16 @@ class Experiment:
         The same identified from the simulated histories.
     feedback_gain_kg_m : float
         ``K = Kbar K_p K_T / g_milli`` of the inner loop.
+    oscillation : SustainedOscillation or None
+        Whether the command settled into a steady oscillation over the run's last half.
+    limit_cycles : list of LimitCycle
+        Stable limit cycles the describing function of the modulator predicts near
+        every closed-loop pole that the linear sampled loop has outside the unit circle.
+    regimes : list of str
+        Per flexible mode, what its identified figures mean: ``"decay"`` (a modal
+        damping), ``"limit cycle"`` (a sustained oscillation at its frequency: the
+        identified damping is ~0 by construction), ``"saturated growth"`` (unstable and
+        held by the modulator's saturation, no limit cycle: growth continues, slowly).
     """
 
     result: SimulationResult
@@ -51,14 +65,24 @@ class Experiment:
     identified: list[dict[str, float]]
     feedback_gain_kg_m: float
     continuous: list[dict[str, float]]
+    oscillation: SustainedOscillation | None = None
+    limit_cycles: tuple[LimitCycle, ...] = ()
+    regimes: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready: ``modes`` (predicted and identified) and ``saturation_time_s``."""
+        regimes = self.regimes or ("decay",) * len(self.predicted)
         return {
             "modes": [
-                {"mode": j + 1, "predicted": p, "identified": i}
-                for j, (p, i) in enumerate(zip(self.predicted, self.identified, strict=True))
+                {"mode": j + 1, "predicted": p, "identified": i, "regime": r}
+                for j, (p, i, r) in enumerate(
+                    zip(self.predicted, self.identified, regimes, strict=True)
+                )
             ],
+            "sustained_oscillation": None
+            if self.oscillation is None
+            else self.oscillation.to_dict(),
+            "limit_cycles_predicted": [c.to_dict() for c in self.limit_cycles],
             "saturation_time_s": self.result.saturation_time_s,
             "feedback_gain_kg_m": self.feedback_gain_kg_m,
             "omitted_modes_error": self.result.plant.omitted_error,
@@ -100,12 +124,35 @@ def run_experiment(
     sd = np.log(zd) / settings.sample_s
     sd = sd[sd.imag > 0]
     predicted = [_mode(sd[int(np.argmin(np.abs(sd - z)))]) for z in poles]
+    from flexdyn.sim.limit_cycle import detect_limit_cycle, predict_limit_cycles
+
+    oscillation = detect_limit_cycle(result)
+    cycles: list[LimitCycle] = []
+    for z in zd[(np.abs(zd) > 1) & (zd.imag > 0)]:  # each unstable oscillatory pole
+        w = float(np.angle(z)) / settings.sample_s
+        cycles += [
+            c for c in predict_limit_cycles(plant, params, settings, omega_rad_s=w) if c.stable
+        ]
+    regimes = []
+    for p in predicted:
+        near = (
+            oscillation.sustained and abs(oscillation.freq_hz - p["freq_hz"]) < 0.1 * p["freq_hz"]
+        )
+        if near:
+            regimes.append("limit cycle")
+        elif p["damping_ratio"] < 0 and result.saturation_time_s > 0:
+            regimes.append("saturated growth")
+        else:
+            regimes.append("decay")
     return Experiment(
         result=result,
         predicted=predicted,
         identified=identified,
         feedback_gain_kg_m=float(k),
         continuous=continuous,
+        oscillation=oscillation,
+        limit_cycles=tuple(cycles),
+        regimes=tuple(regimes),
     )
 
 
@@ -118,8 +165,34 @@ def sampled_loop(plant: ModalPlant, params: AttitudeParameters, settings: Simula
 
     Plant by ZOH, the accelerometer sampled just before each new torque, Earth sensor
     delayed by whole samples, ACEA by Tustin, the accelerometer path through the
-    discrete Butterworth, the ground delay and ``Kbar``, averaged pulse-width modulation.
+    discrete Butterworth, the ground delay and ``Kbar``. The modulator is the
+    simulation's: averaged (``pwm_average``), or pulses at the start of each sample
+    linearised at small widths (an impulse of the mean torque; the accelerometer,
+    read after the pulse has ended, then sees no wheel torque directly).
     """
+    import control
+
+    blocks, _ = _sampled_blocks(plant, params, settings, wheel_input="cmd")
+    return control.interconnect(blocks, inputs="thr", outputs=["theta", "acc", "cmd"])
+
+
+def modulator_loop(plant: ModalPlant, params: AttitudeParameters, settings: SimulationSettings):
+    """The same loop opened at the modulator: input the modulator's output ``m`` (bits, what the
+    wheel is driven by), outputs the modulator's input ``cmd`` (bits) and ``theta`` (rad).
+
+    Closing it through a gain ``N`` (``m = N cmd``) gives the loop of :func:`sampled_loop`
+    at ``N = 1``; the describing-function analysis of :mod:`flexdyn.sim.limit_cycle`
+    closes it through the modulator's describing function ``N(A)``.
+    """
+    import control
+
+    blocks, _ = _sampled_blocks(plant, params, settings, wheel_input="m")
+    return control.interconnect(blocks, inputs="m", outputs=["cmd", "theta"], ignore_inputs=["thr"])
+
+
+def _sampled_blocks(
+    plant: ModalPlant, params: AttitudeParameters, settings: SimulationSettings, *, wheel_input: str
+) -> tuple[list, float]:
     import control
 
     dt = settings.sample_s
@@ -127,9 +200,24 @@ def sampled_loop(plant: ModalPlant, params: AttitudeParameters, settings: Simula
     pd = control.c2d(control.ss(a, b[:, None], c, d[:, None]), dt, method="zoh")
     n = a.shape[0]
     aa = np.block([[pd.A, np.zeros((n, 1))], [np.zeros((1, n)), np.zeros((1, 1))]])
-    bb = np.vstack([pd.B, [[1.0]]])
+    # input "thr": the thruster torque, sample-averaged (ZOH); the accelerometer, read just
+    # before the next sample, sees the last torque through the plant's feedthrough (state n)
+    b_thr = np.vstack([pd.B, [[1.0]]])
+    # the wheel: held over the sample like the thrusters (averaged modulator), or a pulse at
+    # the start of each sample that has ended by the next reading, linearised at small widths
+    # as a torque impulse of (mean torque x dt) at the sample's start
+    pulse = np.vstack([pd.A @ b[:, None] * dt, [[0.0]]])
+    b_wheel = b_thr if settings.pwm_average else pulse
     cc = np.hstack([c, np.array([[0.0], [d[1]]])])
-    plant_d = control.ss(aa, bb, cc, np.zeros((2, 1)), dt, inputs="u", outputs=["theta", "acc"])
+    plant_d = control.ss(
+        aa,
+        np.hstack([b_thr, b_wheel]),
+        cc,
+        np.zeros((2, 2)),
+        dt,
+        inputs=["thr", "tq"],
+        outputs=["theta", "acc"],
+    )
     n_sens = round(params.sensor_delay_s / dt)
     sensor = control.tf(
         [params.sensor_gain], [1.0] + [0.0] * n_sens, dt, inputs="theta", outputs="meas"
@@ -159,13 +247,8 @@ def sampled_loop(plant: ModalPlant, params: AttitudeParameters, settings: Simula
         [params.wheel_gain_nm_per_v * params.pwm_gain_v_per_bit],
         [1],
         dt,
-        inputs="cmd",
+        inputs=wheel_input,
         outputs="tq",
     )
     cmd = control.summing_junction(["y_att", "y_acc"], "cmd", dt=dt)
-    total = control.summing_junction(["tq", "thr"], "u", dt=dt)
-    return control.interconnect(
-        [plant_d, sensor, acea, acc_path, wheel, cmd, total],
-        inputs="thr",
-        outputs=["theta", "acc", "cmd"],
-    )
+    return [plant_d, sensor, acea, acc_path, wheel, cmd], dt
