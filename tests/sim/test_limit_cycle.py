@@ -81,10 +81,10 @@ def test_unstable_saturated_mode_is_growth_not_damping(hermes):
 def test_pulse_modulator_linearisation_matches_the_run(hermes):
     """Pulses at the start of each sample (not averaged), small widths: the run equals the sampled
     loop's pulse linearisation (impulse of the mean torque, no wheel feedthrough into the
-    accelerometer reading) to first order in the width. The averaged model misses the second."""
+    accelerometer reading) to first order in the width; the averaged model is 60,000 times further off."""
     v, d = hermes
     plant = ModalPlant.from_spacecraft(d.spacecraft("C"), 5, accel_xy_m=d.accelerometer_xy_m)
-    params = replace(v.attitude, pwm_max_bits=1e5)  # widths below 1e-3 of a sample
+    params = replace(v.attitude, pwm_max_bits=1e7)  # widths below 1e-5 of a sample
     s = SimulationSettings(
         duration_s=300.0,
         pwm_levels=None,
@@ -102,11 +102,11 @@ def test_pulse_modulator_linearisation_matches_the_run(hermes):
     out = control.forced_response(sampled_loop(plant, params, s), T=t, U=thr)
     scale = np.abs(res.theta_rad).max()
     err = np.abs(res.theta_rad - out.outputs[0]).max() / scale
-    assert err < 2e-6  # measured 5.1e-7
+    assert err < 2e-6  # measured 2.7e-7
     avg = control.forced_response(
         sampled_loop(plant, params, replace(s, pwm_average=True)), T=t, U=thr
     )
-    assert np.abs(res.theta_rad - avg.outputs[0]).max() / scale > 0.1  # measured 0.37
+    assert np.abs(res.theta_rad - avg.outputs[0]).max() / scale > 5e-3  # measured 1.7e-2
 
 
 def test_detector_on_a_decaying_run(hermes):

@@ -24,7 +24,7 @@ import io
 import itertools
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
@@ -54,6 +54,15 @@ class ModalPlant:
         U-mode frequencies, attitude gains ``k_n``, tip-acceleration gains ``d_n``, modal damping.
     accel_x_m : float
         Chordwise position of the accelerometer (``A = -x (theta + alpha)''``).
+    gain_d_rate : ndarray, shape (N,), optional
+        The damped part of the acceleration expansion (zero without damping): the
+        accelerometer's ``R(y, s)/I_e(s) = (1/I) [1 + sum (d_n s^2 + e_n s)/D_n(s)]``,
+        ``D_n = s^2 + 2 zeta_n w_n s + w_n^2``, whose ``d_n, e_n`` come from the complex
+        residue at the damped root (see :meth:`from_spacecraft`).
+    attitude_gains : ndarray, shape (2, N), optional
+        ``(a_n, b_n)`` of the attitude expansion
+        ``theta/T = 1/(I s^2) + sum (a_n s + b_n)/(I D_n)`` from the complex residues of
+        ``1/I_e`` (``a_n = 0``, ``b_n = k_n`` without damping, the default).
     omitted_error : float
         Largest relative error of the truncated ``theta/T`` against the exact one up to
         ``omitted_band_rad_s`` (points within 2 % of a resonance excluded).
@@ -68,6 +77,8 @@ class ModalPlant:
     accel_x_m: float
     omitted_error: float = float("nan")
     omitted_band_rad_s: float = float("nan")
+    gain_d_rate: FloatArray | None = None
+    attitude_gains: FloatArray | None = None
 
     @classmethod
     def from_spacecraft(
@@ -86,27 +97,50 @@ class ModalPlant:
         arr = sc.appendages[0][0]
         if not isinstance(arr, MembraneArray):
             raise InputError("the simulation needs a membrane array")
+        i_tot = sc.rigid_inertia_kg_m2
         x, y = accel_xy_m
         w = u.omega_rad_s[:n_modes]
         k = u.gains[:n_modes]
-        tip = arr.absolute_rotation(y, 1j * w).real
         zeta = (
             u.damping_ratio[:n_modes]
             if damping_ratio is None
             else np.full(n_modes, float(damping_ratio))
         )
+        # the accelerometer sees R(y, s)/I_e(s), meromorphic with poles at the damped U-modes
+        # p_n; its expansion (R/I_e - 1/I)/s = sum c_n/(s - p_n) + conj, with the complex
+        # c_n = I R(y, p_n) Res(1/I_e, p_n)/p_n, gives per mode (d s^2 + e s)/D_n with
+        # d = 2 Re c_n, e = -2 Re(c_n conj p_n). R is taken at the damped root: a C-mode
+        # lies close to each U-mode, so R(y, j w_n) (the undamped value) would be far off.
+        p = u.roots[:n_modes]
+        c_n = i_tot * arr.absolute_rotation(y, p) * sc.residues("unconstrained", p) / p
+        gain_d = np.asarray(2 * c_n.real, dtype=float)
+        gain_e = np.asarray(-2 * (c_n * np.conj(p)).real, dtype=float)
+        # attitude: (1/I_e - 1/I)/s^2 = sum rho_n/(s - p_n) + conj, rho_n = Res(1/I_e)/p_n^2
+        rho = sc.residues("unconstrained", p) / p**2
+        att = np.vstack([i_tot * 2 * rho.real, -i_tot * 2 * (rho * np.conj(p)).real])
+        if sc.undamped:  # exactly real: d_n = k_n R(y, j w_n), e_n = 0; a_n = 0, b_n = k_n
+            gain_d = np.asarray(k * arr.absolute_rotation(y, 1j * w).real, dtype=float)
+            gain_e = np.zeros(n_modes)
+            att = np.vstack([np.zeros(n_modes), k])
         band = float(
             band_rad_s if band_rad_s is not None else 0.5 * (w[-1] + u.omega_rad_s[n_modes])
         )
-        plant = cls(sc.rigid_inertia_kg_m2, w, k, k * tip, np.asarray(zeta, dtype=float), float(x))
+        plant = cls(
+            i_tot,
+            w,
+            k,
+            gain_d,
+            np.asarray(zeta, dtype=float),
+            float(x),
+            gain_d_rate=gain_e,
+            attitude_gains=np.asarray(att, dtype=float),
+        )
         grid = np.linspace(1e-3, band, 4000)
         res = np.concatenate([u.omega_rad_s, sc.modes("constrained", n=n_modes + 1).omega_rad_s])
         far = np.all(np.abs(grid[:, None] / res[None, :] - 1) > 0.02, axis=1)
         sj = np.asarray(1j * grid[far], dtype=np.complex128)
-        exact = sc.attitude(sj)
-        approx = plant.attitude(sj)
-        err = float(np.max(np.abs(approx - exact) / np.abs(exact)))
-        return cls(plant.inertia_kg_m2, w, k, k * tip, plant.damping_ratio, float(x), err, band)
+        err = float(np.max(np.abs(plant.attitude(sj) / sc.attitude(sj) - 1)))
+        return replace(plant, omitted_error=err, omitted_band_rad_s=band)
 
     @property
     def n_modes(self) -> int:
@@ -115,15 +149,27 @@ class ModalPlant:
 
     def attitude(self, s: NDArray[np.complex128]) -> NDArray[np.complex128]:
         """Truncated ``theta/T``."""
-        s2 = s**2
         w, z = self.omega_rad_s, self.damping_ratio
-        modal = np.sum(
-            self.gain_k[:, None]
-            * s2[None]
-            / (s2[None] + 2 * z[:, None] * w[:, None] * s[None] + w[:, None] ** 2),
-            axis=0,
-        )
-        return np.asarray((1 + modal) / (self.inertia_kg_m2 * s2))
+        a, b = self._attitude_gains()
+        den = s[None] ** 2 + 2 * z[:, None] * w[:, None] * s[None] + w[:, None] ** 2
+        modal = np.sum((a[:, None] * s[None] + b[:, None]) / den, axis=0)
+        return np.asarray((1 / s**2 + modal) / self.inertia_kg_m2)
+
+    def _attitude_gains(self) -> tuple[FloatArray, FloatArray]:
+        if self.attitude_gains is None:
+            return np.zeros(self.n_modes), self.gain_k
+        return self.attitude_gains[0], self.attitude_gains[1]
+
+    def acceleration(self, s: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        """Truncated accelerometer response ``A/T = -x R(y, s)/I_e(s)``, (m/s^2)/(N m)."""
+        w, z = self.omega_rad_s, self.damping_ratio
+        e = self._rate_gains()
+        den = s[None] ** 2 + 2 * z[:, None] * w[:, None] * s[None] + w[:, None] ** 2
+        modal = np.sum((self.gain_d[:, None] * s[None] ** 2 + e[:, None] * s[None]) / den, axis=0)
+        return np.asarray(-self.accel_x_m * (1 + modal) / self.inertia_kg_m2)
+
+    def _rate_gains(self) -> FloatArray:
+        return np.zeros(self.n_modes) if self.gain_d_rate is None else self.gain_d_rate
 
     def matrices(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """``A, B`` (torque input) and output rows ``C`` for ``[theta, A_tip]`` with feed-through ``D``."""
@@ -142,10 +188,13 @@ class ModalPlant:
             a[r + 1, r] = -(w**2)
             a[r + 1, r + 1] = -2 * z * w
             b[r + 1] = self.gain_k[j] / i
-            c[0, r] = 1.0
-            ratio = self.gain_d[j] / self.gain_k[j]
-            c[1, r] = self.accel_x_m * ratio * w**2
-            c[1, r + 1] = self.accel_x_m * ratio * 2 * z * w
+            a_j, b_j = (g[j] for g in self._attitude_gains())
+            c[0, r] = b_j / self.gain_k[j]
+            c[0, r + 1] = a_j / self.gain_k[j]
+            # (d s^2 + e s)/D = d - ((2 zeta w d - e) s + d w^2)/D, and Q_j/T = (k_j/I)/D
+            dj, ej, kj = self.gain_d[j], self._rate_gains()[j], self.gain_k[j]
+            c[1, r] = self.accel_x_m * dj * w**2 / kj
+            c[1, r + 1] = self.accel_x_m * (2 * z * w * dj - ej) / kj
         d = np.array([0.0, -self.accel_x_m * (1 + self.gain_d.sum()) / i])
         return a, b, c, d
 
