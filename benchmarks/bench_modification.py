@@ -32,6 +32,19 @@ def main() -> None:
     print(
         f"flexdyn continuation, 5 roots x {gains.size} gains: {t_track:.2f} s = {per_gain * 1e3:.1f} ms per gain"
     )
+    # through flutter (two axis roots collide at 217.547 kg m, no delay) and on to 30 % beyond,
+    # and through divergence on the negative side: goal under 1 s per 50 gains
+    nodelay = ms.with_law(FeedbackLaw())
+    for lo, hi in ((-88.96, 1.3 * 217.547), (-1.3 * 217.547, 1.3 * 217.547)):
+        g = np.linspace(lo, hi, 50)
+        t0 = time.perf_counter()
+        tr_f = track_modes(nodelay, g, n_modes=5)
+        dt = time.perf_counter() - t0
+        kinds = sorted(set(tr_f.status.ravel().tolist()))
+        print(
+            f"through flutter/divergence, 50 gains {lo:.1f}..{hi:.1f} kg m: {dt:.2f} s "
+            f"(goal < 1 s); root kinds met: {', '.join(kinds)}"
+        )
     try:
         import cxroots
     except ImportError:

@@ -68,7 +68,7 @@ def modulator_describing_function(
     Below half a step nothing comes out; far above the limit ``N -> 4 limit / (pi A)``.
 
     >>> modulator_describing_function([0.4, 2.0, 1e4], limit_bits=127, step_bits=1).round(4).tolist()
-    [0.0, 1.0616, 0.0162]
+    [0.0, 1.0375, 0.0162]
     """
     a = np.asarray(amplitude_bits, dtype=float)
     if np.any(~(a > 0)):
