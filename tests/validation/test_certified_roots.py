@@ -16,15 +16,15 @@ from flexdyn.app.vehicle import embedded_path, load_vehicle
 from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
 from flexdyn.control.modification import rhp_count, track_modes
 from flexdyn.exceptions import ContourError, ConvergenceError
-from flexdyn.numerics.roots import (
+from flexdyn.numerics.continuation import continue_roots
+from flexdyn.numerics.contour import (
     Rectangle,
     argument_count,
-    continue_roots,
     half_plane_count,
-    newton,
     roots_in_disc,
     winding,
 )
+from flexdyn.numerics.roots import newton
 
 from . import membrane_fe
 

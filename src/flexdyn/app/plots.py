@@ -31,7 +31,8 @@ from flexdyn.sensing.modal_errors import GroupedTable
 from flexdyn.sim.attitude import SimulationResult
 from flexdyn.sim.extraction import ExtractionComparison
 from flexdyn.structures.modal import ModalModel
-from flexdyn.structures.spacecraft import ModeSet, Spacecraft
+from flexdyn.structures.modes import ModeSet
+from flexdyn.structures.spacecraft import Spacecraft
 from flexdyn.sweep.summary import SweepSummary
 
 FloatArray = NDArray[np.float64]

@@ -23,8 +23,8 @@ from flexdyn.control.attitude import AttitudeParameters
 from flexdyn.control.autopilot import PitchLoopParameters
 from flexdyn.exceptions import InputError
 from flexdyn.structures.beam import Beam, BeamModes
+from flexdyn.structures.description import SpacecraftDescription
 from flexdyn.structures.modal import ModalModel
-from flexdyn.structures.spacecraft import SpacecraftDescription
 
 __all__ = [
     "ANALYSES",

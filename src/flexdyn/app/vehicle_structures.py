@@ -11,9 +11,9 @@ from typing import TYPE_CHECKING, Any
 
 from flexdyn.exceptions import InputError
 from flexdyn.structures.beam import Beam, BeamModes, LumpedMass
+from flexdyn.structures.description import SpacecraftDescription
 from flexdyn.structures.membrane import CASES, MembraneArray
 from flexdyn.structures.modal import ModalModel
-from flexdyn.structures.spacecraft import SpacecraftDescription
 
 if TYPE_CHECKING:
     from flexdyn.app.vehicle import Vehicle

@@ -26,14 +26,10 @@ from flexdyn.control.feedback import ModifiedSpacecraft
 from flexdyn.control.frequency import Margins, frequency_grid, loop_margins
 from flexdyn.control.modification import track_modes
 from flexdyn.exceptions import ConvergenceError, InputError
-from flexdyn.numerics.roots import (
-    Rectangle,
-    argument_count,
-    continue_roots,
-    newton,
-    roots_in_disc,
-)
-from flexdyn.structures.spacecraft import ModeSet
+from flexdyn.numerics.continuation import continue_roots
+from flexdyn.numerics.contour import Rectangle, argument_count, roots_in_disc
+from flexdyn.numerics.roots import newton
+from flexdyn.structures.modes import ModeSet
 
 __all__ = ["AttitudeLoop", "AttitudeParameters", "LoopPoles"]
 

@@ -20,7 +20,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from flexdyn.control.feedback import FeedbackLaw, ModifiedSpacecraft
 from flexdyn.exceptions import InputError
-from flexdyn.numerics.roots import bracket_roots, continue_roots, half_plane_count
+from flexdyn.numerics.continuation import continue_roots
+from flexdyn.numerics.contour import half_plane_count
+from flexdyn.numerics.roots import bracket_roots
 
 __all__ = [
     "DelayMargin",

@@ -16,7 +16,8 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize_scalar
 
 from flexdyn.exceptions import InputError
-from flexdyn.numerics.roots import continue_roots, newton
+from flexdyn.numerics.continuation import continue_roots
+from flexdyn.numerics.roots import newton
 from flexdyn.structures.membrane import MembraneArray
 from flexdyn.structures.spacecraft import Spacecraft
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Any, Literal, Protocol
 
@@ -27,10 +27,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from flexdyn.exceptions import ConvergenceError, InputError
-from flexdyn.numerics.roots import Rectangle, argument_count, bracket_roots, continue_roots, newton
+from flexdyn.numerics.continuation import continue_roots
+from flexdyn.numerics.contour import Rectangle, argument_count
+from flexdyn.numerics.roots import bracket_roots, newton
 from flexdyn.structures.membrane import MembraneArray
+from flexdyn.structures.modes import ModeSet, nearest_other
 
-__all__ = ["Appendage", "ModeSet", "Spacecraft", "SpacecraftDescription"]
+__all__ = ["Appendage", "ModeSet", "Spacecraft"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -59,102 +62,6 @@ class Appendage(Protocol):
     def inertance(self, s: ArrayLike) -> ComplexArray:
         """``I_a(s)``, kg m^2."""
         ...
-
-
-def _nearest_other(r: ComplexArray, pool: ComplexArray, *, same: bool) -> FloatArray:
-    """Distance from each root to the nearest root of ``pool`` (excluding itself when ``same``).
-
-    Roots are ordered by frequency, so the nearest lies among the neighbours in that
-    order: two on each side are checked (linear in the number of roots).
-    """
-    order = np.argsort(pool.imag)
-    srt = pool[order]
-    pos = np.searchsorted(srt.imag, r.imag)
-    best = np.full(r.size, np.inf)
-    for off in (-2, -1, 0, 1, 2):
-        j = np.clip(pos + off, 0, srt.size - 1)
-        d = np.abs(srt[j] - r)
-        if same:
-            d = np.where(d == 0, np.inf, d)
-        best = np.minimum(best, d)
-    return best
-
-
-@dataclass(frozen=True, eq=False)
-class ModeSet:
-    """Poles or zeros of the whole-vehicle inertance.
-
-    Attributes
-    ----------
-    kind : {"constrained", "unconstrained"}
-    roots : ndarray of complex, shape (n,)
-        Upper-half-plane roots ``s_n``, ascending in frequency, 1/s.
-    gains : ndarray, shape (n,)
-        ``K_n`` (constrained) or ``k_n`` (unconstrained), real parts (see :meth:`Spacecraft.gains`).
-    certified : bool
-        True when an argument-principle count equals the number of roots found.
-    transit_time_s : float
-        ``a l`` of the first appendage (``w* = a l omega``).
-    mates : ndarray of complex, shape (n,), optional
-        For an over-critical mode (two real roots ``r_1 > r_2``, in ``roots`` and here),
-        its faster root ``r_2``; nan for oscillatory modes.
-    """
-
-    kind: str
-    roots: ComplexArray
-    gains: FloatArray
-    certified: bool
-    transit_time_s: float
-    mates: ComplexArray | None = None
-
-    @property
-    def overdamped(self) -> NDArray[np.bool_]:
-        """Modes that are over-critical (two real roots)."""
-        if self.mates is None:
-            return np.zeros(self.roots.size, dtype=bool)
-        return np.asarray(np.isfinite(self.mates))
-
-    @property
-    def omega_rad_s(self) -> FloatArray:
-        """Undamped natural frequencies ``|s_n|``, rad/s (``sqrt(r_1 r_2)`` when over-critical)."""
-        w = np.abs(self.roots)
-        if self.mates is not None:
-            over = self.overdamped
-            w = np.where(over, np.sqrt(np.abs(self.roots * np.where(over, self.mates, 1))), w)
-        return np.asarray(w)
-
-    @property
-    def freq_hz(self) -> FloatArray:
-        """``|s_n| / 2 pi``, Hz."""
-        return np.asarray(self.omega_rad_s / (2 * np.pi))
-
-    @property
-    def damping_ratio(self) -> FloatArray:
-        """``-Re s / |s|``; ``-(r_1 + r_2) / (2 sqrt(r_1 r_2)) > 1`` when over-critical."""
-        z = np.asarray(-self.roots.real / np.abs(self.roots))
-        if self.mates is not None:
-            over = self.overdamped
-            r2 = np.where(over, self.mates, 0).real
-            z = np.where(over, -(self.roots.real + r2) / (2 * self.omega_rad_s), z)
-        return np.asarray(z)
-
-    @property
-    def w_star(self) -> FloatArray:
-        """Nondimensional frequencies ``a l omega``."""
-        return np.asarray(self.omega_rad_s * self.transit_time_s)
-
-    def to_dict(self) -> dict[str, object]:
-        """JSON-ready (ascending)."""
-        return {
-            "omega_rad_s": self.omega_rad_s.tolist(),
-            "freq_hz": self.freq_hz.tolist(),
-            "w_star": self.w_star.tolist(),
-            "damping_ratio": self.damping_ratio.tolist(),
-            "gain": self.gains.tolist(),
-            "roots": [[float(z.real), float(z.imag)] for z in self.roots],
-            "overdamped": self.overdamped.tolist(),
-            "certified": self.certified,
-        }
 
 
 @dataclass(frozen=True, eq=False)
@@ -520,10 +427,10 @@ class Spacecraft:
         r = np.asarray(roots, dtype=complex)
         if r.size == 0:
             return np.zeros(0, dtype=complex)
-        near = np.minimum(_nearest_other(r, r, same=True), np.abs(r))
+        near = np.minimum(nearest_other(r, r, same=True), np.abs(r))
         other = self.modes_other(kind, r)
         if other.size:
-            near = np.minimum(near, _nearest_other(r, other, same=False))
+            near = np.minimum(near, nearest_other(r, other, same=False))
         rad = 0.3 * near
         theta = np.linspace(0.0, 2 * np.pi, 64, endpoint=False)
         out = np.empty(r.size, dtype=complex)
@@ -664,49 +571,3 @@ class Spacecraft:
 
         w = np.asarray(omega_rad_s, dtype=float)
         return control.FrequencyResponseData(self.inertance(1j * w), w)
-
-
-@dataclass(frozen=True)
-class SpacecraftDescription:
-    """A hub with identical membrane arrays, as a vehicle file gives it (SI).
-
-    Attributes
-    ----------
-    array : MembraneArray
-        The full array (every element); :meth:`spacecraft` reduces it to a case.
-    count : int
-    hub_inertia_kg_m2 : float
-        With the root pieces (used by the rigid-root cases A-C).
-    hub_inertia_without_roots_kg_m2 : float
-        Without them (cases D, E, general).
-    case : str
-        The default case.
-    accelerometer_xy_m : tuple of float or None
-        Accelerometer position ``(x, y)`` on the array.
-    """
-
-    array: MembraneArray
-    count: int
-    hub_inertia_kg_m2: float
-    hub_inertia_without_roots_kg_m2: float
-    case: str
-    accelerometer_xy_m: tuple[float, float] | None = None
-
-    def spacecraft(self, case: str | None = None) -> Spacecraft:
-        """The spacecraft of a case (default: the file's)."""
-        c = case or self.case
-        arr = self.array.case(c)  # type: ignore[arg-type]
-        hub = self.hub_inertia_kg_m2 if arr.rigid_root else self.hub_inertia_without_roots_kg_m2
-        return Spacecraft.with_arrays(hub, arr, self.count)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready (SI)."""
-        return {
-            "type": "membrane-arrays",
-            "case": self.case,
-            "count": self.count,
-            "hub_inertia_kg_m2": self.hub_inertia_kg_m2,
-            "hub_inertia_without_roots_kg_m2": self.hub_inertia_without_roots_kg_m2,
-            "array": asdict(self.array),
-            "accelerometer_xy_m": self.accelerometer_xy_m,
-        }

@@ -1,0 +1,450 @@
+"""Counting and locating roots in a region of the complex plane, with certificates.
+
+* :func:`winding` / :func:`argument_count` -- zeros inside a rectangle by the
+  argument principle, refined until each boundary interval is provably resolved;
+* :func:`half_plane_count` -- unstable, divergent and on-the-axis roots of a real
+  function, counted apart;
+* :func:`roots_in_disc` -- the few roots inside a small circle from its contour
+  moments (used at branch points).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from flexdyn.exceptions import ContourError, ConvergenceError, InputError
+from flexdyn.numerics.roots import numerical_derivative
+
+__all__ = [
+    "HalfPlaneCount",
+    "Rectangle",
+    "Winding",
+    "argument_count",
+    "half_plane_count",
+    "roots_in_disc",
+    "winding",
+]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+ComplexFunction = Callable[[ComplexArray], ComplexArray]
+
+
+@dataclass(frozen=True)
+class Rectangle:
+    """An axis-aligned rectangle in the complex plane.
+
+    Attributes
+    ----------
+    re_min, re_max, im_min, im_max : float
+    """
+
+    re_min: float
+    re_max: float
+    im_min: float
+    im_max: float
+
+    def __post_init__(self) -> None:
+        if not (self.re_min < self.re_max and self.im_min < self.im_max):
+            raise InputError(f"empty rectangle {self}")
+
+    def contains(self, z: ArrayLike) -> NDArray[np.bool_]:
+        """Which points lie strictly inside."""
+        w = np.asarray(z, dtype=complex)
+        return np.asarray(
+            (w.real > self.re_min)
+            & (w.real < self.re_max)
+            & (w.imag > self.im_min)
+            & (w.imag < self.im_max)
+        )
+
+
+@dataclass(frozen=True)
+class Winding:
+    """A certified argument-principle count on a rectangle.
+
+    Attributes
+    ----------
+    count : int
+        Zeros of ``f`` strictly inside (with multiplicity).
+    quadrature : float
+        The same number from an independent estimate, Simpson's rule on ``f'/f``
+        over every accepted boundary interval; the count is reported only when it
+        rounds to ``count`` with ``|quadrature - count| <= margin``.
+    margin : float
+        The tolerance that ``quadrature`` met (0.1 turn).
+    points : int
+        Boundary samples used.
+    """
+
+    count: int
+    quadrature: float
+    margin: float
+    points: int
+
+
+def _edge_winding(
+    f: ComplexFunction,
+    df: ComplexFunction,
+    a: complex,
+    b: complex,
+    n_start: int,
+    budget: int,
+) -> tuple[float, complex, int]:
+    """Phase change and Simpson estimate of ``int f'/f dz`` along ``[a, b]``, adaptively.
+
+    An interval is accepted when (i) it is shorter than the local distance to the
+    nearest zero as ``f'/f`` sees it (``|dz| max |f'/f| <= 1`` at both ends and the
+    midpoint, so the phase moves by less than one radian, well below pi) and (ii)
+    Simpson's rule on ``f'/f`` agrees with ``log(f(b)/f(a))`` to 0.05 (a hidden
+    turn of 2 pi would show as a disagreement of 2 pi). Otherwise it is halved.
+    """
+    length = abs(b - a)
+
+    def ev(t: FloatArray) -> tuple[ComplexArray, ComplexArray]:
+        z = np.asarray(a + (b - a) * t, dtype=np.complex128)
+        v = np.asarray(f(z), dtype=np.complex128)
+        d = np.asarray(df(z), dtype=np.complex128)
+        bad = ~np.isfinite(v) | ~np.isfinite(d) | (v == 0)
+        if np.any(bad):
+            zb = complex(z[np.flatnonzero(bad)[0]])
+            raise ContourError(
+                f"the function is zero or not finite on the contour at {zb:.6g}", z=zb
+            )
+        return v, np.asarray(d / v, dtype=np.complex128)
+
+    t = np.linspace(0.0, 1.0, n_start + 1)
+    fv, gv = ev(t)
+    ta, tb, fa, fb, ga, gb = t[:-1], t[1:], fv[:-1], fv[1:], gv[:-1], gv[1:]
+    phase = 0.0
+    quad = 0j
+    used = t.size
+    tiny = 64 * np.finfo(float).eps * max(1.0, abs(a), abs(b)) / max(length, 1e-300)
+    while ta.size:
+        tm = 0.5 * (ta + tb)
+        fm, gm = ev(tm)
+        used += tm.size
+        dz = (b - a) * (tb - ta)
+        simpson = dz / 6 * (ga + 4 * gm + gb)
+        logd = np.log(fb / fa)
+        steep = np.abs(dz) * np.maximum(np.maximum(np.abs(ga), np.abs(gb)), np.abs(gm))
+        ok = (steep <= 1.0) & (np.abs(simpson - logd) <= 0.05)
+        phase += float(np.sum(logd.imag[ok]))
+        quad += complex(np.sum(simpson[ok]))
+        split = ~ok
+        if not np.any(split):
+            break
+        if np.any((tb - ta)[split] <= tiny) or used > budget:
+            k = np.flatnonzero(split)[0]
+            zb = complex(a + (b - a) * tm[k])
+            why = "sampling budget exhausted" if used > budget else "interval at round-off"
+            raise ContourError(
+                f"a zero lies on or within round-off of the contour near {zb:.6g} ({why})", z=zb
+            )
+        ta, tm_, tb = ta[split], tm[split], tb[split]
+        fa, fm_, fb = fa[split], fm[split], fb[split]
+        ga, gm_, gb = ga[split], gm[split], gb[split]
+        ta, tb = np.concatenate([ta, tm_]), np.concatenate([tm_, tb])
+        fa, fb = np.concatenate([fa, fm_]), np.concatenate([fm_, fb])
+        ga, gb = np.concatenate([ga, gm_]), np.concatenate([gm_, gb])
+    return phase, quad, used
+
+
+def winding(
+    f: ComplexFunction,
+    rect: Rectangle,
+    *,
+    df: ComplexFunction | None = None,
+    h: float | None = None,
+    max_points: int = 400_000,
+    n_start: int = 32,
+) -> Winding:
+    """Certified number of zeros of an analytic ``f`` inside a rectangle.
+
+    Each side is walked counter-clockwise and bisected until every interval is
+    shorter than the distance to the nearest zero as ``f'/f`` sees it, and a
+    Simpson estimate of ``int f'/f dz`` over it agrees with the phase change of
+    ``f`` (see :func:`_edge_winding`). The count is the phase sum over ``2 pi``;
+    it is reported only when the independent Simpson sum rounds to the same
+    integer within 0.1 turn.
+
+    Parameters
+    ----------
+    f : callable
+        Vectorised analytic function, with no zero on the boundary.
+    rect : Rectangle
+    df : callable, optional
+        Its derivative; default a 4-point complex stencil of width ``h``.
+    h : float, optional
+        Stencil width, default ``1e-6`` of the rectangle's longer side.
+    max_points : int
+        Sampling budget for the whole boundary.
+    n_start : int
+        Initial samples per side.
+
+    Returns
+    -------
+    Winding
+
+    Raises
+    ------
+    ContourError
+        If a zero lies on the boundary or too near it to be resolved (its
+        ``z`` says where: move the contour).
+    ConvergenceError
+        If the two estimates disagree (the region could not be certified).
+
+    Examples
+    --------
+    ``sinh`` has zeros at ``j n pi``: seven of them between ``-10.5j`` and ``10.5j``.
+
+    >>> winding(np.sinh, Rectangle(-1, 1, -10.5, 10.5)).count
+    7
+
+    Two zeros ``1e-9`` outside an edge, closer together than the first samples,
+    are resolved and not counted:
+
+    >>> g = lambda z: (z - (1.1 + 3.3j)) * (z - (1.1 + 3.3000001j))
+    >>> winding(g, Rectangle(-1, 1.1 - 1e-9, 0, 10)).count
+    0
+    """
+    corners = [
+        complex(rect.re_min, rect.im_min),
+        complex(rect.re_max, rect.im_min),
+        complex(rect.re_max, rect.im_max),
+        complex(rect.re_min, rect.im_max),
+    ]
+    step = h if h is not None else 1e-6 * max(rect.re_max - rect.re_min, rect.im_max - rect.im_min)
+    deriv = df if df is not None else (lambda z: numerical_derivative(f, z, step))
+    phase, quad, used = 0.0, 0j, 0
+    for k in range(4):
+        p, q, u = _edge_winding(
+            f, deriv, corners[k], corners[(k + 1) % 4], n_start, max_points - used
+        )
+        phase, quad, used = phase + p, quad + q, used + u
+    n = phase / (2 * np.pi)
+    nq = quad.imag / (2 * np.pi)
+    count = round(n)
+    margin = 0.1
+    if abs(n - count) > 1e-6 or abs(nq - count) > margin:
+        raise ConvergenceError(
+            f"argument principle on {rect}: phase count {n:.4f} and quadrature {nq:.4f} "
+            f"do not agree on an integer (within {margin}); the region could not be certified"
+        )
+    return Winding(count=count, quadrature=float(nq), margin=margin, points=used)
+
+
+def argument_count(
+    f: ComplexFunction,
+    rect: Rectangle,
+    *,
+    df: ComplexFunction | None = None,
+    h: float | None = None,
+    max_points: int = 400_000,
+    n_start: int = 32,
+) -> int:
+    """Number of zeros of an analytic ``f`` inside a rectangle: ``winding(...).count``.
+
+    See :func:`winding` for the parameters and the certification rule.
+
+    Examples
+    --------
+    >>> argument_count(np.sinh, Rectangle(-1, 1, -10.5, 10.5))
+    7
+    """
+    return winding(f, rect, df=df, h=h, max_points=max_points, n_start=n_start).count
+
+
+@dataclass(frozen=True)
+class HalfPlaneCount:
+    """Roots of a real-symmetric ``f`` (``f(conj z) = conj f(z)``) near and right of the axis.
+
+    Attributes
+    ----------
+    upper : int
+        Roots with ``Re z > band`` and ``Im z > band`` (each has its conjugate).
+    real : int
+        Roots in ``band < Re z``, ``|Im z| < band``: divergence (real) roots.
+    on_axis : int
+        Roots in ``|Re z| <= band``, ``band < Im z`` (upper half): neutral, counted
+        apart and never as unstable.
+    band : float
+        Half-width of the strip around the imaginary axis that counts as "on the axis".
+    re_max, im_max : float
+        The region actually certified (edges moved off roots, if any).
+    points : int
+        Boundary samples used by the three contours.
+    """
+
+    upper: int
+    real: int
+    on_axis: int
+    band: float
+    re_max: float
+    im_max: float
+    points: int
+
+    @property
+    def total(self) -> int:
+        """Roots with ``Re z > band``: ``2 upper + real``."""
+        return 2 * self.upper + self.real
+
+
+def half_plane_count(
+    f: ComplexFunction,
+    *,
+    re_max: float,
+    im_max: float,
+    band: float,
+    h: float | None = None,
+    max_points: int = 400_000,
+    retries: int = 4,
+) -> HalfPlaneCount:
+    """Certified counts of the unstable, divergent and neutral roots of a real-symmetric ``f``.
+
+    Three rectangles are counted by :func:`winding`: ``(band, re_max) x (band, im_max)``
+    (upper right), ``(band, re_max) x (-band, band)`` (the positive real axis) and
+    ``(-band, band) x (band, im_max)`` (the strip around the imaginary axis, whose
+    roots are reported as *on the axis*, never as inside). The box ``|z| < band`` at
+    the origin is left out (a trivial zero there is not a mode). When a root lies on
+    one of the contours (:class:`ContourError`), the band is widened threefold and the
+    outer edges moved out by 0.1 %, up to ``retries`` times.
+
+    Parameters
+    ----------
+    f : callable
+        Vectorised analytic function, real on the real axis.
+    re_max, im_max : float
+        Extent of the region, same unit as ``z``.
+    band : float
+        Half-width of the strip that counts as the imaginary axis.
+    h : float, optional
+        Derivative stencil width (default ``1e-6 im_max``).
+    max_points, retries
+
+    Returns
+    -------
+    HalfPlaneCount
+
+    Raises
+    ------
+    ConvergenceError
+        If the region cannot be certified (a root on every contour tried, or the
+        two estimates of a count disagree).
+
+    Examples
+    --------
+    ``cosh`` has its zeros on the axis; ``z - 1`` adds a divergent one.
+
+    >>> c = half_plane_count(lambda z: np.cosh(z) * (z - 1), re_max=2, im_max=10, band=1e-9)
+    >>> (c.upper, c.real, c.on_axis)
+    (0, 1, 3)
+    """
+    if not (re_max > band > 0 and im_max > band):
+        raise InputError(
+            f"need re_max > band > 0 and im_max > band (got {re_max}, {im_max}, {band})"
+        )
+    step = h if h is not None else 1e-6 * max(re_max, im_max)
+    last: ContourError | None = None
+    for _ in range(retries + 1):
+        try:
+            kw = {"h": step, "max_points": max_points}
+            up = winding(f, Rectangle(band, re_max, band, im_max), **kw)  # type: ignore[arg-type]
+            re = winding(f, Rectangle(band, re_max, -band, band), **kw)  # type: ignore[arg-type]
+            ax = winding(f, Rectangle(-band, band, band, im_max), **kw)  # type: ignore[arg-type]
+            return HalfPlaneCount(
+                upper=up.count,
+                real=re.count,
+                on_axis=ax.count,
+                band=band,
+                re_max=re_max,
+                im_max=im_max,
+                points=up.points + re.points + ax.points,
+            )
+        except ContourError as exc:
+            last = exc
+            band, re_max, im_max = 3 * band, 1.001 * re_max, 1.001 * im_max
+    raise ConvergenceError(
+        f"the region could not be certified: a root lies on every contour tried ({last})"
+    )
+
+
+def roots_in_disc(
+    f: ComplexFunction,
+    centre: complex,
+    radius: float,
+    *,
+    h: float | None = None,
+    n_points: int = 256,
+    max_roots: int = 4,
+) -> ComplexArray:
+    """Every zero of an analytic ``f`` inside a circle, from contour moments (Delves-Lyness).
+
+    The moments ``m_k = (1/2 pi j) oint (z - c)^k f'/f dz`` are computed by the
+    trapezoidal rule (exponentially accurate on a circle); ``m_0`` is the count and
+    must be an integer to 1e-3, the roots are those of the polynomial whose power
+    sums are ``m_1 .. m_n`` (Newton's identities). Meant for a few close roots (a
+    branch point), not for many.
+
+    Parameters
+    ----------
+    f : callable
+    centre : complex
+    radius : float
+    h : float, optional
+        Derivative stencil width (default ``1e-3 radius``).
+    n_points : int
+        Trapezoid nodes on the circle.
+    max_roots : int
+        More roots than this inside is refused.
+
+    Returns
+    -------
+    ndarray of complex, shape (count,)
+
+    Raises
+    ------
+    ContourError
+        If the count is not an integer (a root on or near the circle).
+    ConvergenceError
+        If more than ``max_roots`` roots lie inside.
+
+    Examples
+    --------
+    >>> r = roots_in_disc(lambda z: (z - 0.1) * (z + 0.1j), 0.0, 1.0)
+    >>> np.sort_complex(r).round(9).tolist()
+    [-0.1j, (0.1+0j)]
+    """
+    theta = 2 * np.pi * np.arange(n_points) / n_points
+    u = radius * np.exp(1j * theta)
+    z = centre + u
+    step = h if h is not None else 1e-3 * radius
+    v = f(z)
+    if np.any(~np.isfinite(v)) or np.any(v == 0):
+        raise ContourError(
+            f"a zero or a singularity lies on the circle |z - {centre:.6g}| = {radius:.3g}",
+            z=centre + radius,
+        )
+    g = numerical_derivative(f, z, step) / v
+    m0 = complex(np.mean(g * u))
+    n = round(m0.real)
+    if abs(m0 - n) > 1e-3:
+        raise ContourError(
+            f"the root count {m0:.4f} in |z - {centre:.6g}| < {radius:.3g} is not an integer",
+            z=centre + radius,
+        )
+    if n > max_roots:
+        raise ConvergenceError(f"{n} roots in a disc meant for at most {max_roots}")
+    if n == 0:
+        return np.zeros(0, dtype=complex)
+    w = u / radius  # moments in the unit-scaled variable keep the power sums O(1)
+    p = [complex(np.mean(g * u * w**k)) for k in range(1, n + 1)]
+    e = [1.0 + 0j]  # elementary symmetric functions by Newton's identities
+    for k in range(1, n + 1):
+        e.append(sum((-1) ** (i - 1) * e[k - i] * p[i - 1] for i in range(1, k + 1)) / k)
+    coeffs = [(-1) ** k * e[k] for k in range(n + 1)]
+    return np.asarray(centre + radius * np.roots(coeffs), dtype=complex)
