@@ -100,3 +100,42 @@ stations = ["5 m", "20 m", "35 m"]
         assert code == 0, err
         out[tag] = np.array(json.loads(text)["frequencies_hz"])
     np.testing.assert_allclose(out["ft"], out["m"], rtol=1e-6)
+
+
+def test_modify_reproducer_near_flutter(capsys):
+    """Issue 18: `flexdyn modify --gain 216.6:217.5:10 --json` reported rhp_certified 2 while every
+    root was on the axis (flutter starts at 217.547 kg m)."""
+    code, out, err = run(capsys, "modify", "--gain", "216.6:217.5:10", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["rhp_certified"] == [0] * 10
+    assert all(n >= 5 for n in d["rhp_on_axis"])
+    assert all(s == "neutral" for mode in d["status"] for s in mode)
+
+
+def test_modify_through_flutter_and_divergence(capsys):
+    code, out, err = run(capsys, "modify", "--gain", "-283:283:21", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["divergence_gain_ranges"][0][0] == -283.0
+    assert d["flutter_gain_ranges"][-1][1] == 283.0
+    assert max(d["rhp_certified"]) >= 2
+
+
+def test_autopilot_reproducer_verdict_at_gain_one(capsys):
+    """Issue 18: `flexdyn autopilot --slope-errors psi11=0.2,psi12=0.2 --json` printed
+    stable_at_nominal true with Re -0.00061 although the pole at gain 1 has Re +7e-6."""
+    code, out, err = run(capsys, "autopilot", "--slope-errors", "psi11=0.2,psi12=0.2", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    b1 = d["bending_branches"][0]
+    assert d["stable"] is False and b1["stable_at_nominal"] is False
+    assert b1["real_at_nominal"] == pytest.approx(max(p[0] for p in d["closed_loop_poles"]))
+    assert len(b1["crossing_gains"]) == 1
+
+
+def test_inertance_truncation_error_falls_with_modes(capsys):
+    code, out, err = run(capsys, "inertance", "--case", "C", "--modes", "1", "2", "5", "--json")
+    assert code == 0, err
+    e = [t["max_relative_error_below_first_pole"] for t in json.loads(out)["truncation"]]
+    assert e[0] > e[1] > e[2] and e[2] < 1e-5

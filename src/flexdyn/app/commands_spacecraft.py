@@ -218,9 +218,13 @@ def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
             else ""
         )
     )
-    div = [float(g) for g, row in zip(tr.gains_kg_m, tr.divergent, strict=True) if row.any()]
-    if div:
-        lines.append(f"divergence (a real root s > 0) from K = {div[0]:g} kg m")
+    for word, mask in (
+        ("divergence (a real root s > 0)", tr.divergent.any(axis=1)),
+        ("flutter (a complex pair with Re s > 0)", (tr.status == "flutter").any(axis=1)),
+    ):
+        if mask.any():
+            runs = ", ".join(f"[{a:.6g}, {b:.6g}]" for a, b in tr.gain_ranges(mask))
+            lines.append(f"{word} at K in {runs} kg m")
     return out, "\n".join(lines)
 
 

@@ -90,7 +90,11 @@ class RootTrack:
 
     def stable_gain_ranges(self) -> list[tuple[float, float]]:
         """Gain intervals (between grid points) where every tracked root is strictly stable."""
-        ok = np.all(self.stable, axis=1)
+        return self.gain_ranges(np.all(self.stable, axis=1))
+
+    def gain_ranges(self, mask: ArrayLike) -> list[tuple[float, float]]:
+        """Contiguous runs of the gains flagged by ``mask`` (shape ``(n_gains,)``), as intervals."""
+        ok = np.asarray(mask, dtype=bool)
         out, start = [], None
         for k, flag in enumerate(ok):
             if flag and start is None:
@@ -113,6 +117,8 @@ class RootTrack:
             "stable": [self.stable[:, j].tolist() for j in range(self.roots.shape[1])],
             "status": [self.status[:, j].tolist() for j in range(self.roots.shape[1])],
             "stable_gain_ranges": self.stable_gain_ranges(),
+            "flutter_gain_ranges": self.gain_ranges(np.any(self.status == "flutter", axis=1)),
+            "divergence_gain_ranges": self.gain_ranges(np.any(self.divergent, axis=1)),
         }
 
 
