@@ -38,7 +38,7 @@ def test_embedded_booster_in_si(booster):
         ("0.8025 s", "[time]", 0.8025),
         ("90 deg", "", 1.5707963267948966),
         ("5.039 rad/s", "1/[time]", 5.039),
-        ("1 Hz", "1/[time]", 1.0),
+        ("1 Hz", "1/[time]", 2 * 3.141592653589793),  # an angular frequency: cycles/s
         ("0.85 1/s^2", "1/[time]**2", 0.85),
         ("10 ft*lbf/rad", "[force]*[length]", 10 * FT * LBF),
         ("0.007 slug/ft^2", "[mass]/[length]**2", 0.007 * 14.593902937 / FT**2),

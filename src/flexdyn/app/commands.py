@@ -57,13 +57,9 @@ def _nose_option(args: argparse.Namespace, model: ModalModel, v: Vehicle | None)
 
 
 def _write_text(path: str, text: str) -> None:
-    target = Path(path)
-    tmp = target.with_name(target.name + ".part")
-    try:
-        tmp.write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot write {path} ({exc.strerror})") from exc
-    tmp.replace(target)
+    from flexdyn.app.files import atomic_write_text
+
+    atomic_write_text(path, text, what="output")
 
 
 def _save_plot(fig: Any, path: str) -> None:

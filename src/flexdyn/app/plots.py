@@ -7,6 +7,7 @@ the HTML report.
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
 import re
@@ -59,12 +60,24 @@ __all__ = [
 def save(fig: Figure, path: str | os.PathLike[str]) -> Path:
     """Write ``fig`` to ``path`` (format from the suffix) via a temporary file; close it."""
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
+    if target.is_dir():
+        plt.close(fig)
+        raise ValueError(f"{target} is a folder; give a file name such as figure.png")
+    fmt = target.suffix.lstrip(".").lower() or "png"
+    if fmt not in fig.canvas.get_supported_filetypes():
+        plt.close(fig)
+        raise ValueError(f"unknown figure format {fmt!r}; use .png, .svg or .pdf")
     tmp = target.with_name(".part-" + target.name)
-    fmt = target.suffix.lstrip(".") or "png"
-    fig.savefig(tmp, format=fmt, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    tmp.replace(target)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(tmp, format=fmt, dpi=120, bbox_inches="tight")
+        tmp.replace(target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink(missing_ok=True)
+        raise
+    finally:
+        plt.close(fig)
     return target
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import os
+import re
 import shutil
 import tempfile
 import time
@@ -23,6 +24,7 @@ from flexdyn.app.html import esc, note, table
 from flexdyn.app.progress import track
 from flexdyn.app.sections import SECTIONS
 from flexdyn.app.vehicle import EMBEDDED_VEHICLES, Vehicle, embedded_path, load_vehicle
+from flexdyn.exceptions import InputError
 
 __all__ = ["render_vehicle", "write_report"]
 
@@ -153,6 +155,42 @@ def render_vehicle(v: Vehicle, *, progress: bool = False) -> tuple[str, list[dic
     return _page(v.title, "\n".join(parts)), status
 
 
+#: Marks a folder as a flexdyn report, the only kind of folder ``--out`` may replace.
+MARKER = ".flexdyn-report"
+
+
+def _check_out(out: Path) -> None:
+    """``--out`` must be a new folder, an empty one, or an earlier flexdyn report."""
+    if out.exists() and not out.is_dir():
+        raise InputError(f"{out} is a file, not a folder: give a new folder for the report")
+    if out.is_dir() and any(out.iterdir()) and not (out / MARKER).exists():
+        raise InputError(
+            f"{out} is a folder that does not hold a flexdyn report; the report replaces its "
+            "folder, so give a new or empty one"
+        )
+
+
+def _repair(out: Path) -> None:
+    """Undo a crash between the two renames of an earlier run: put its old report back."""
+    old = out.with_name(f".{out.name}.old")
+    if not out.exists() and (old / MARKER).exists():
+        old.rename(out)
+    for stale in out.parent.glob(f".{out.name}.*"):  # temporaries of killed runs
+        if stale != old and stale.is_dir() and (stale / MARKER).exists():
+            shutil.rmtree(stale, ignore_errors=True)
+
+
+def _page_name(name: str, used: set[str]) -> str:
+    """A safe, unique page file name for a vehicle (its name is checked on reading, but
+    two vehicles may share one)."""
+    base = re.sub(r"[^A-Za-z0-9_.-]", "_", name).strip(".") or "vehicle"
+    fname, k = f"{base}.html", 2
+    while fname in used or fname == "index.html":
+        fname, k = f"{base}-{k}.html", k + 1
+    used.add(fname)
+    return fname
+
+
 def write_report(
     vehicle_paths: Sequence[str | os.PathLike[str]] | None,
     out_dir: str | os.PathLike[str],
@@ -173,14 +211,21 @@ def write_report(
     else:
         vehicles = [load_vehicle(embedded_path(n)) for n in EMBEDDED_VEHICLES]
     out = Path(out_dir).resolve()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    tmp.chmod(0o755)
-    pages: list[dict[str, Any]] = []
+    _check_out(out)
     try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        _repair(out)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+        tmp.chmod(0o755)
+    except OSError as exc:
+        raise InputError(f"cannot write the report to {out} ({exc.strerror or exc})") from exc
+    pages: list[dict[str, Any]] = []
+    used: set[str] = set()
+    try:
+        (tmp / MARKER).write_text("flexdyn report\n", encoding="utf-8")
         for v in vehicles:
             html, status = render_vehicle(v, progress=progress)
-            fname = f"{v.name}.html"
+            fname = _page_name(v.name, used)
             (tmp / fname).write_text(html, encoding="utf-8")
             pages.append({"name": v.name, "title": v.title, "file": fname, "sections": status})
         rows = "".join(
@@ -200,7 +245,7 @@ def write_report(
             "shown as used; see each page's sources."
         )
         (tmp / "index.html").write_text(_page("flexdyn analysis report", body), encoding="utf-8")
-        if out.exists():
+        if out.exists():  # swap: old aside, new in, old removed (a crash between is repaired)
             old = out.with_name(f".{out.name}.old")
             if old.exists():
                 shutil.rmtree(old)
@@ -209,6 +254,9 @@ def write_report(
             shutil.rmtree(old)
         else:
             tmp.rename(out)
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise InputError(f"cannot write the report to {out} ({exc.strerror or exc})") from exc
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

@@ -8,7 +8,7 @@ is taken as SI. Errors name the file, the key, the value and what is allowed.
 from __future__ import annotations
 
 import os
-import tomllib
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from importlib import resources
@@ -17,6 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from flexdyn.app.files import parse_toml, read_text
+from flexdyn.app.tracked import refuse_unread, track
 from flexdyn.app.units import quantity_to_si
 from flexdyn.app.vehicle_structures import _StructureReaders
 from flexdyn.control.attitude import AttitudeParameters
@@ -219,16 +221,12 @@ def load_vehicle(path: str | os.PathLike[str] | None = None) -> Vehicle:
     """
     p = embedded_path("booster") if path is None else Path(path)
     label = str(p) if path is not None else "<embedded:booster>"
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"{label}: cannot read the vehicle file ({exc.strerror})") from exc
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{label}: not valid TOML ({exc})") from exc
+    text = read_text(p, label, "vehicle file")
+    doc = track(parse_toml(text, label))
     r = _Reader(label, p.parent)
-    return r.vehicle(doc)
+    vehicle = r.vehicle(doc)
+    refuse_unread(doc, label)
+    return vehicle
 
 
 class _Reader(_StructureReaders):
@@ -334,6 +332,12 @@ class _Reader(_StructureReaders):
                 raise InputError(f"{self.label}: unknown table [{key}]; allowed: {sorted(known)}")
         head = self.table(doc, "vehicle")
         name = self.text(head, "vehicle", "name")
+        if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}", name) or ".." in name:
+            raise InputError(
+                f"{self.where('vehicle', 'name')} = {name[:80]!r}: use 1-64 letters, digits, "
+                "'-', '_' or '.' (it names the report's page file)"
+            )
+        self.text(head, "vehicle", "kind", "")  # free text (documented), read to be known
         analyses = self.get(head, "vehicle", "analyses", list(ANALYSES))
         if not isinstance(analyses, list) or any(a not in ANALYSES for a in analyses):
             raise InputError(
