@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Sequence
 from typing import Any
@@ -32,6 +33,7 @@ from flexdyn.app.commands_spacecraft import (
     _cmd_simulate,
 )
 from flexdyn.app.commands_sweep import _cmd_sweep
+from flexdyn.app.options import OneLineParser, count, finite, seed
 from flexdyn.exceptions import FlexdynError
 
 __all__ = ["main"]
@@ -56,14 +58,14 @@ def _common(p: argparse.ArgumentParser, *, plot: bool = False) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every command."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="flexdyn",
         description="Dynamics and control of flexible aerospace vehicles.",
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"flexdyn {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
 
     p = sub.add_parser(
         "check",
@@ -83,7 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--sensors", nargs="+", metavar="X", help="sensor stations (m, or with unit)")
     p.add_argument("--kind", choices=["attitude", "rate", "accel"], help="sensor kind")
     p.add_argument("--x-cg", metavar="X", help="centre-of-gravity station for accelerometers")
-    p.add_argument("--modes", nargs="+", type=int, metavar="J", help="modes to reject (1-based)")
+    p.add_argument(
+        "--modes", nargs="+", type=count(1, 100), metavar="J", help="modes to reject (1-based)"
+    )
     _common(p, plot=True)
     p.set_defaults(run=_cmd_blend)
 
@@ -101,14 +105,19 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="START:STOP:STEP",
         help="percentage errors (0 is left out; default -50:50:10)",
     )
-    p.add_argument("--samples", type=int, default=100_000, help="Monte Carlo samples")
+    p.add_argument(
+        "--samples",
+        type=count(1, 10_000_000),
+        default=100_000,
+        help="Monte Carlo samples (at most 10^7)",
+    )
     p.add_argument(
         "--spread",
-        type=float,
+        type=finite(0.0, 0.99, lo_open=True),
         default=0.5,
         help="Monte Carlo and worst-case error half-width, fraction (default 0.5)",
     )
-    p.add_argument("--seed", type=int, default=0, help="Monte Carlo seed")
+    p.add_argument("--seed", type=seed, default=0, help="Monte Carlo seed (a whole number >= 0)")
     p.add_argument("--csv", metavar="FILE", help="write the grouped table as CSV")
     _common(p, plot=True)
     p.set_defaults(run=_cmd_errors)
@@ -125,8 +134,15 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="psiIJ=F,...",
         help="fractional errors of the slopes used for the weights (psi11=-0.1: 10 %% low)",
     )
-    p.add_argument("--gain", type=float, default=1.0, help="multiplier of the nominal loop gain")
-    p.add_argument("--x-max", type=float, default=50.0, help="largest root-locus gain multiplier")
+    p.add_argument(
+        "--gain", type=finite(0.0, 1e6), default=1.0, help="multiplier of the nominal loop gain"
+    )
+    p.add_argument(
+        "--x-max",
+        type=finite(0.0, 1e6, lo_open=True),
+        default=50.0,
+        help="largest root-locus gain multiplier (> 0)",
+    )
     _common(p, plot=True)
     p.set_defaults(run=_cmd_autopilot)
 
@@ -141,7 +157,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="vehicle file with [structure] type = 'beam' "
         "(default: the embedded Saturn-class beam)",
     )
-    p.add_argument("--n", type=int, default=5, help="number of elastic modes")
+    p.add_argument("--n", type=count(1, 2000), default=5, help="number of elastic modes")
     _common(p, plot=True)
     p.set_defaults(run=_cmd_modes)
 
@@ -156,10 +172,28 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="START:STOP:STEP",
         help="allowed stations (default: the tabulated stations)",
     )
-    p.add_argument("--criterion", choices=["noise", "cond", "worst-error"], default="noise")
-    p.add_argument("--kind", choices=["attitude", "accel"], default="attitude")
-    p.add_argument("--top", type=int, default=10, help="layouts listed")
-    p.add_argument("--box", type=float, default=0.1, help="slope-error half-width for worst-error")
+    p.add_argument(
+        "--criterion",
+        choices=["noise", "cond", "worst-error"],
+        default="noise",
+        help="what to minimise: noise (noise-variance gain of the pitch channel), cond "
+        "(condition number of the slope matrix) or worst-error (exact worst display error "
+        "over the --box of slope errors); default noise",
+    )
+    p.add_argument(
+        "--kind",
+        choices=["attitude", "accel"],
+        default="attitude",
+        help="sensors placed: attitude gyros (n + 1 for n modes) or accelerometers (n + 2); "
+        "default attitude",
+    )
+    p.add_argument("--top", type=count(1, 1000), default=10, help="layouts listed")
+    p.add_argument(
+        "--box",
+        type=finite(0.0, 0.99, lo_open=True),
+        default=0.1,
+        help="slope-error half-width for worst-error (fraction, default 0.1)",
+    )
     p.add_argument("--nose", metavar="X", help="reference (nose) station")
     p.add_argument("--x-cg", metavar="X", help="centre of gravity for accelerometers")
     _common(p)
@@ -180,7 +214,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--modes",
-        type=int,
+        type=count(1, 5000),
         nargs="+",
         default=[1, 2, 5],
         metavar="N",
@@ -196,7 +230,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("vehicle", nargs="?", help="vehicle file with membrane arrays (default: Hermes)")
     p.add_argument("--case", choices=["A", "B", "C", "D", "E", "general"], help="report's case")
-    p.add_argument("--n", type=int, default=10, help="number of modes of each kind")
+    p.add_argument("--n", type=count(1, 5000), default=10, help="number of modes of each kind")
     _common(p, plot=True)
     p.set_defaults(run=_cmd_array_modes)
 
@@ -213,8 +247,10 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="START:STOP:N",
         help="gains K in kg m (N m of hub torque per m/s^2), default -88.96:88.96:41",
     )
-    p.add_argument("--delay", type=float, default=0.0, help="loop delay T, s (default 0)")
-    p.add_argument("--modes", type=int, default=5, help="modes tracked (default 5)")
+    p.add_argument(
+        "--delay", type=finite(0.0, 1e4), default=0.0, help="loop delay T, s (default 0)"
+    )
+    p.add_argument("--modes", type=count(1, 50), default=5, help="modes tracked (default 5)")
     _common(p, plot=True)
     p.set_defaults(run=_cmd_modify)
 
@@ -227,10 +263,10 @@ def build_parser() -> argparse.ArgumentParser:
         "vehicle", nargs="?", help="vehicle file with [attitude] and [simulation] (default: Hermes)"
     )
     p.add_argument("--case", choices=["A", "B", "C", "D", "E", "general"], help="report's case")
-    p.add_argument("--duration", type=float, help="simulated time, s")
-    p.add_argument("--gain", type=float, help="inner-loop gain Kbar, bits per milli-g")
-    p.add_argument("--delay", type=float, help="ground-loop delay, s (whole samples)")
-    p.add_argument("--modes", type=int, help="flexible modes simulated")
+    p.add_argument("--duration", type=finite(0.0, 1e7, lo_open=True), help="simulated time, s")
+    p.add_argument("--gain", type=finite(-1e6, 1e6), help="inner-loop gain Kbar, bits per milli-g")
+    p.add_argument("--delay", type=finite(0.0, 1e4), help="ground-loop delay, s (whole samples)")
+    p.add_argument("--modes", type=count(1, 200), help="flexible modes simulated")
     p.add_argument("--out", metavar="FILE", help="write the histories as CSV")
     _common(p, plot=True)
     p.set_defaults(run=_cmd_simulate)
@@ -246,7 +282,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://10.0.0.5:8786"
     )
-    p.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
+    p.add_argument(
+        "--workers", type=count(1, 256), default=1, help="local worker processes (default 1)"
+    )
     p.add_argument("--out", default="sweep-results", help="results folder (default sweep-results)")
     p.add_argument(
         "--resume", action="store_true", help="keep finished chunks in --out, compute the rest"
@@ -279,14 +317,36 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     try:
         result, text = args.run(args)
+        out = (
+            json.dumps(_finite(result), indent=2, default=_jsonable, allow_nan=False)
+            if args.json
+            else ("" if args.quiet else text)
+        )
     except FlexdynError as exc:
-        print(f"flexdyn {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    if args.json:
-        print(json.dumps(_finite(result), indent=2, default=_jsonable, allow_nan=False))
-    elif not args.quiet and text:
-        print(text)
+        return _fail(args.command, str(exc))
+    except OSError as exc:  # the machine's, not flexdyn's: a full disk, a read-only folder
+        return _fail(args.command, f"{exc.strerror or exc}: {exc.filename or ''}".rstrip(": "))
+    except MemoryError:
+        return _fail(args.command, "not enough memory for this input; ask for less")
+    except KeyboardInterrupt:
+        return 130
+    if out:
+        try:
+            print(out)
+            sys.stdout.flush()
+        except BrokenPipeError:  # `flexdyn blend | head -1`: the reader left; end quietly
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
     return 0
+
+
+def _fail(command: str, message: str) -> int:
+    """One line on stderr (an error message is never longer than 400 characters), exit code 2."""
+    text = " ".join(message.split())
+    if len(text) > 400:
+        text = text[:397] + "..."
+    print(f"flexdyn {command}: error: {text}", file=sys.stderr)
+    return 2
 
 
 #: Options whose value may start with a minus sign (``--levels -50:50:10``, ``--gain -1``).

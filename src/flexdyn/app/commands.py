@@ -76,11 +76,17 @@ def parse_levels(text: str) -> np.ndarray:
     try:
         if ":" in text:
             start, stop, step = (float(t) for t in text.split(":"))
-            if step <= 0 or stop < start:
+            if not all(np.isfinite([start, stop, step])) or step <= 0 or stop < start:
                 raise ValueError
+            if (stop - start) / step > 1000:
+                raise OverflowError
             levels = np.arange(start, stop + 0.5 * step, step)
         else:
             levels = np.array([float(t) for t in text.split(",") if t.strip()])
+            if levels.size > 1000 or not np.all(np.isfinite(levels)):
+                raise ValueError
+    except OverflowError as exc:
+        raise InputError(f"--levels {text!r}: more than 1,000 levels") from exc
     except ValueError as exc:
         raise InputError(
             f"--levels {text!r}: write START:STOP:STEP (e.g. -50:50:10) or a list"
@@ -361,12 +367,16 @@ def _cmd_place(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     if args.allowed:
         try:
             start, stop, step = (float(t) for t in args.allowed.split(":"))
-            if step <= 0 or stop < start:
+            if not all(np.isfinite([start, stop, step])) or step <= 0 or stop < start:
                 raise ValueError
         except ValueError as exc:
             raise InputError(
-                f"--allowed {args.allowed!r}: write START:STOP:STEP in metres"
+                f"--allowed {args.allowed!r}: write START:STOP:STEP in metres (finite, STEP > 0)"
             ) from exc
+        if (stop - start) / step > 100_000:
+            raise InputError(
+                f"--allowed {args.allowed!r}: {(stop - start) / step:.3g} stations; at most 100,000"
+            )
         allowed = np.arange(start, stop + 0.5 * step, step)
         allowed = allowed[allowed <= stop + 1e-9 * max(1.0, abs(stop))]
     else:
@@ -374,8 +384,6 @@ def _cmd_place(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     nose = _nose_option(args, model, v)
     if args.x_cg is not None:
         x_cg = parse_stations([args.x_cg], where="--x-cg")[0]
-    if args.top < 1:
-        raise InputError("--top must be at least 1")
     r = place_sensors(
         model,
         allowed,

@@ -36,11 +36,12 @@ def _parse_grid(text: str) -> np.ndarray:
     try:
         start, stop, num = text.split(":")
         lo, hi, n = float(start), float(stop), int(num)
-        if not (0 < lo < hi) or n < 2:
+        if not (0 < lo < hi < 1e6) or not 2 <= n <= 1_000_000:
             raise ValueError
     except ValueError as exc:
         raise InputError(
-            f"--freq {text!r}: write START:STOP:N with 0 < START < STOP (rad/s), N >= 2"
+            f"--freq {text!r}: write START:STOP:N with 0 < START < STOP < 1e6 (rad/s), "
+            "2 <= N <= 10^6"
         ) from exc
     return np.linspace(lo, hi, n)
 
@@ -136,11 +137,15 @@ def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     d = v.require_arrays()
     try:
         lo, hi, num = args.gain.split(":")
+        if not 1 <= int(num) <= 2000:
+            raise ValueError
         gains = np.linspace(float(lo), float(hi), int(num))
-        if int(num) < 1 or not np.all(np.isfinite(gains)):
+        if not np.all(np.isfinite(gains)) or np.max(np.abs(gains)) > 1e9:
             raise ValueError
     except ValueError as exc:
-        raise InputError(f"--gain {args.gain!r}: write START:STOP:N in kg m") from exc
+        raise InputError(
+            f"--gain {args.gain!r}: write START:STOP:N in kg m (finite, 1 <= N <= 2000)"
+        ) from exc
     if not (np.isfinite(args.delay) and args.delay >= 0):
         raise InputError(f"--delay {args.delay}: must be >= 0 s")
     if args.modes < 1:

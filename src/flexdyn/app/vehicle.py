@@ -571,7 +571,12 @@ def parse_stations(values: Sequence[str], *, where: str) -> tuple[float, ...]:
     out = []
     for v in values:
         try:
-            out.append(float(v))
+            x = float(v)
         except ValueError:
-            out.append(quantity_to_si(v, "[length]", where=where))
+            x = quantity_to_si(v, "[length]", where=where)
+        if not np.isfinite(x):
+            raise InputError(
+                f"{where} {v!r}: a station must be a finite number (m, or with a unit)"
+            )
+        out.append(x)
     return tuple(out)

@@ -463,6 +463,8 @@ def parse_slope_errors(text: str, n_sensors: int, n_modes: int) -> FloatArray:
             value = float(match.group(3))
         except ValueError as exc:
             raise InputError(f"{item!r}: {match.group(3)!r} is not a number") from exc
+        if not np.isfinite(value):
+            raise InputError(f"{item!r}: the error must be a finite number")
         if value <= -1:
             raise InputError(
                 f"{item!r}: a fractional error of -1 or less zeroes or flips the slope"

@@ -26,6 +26,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -251,6 +252,48 @@ class SimulationSettings:
     pulse_start_s: float = 1.0
     pulse_spacing_s: float | None = None
     initial_attitude_rad: float = 0.0
+
+    #: Most samples one run may hold (its histories take about 100 bytes a sample).
+    MAX_SAMPLES: ClassVar[int] = 20_000_000
+
+    def __post_init__(self) -> None:
+        finite_fields = (
+            "duration_s",
+            "sample_s",
+            "ground_gain_bits_per_mg",
+            "ground_delay_s",
+            "g_milli_m_s2",
+            "filter_tau_s",
+            "min_pulse_s",
+            "sensor_noise_rad",
+            "thruster_torque_nm",
+            "pulse_width_s",
+            "pulse_start_s",
+            "initial_attitude_rad",
+        )
+        for name in finite_fields:
+            v = getattr(self, name)
+            if not (isinstance(v, int | float) and math.isfinite(v)):
+                raise InputError(f"simulation {name} = {v!r}: must be a finite number")
+        if not (self.duration_s > 0 and self.sample_s > 0):
+            raise InputError("simulation duration and sample period must be positive")
+        for name in ("ground_delay_s", "filter_tau_s", "min_pulse_s", "pulse_width_s"):
+            if getattr(self, name) < 0:
+                raise InputError(f"simulation {name} = {getattr(self, name)}: must be >= 0")
+        n = self.duration_s / self.sample_s
+        if n > self.MAX_SAMPLES:
+            raise InputError(
+                f"{self.duration_s:g} s at {self.sample_s:g} s is {n:.3g} samples "
+                f"(about {n * 100 / 2**30:.3g} GiB of histories); at most {self.MAX_SAMPLES:,}"
+            )
+        if self.ground_delay_s > self.duration_s:
+            raise InputError(
+                f"ground delay {self.ground_delay_s:g} s is longer than the run ({self.duration_s:g} s)"
+            )
+        if self.pwm_levels is not None and not 1 <= self.pwm_levels <= 10**6:
+            raise InputError(f"pwm_levels = {self.pwm_levels}: must be from 1 to 10^6")
+        if not 0 <= self.n_pulses <= 10_000:
+            raise InputError(f"n_pulses = {self.n_pulses}: must be from 0 to 10,000")
 
 
 @dataclass(frozen=True, eq=False)

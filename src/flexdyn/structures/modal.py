@@ -42,7 +42,8 @@ def _frozen(a: ArrayLike, name: str, shape: tuple[int, ...] | None = None) -> Fl
     if shape is not None and arr.shape != shape:
         raise InputError(f"{name} must have shape {shape}, got {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise InputError(f"{name} contains non-finite values: {arr!r}")
+        where = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
+        raise InputError(f"{name}{list(where)} = {arr[where]}: not a finite number")
     arr.setflags(write=False)
     return arr
 
@@ -116,13 +117,16 @@ class ModalModel:
             raise InputError(f"names must have one entry per mode ({n}), got {len(names)}")
         omega = _optional(self.omega_rad_s, "omega_rad_s", n)
         if omega is not None and np.any(omega <= 0):
-            raise InputError(f"omega_rad_s must be positive, got {omega}")
+            j = int(np.argmax(omega <= 0))
+            raise InputError(f"omega_rad_s[{j}] = {omega[j]}: must be positive")
         mass = _optional(self.generalized_mass_kg, "generalized_mass_kg", n)
         if mass is not None and np.any(mass <= 0):
-            raise InputError(f"generalized_mass_kg must be positive, got {mass}")
+            j = int(np.argmax(mass <= 0))
+            raise InputError(f"generalized_mass_kg[{j}] = {mass[j]}: must be positive")
         zeta = _optional(self.damping_ratio, "damping_ratio", n)
         if zeta is not None and np.any(zeta < 0):
-            raise InputError(f"damping_ratio must be >= 0, got {zeta}")
+            j = int(np.argmax(zeta < 0))
+            raise InputError(f"damping_ratio[{j}] = {zeta[j]}: must be >= 0")
         for name, value in [
             ("x_m", x),
             ("shapes", shapes),
@@ -194,10 +198,24 @@ class ModalModel:
             if isinstance(path, io.TextIOBase):
                 text = path.read()
             else:
-                text = Path(path).read_text(encoding="utf-8")
+                p = Path(path)
+                if p.is_dir():
+                    raise InputError(f"{label}: is a folder, not a mode table")
+                if p.stat().st_size > 256 * 2**20:
+                    raise InputError(f"{label}: larger than 256 MiB: not a mode table")
+                text = p.read_text(encoding="utf-8")
         except OSError as exc:
             raise InputError(f"{label}: cannot read the mode table ({exc.strerror})") from exc
-        rows = [r for r in csv.reader(io.StringIO(text)) if r and any(c.strip() for c in r)]
+        except UnicodeDecodeError as exc:
+            raise InputError(
+                f"{label}: not UTF-8 text (byte {exc.start}): not a mode table"
+            ) from exc
+        if "\x00" in text:
+            raise InputError(f"{label}: is a binary file, not a mode table")
+        try:
+            rows = [r for r in csv.reader(io.StringIO(text)) if r and any(c.strip() for c in r)]
+        except csv.Error as exc:
+            raise InputError(f"{label}: not a CSV table ({exc})") from exc
         if len(rows) < 3:
             raise InputError(f"{label}: a mode table needs a header and at least two stations")
         header = [h.strip() for h in rows[0]]
@@ -205,12 +223,19 @@ class ModalModel:
             raise InputError(
                 f"{label}: the first column must be 'x_m' (station, m), got {header[0]!r}"
             )
+        for k, r in enumerate(rows[1:], start=2):
+            if len(r) != len(header):
+                raise InputError(f"{label}: row {k} has {len(r)} cells, the header {len(header)}")
         try:
             body = np.array([[float(c) for c in r] for r in rows[1:]], dtype=float)
         except ValueError as exc:
             raise InputError(f"{label}: every cell must be a number ({exc})") from exc
-        if body.shape[1] != len(header):
-            raise InputError(f"{label}: rows must have {len(header)} cells like the header")
+        bad = np.argwhere(~np.isfinite(body))
+        if bad.size:
+            i, j = (int(v) for v in bad[0])
+            raise InputError(
+                f"{label}: row {i + 2}, column {header[j]!r}: {rows[i + 1][j].strip()!r} is not a finite number"
+            )
         modes: dict[int, dict[str, int]] = {}
         for k, h in enumerate(header[1:], start=1):
             for prefix in ("phi", "sigma"):
