@@ -50,7 +50,7 @@ def test_place_commands(capsys):
     ("argv", "match"),
     [
         (["modes", str(embedded_path("booster"))], "is not a beam"),
-        (["modes", "--n", "0"], "--n must be"),
+        (["modes", "--n", "0"], "argument --n"),
         (["place", "--allowed", "1:2"], "START:STOP:STEP"),
         (["place", "--kind", "accel"], "x_cg"),
     ],

@@ -56,7 +56,7 @@ def test_inertance(capsys, tmp_path):
     ("argv", "match"),
     [
         (["inertance", "--freq", "3:1:10"], "--freq"),
-        (["array-modes", "--n", "0"], "--n must be"),
+        (["array-modes", "--n", "0"], "argument --n"),
         (["inertance", "--modes", "0"], "--modes"),
     ],
 )

@@ -100,7 +100,7 @@ def test_unreadable_file(tmp_path):
 
 def test_validation_of_optional_arrays():
     x, s = [0.0, 1.0], [[1.0], [1.0]]
-    with pytest.raises(InputError, match="omega_rad_s must be positive"):
+    with pytest.raises(InputError, match=r"omega_rad_s\[0\] = -1.0: must be positive"):
         ModalModel.from_arrays(x, shapes=s, slopes=s, omega_rad_s=[-1.0])
     with pytest.raises(InputError, match="damping_ratio"):
         ModalModel.from_arrays(x, shapes=s, slopes=s, damping_ratio=-0.1)
