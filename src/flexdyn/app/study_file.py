@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import math
 import os
-import tomllib
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from flexdyn.app.files import parse_toml, read_text
+from flexdyn.app.tracked import refuse_unread, track
 from flexdyn.app.vehicle import EMBEDDED_VEHICLES, embedded_path, load_vehicle
 from flexdyn.exceptions import InputError
 from flexdyn.sweep.evaluators import PitchLoopEvaluator
@@ -18,6 +20,9 @@ from flexdyn.sweep.study import CorrelatedGroup, Parameter, Study
 __all__ = ["default_study_path", "load_study"]
 
 EVALUATORS = ("pitch_loop",)
+
+#: Most cases one study may have: its results table is held in memory to summarise.
+MAX_CASES = 50_000_000
 
 
 def default_study_path() -> Path:
@@ -29,13 +34,14 @@ def load_study(path: str | os.PathLike[str] | None = None) -> tuple[Study, dict[
     """Read a study file; returns the study and its ``[summary]`` options."""
     p = default_study_path() if path is None else Path(path)
     label = str(p)
-    try:
-        doc = tomllib.loads(p.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InputError(f"{label}: cannot read the study file ({exc.strerror})") from exc
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{label}: not valid TOML ({exc})") from exc
-    for key in doc:
+    doc = track(parse_toml(read_text(p, label, "study file"), label))
+    study, summary = _study(doc, p, label)
+    refuse_unread(doc, label)
+    return study, summary
+
+
+def _study(doc: dict[str, Any], p: Path, label: str) -> tuple[Study, dict[str, Any]]:
+    for key in list(dict.keys(doc)):
         if key not in ("study", "parameters", "correlated", "summary"):
             raise InputError(
                 f"{label}: unknown table [{key}]; allowed: study, parameters, correlated, summary"
@@ -50,6 +56,11 @@ def load_study(path: str | os.PathLike[str] | None = None) -> tuple[Study, dict[
         val = table[key]
         if kind is int and (not isinstance(val, int) or isinstance(val, bool) or val < 1):
             raise InputError(f"{label}: [{where}] {key} = {val!r}: must be a whole number >= 1")
+        if kind is int and val > MAX_CASES:
+            raise InputError(
+                f"{label}: [{where}] {key} = {val:,}: at most {MAX_CASES:,} (the results of "
+                f"{val:,} cases would take about {val * 100 / 2**30:.3g} GiB)"
+            )
         if kind is str and not isinstance(val, str):
             raise InputError(f"{label}: [{where}] {key} must be a string")
         return val
@@ -93,15 +104,16 @@ def load_study(path: str | os.PathLike[str] | None = None) -> tuple[Study, dict[
                 f"{label}: [parameters] {name}: unknown keys {sorted(extra)} for {dist}"
             )
         try:
+            values = spec.get("values", ())
+            if not isinstance(values, list | tuple) or len(values) > 100_000:
+                raise InputError("values must be a list of at most 100,000 numbers")
+            numbers = {k: _number(spec.get(k, 0.0), k) for k in ("low", "high", "mean", "std")}
             params.append(
                 Parameter(
                     name,
                     dist,
-                    low=float(spec.get("low", 0.0)),
-                    high=float(spec.get("high", 0.0)),
-                    mean=float(spec.get("mean", 0.0)),
-                    std=float(spec.get("std", 0.0)),
-                    values=tuple(float(x) for x in spec.get("values", ())),
+                    **numbers,
+                    values=tuple(_number(x, "values") for x in values),
                 )
             )
         except (TypeError, ValueError) as exc:
@@ -129,18 +141,56 @@ def load_study(path: str | os.PathLike[str] | None = None) -> tuple[Study, dict[
             raise InputError(
                 f"{label}: [parameters] {prm.name}: the pitch_loop study knows {sorted(known)} and gain"
             )
+    seed = st.get("seed", 0)
+    if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed < 2**63:
+        raise InputError(f"{label}: [study] seed = {seed!r}: must be a whole number >= 0")
+    chunk = st.get("chunk_size", 10_000)
+    if not isinstance(chunk, int) or isinstance(chunk, bool) or not 1 <= chunk <= 1_000_000:
+        raise InputError(
+            f"{label}: [study] chunk_size = {chunk!r}: must be a whole number from 1 to 1,000,000"
+        )
+    name = st.get("name", p.stem)
+    if not isinstance(name, str):
+        raise InputError(f"{label}: [study] name must be a string")
     try:
         study = Study(
-            name=str(st.get("name", p.stem)),
+            name=name,
             parameters=tuple(params),
             n_samples=need(st, "samples", int, "study"),
-            seed=int(st.get("seed", 0)),
-            chunk_size=int(st.get("chunk_size", 10_000)),
+            seed=seed,
+            chunk_size=chunk,
             evaluator=evaluator,
             groups=tuple(groups),
             description={"file": label, "vehicle": vehicle.path, "evaluate": kind},
         )
     except InputError as exc:
         raise InputError(f"{label}: {exc}") from exc
+    if study.n_cases > MAX_CASES:
+        raise InputError(
+            f"{label}: {study.n_cases:,} cases (samples x grid points): at most {MAX_CASES:,}"
+        )
     summary = doc.get("summary") or {}
-    return study, {"worst_by": list(summary.get("worst_by", ["display_bound", "max_real"]))}
+    if not isinstance(summary, dict):
+        raise InputError(f"{label}: [summary] must be a table")
+    worst_by = summary.get("worst_by", ["display_bound", "max_real"])
+    metrics = ["display_bound", "max_real", "stable"] + [
+        f"a{j + 1}" for j in range(vehicle.modes.n_modes)
+    ]
+    if not isinstance(worst_by, list) or any(m not in metrics for m in worst_by):
+        bad = (
+            worst_by
+            if not isinstance(worst_by, list)
+            else [m for m in worst_by if m not in metrics]
+        )
+        raise InputError(f"{label}: [summary] worst_by: unknown {bad!r}; allowed {metrics}")
+    return study, {"worst_by": list(worst_by)}
+
+
+def _number(value: Any, key: str) -> float:
+    """A finite float from a TOML number (not a bool, not inf or nan)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise InputError(f"{key} = {value!r}: must be a number")
+    x = float(value)
+    if not math.isfinite(x):
+        raise InputError(f"{key} = {value!r}: must be a finite number")
+    return x

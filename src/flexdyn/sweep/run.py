@@ -11,6 +11,7 @@ LAPACK's single-matrix and batched paths may differ in the last bits).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 from collections.abc import Callable, Iterable
@@ -68,16 +69,76 @@ def _write_chunk(out: Path, study: Study, result: dict[str, Any], parquet: bool)
         table = pa.table(columns).replace_schema_metadata({k: v.encode() for k, v in meta.items()})
         target = out / f"{name}.parquet"
         tmp = out / f".{name}.parquet.part"
-        pq.write_table(table, tmp)
+        write = lambda: pq.write_table(table, tmp)  # noqa: E731
     else:
         target = out / f"{name}.npz"
         tmp = out / f".{name}.part.npz"
         arrays: dict[str, Any] = {k: np.asarray(v) for k, v in data.items()}
         arrays["error"] = np.array(result["errors"], dtype=str)
         arrays["meta"] = np.array(json.dumps(meta))
-        np.savez(tmp, **arrays)
-    os.replace(tmp, target)
+        write = lambda: np.savez(tmp, **arrays)  # noqa: E731
+    try:
+        write()
+        os.replace(tmp, target)
+    except BaseException as exc:  # a full disk, a kill: no partial file is left
+        with contextlib.suppress(OSError):
+            tmp.unlink(missing_ok=True)
+        if isinstance(exc, OSError):
+            raise InputError(f"cannot write {target} ({exc.strerror or exc})") from exc
+        raise
     return target
+
+
+MANIFEST = "manifest.json"
+
+
+def study_key(study: Study) -> str:
+    """A hash of the study's definition and the flexdyn version (what ``--resume`` must match)."""
+    import hashlib
+
+    text = study.to_json() + "\0" + __version__
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _claim(out: Path, study: Study, resume: bool) -> None:
+    """Write the folder's manifest, or check that the folder holds this very study.
+
+    A folder with chunk files but another manifest (another study, another seed or
+    chunk size, another flexdyn version), or none, is refused: its chunks would be
+    silently taken for this study's.
+    """
+    path = out / MANIFEST
+    key = study_key(study)
+    chunks = list(out.glob("chunk-*.parquet")) + list(out.glob("chunk-*.npz"))
+    if path.exists():
+        try:
+            have = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise InputError(f"{path}: unreadable manifest; use another --out") from exc
+        if have.get("key") != key:
+            raise InputError(
+                f"{out} holds the results of another study ({have.get('study', '?')!r}, "
+                f"flexdyn {have.get('flexdyn_version', '?')}): use another --out"
+            )
+        return
+    if chunks:
+        raise InputError(
+            f"{out} holds result chunks of an unknown study (no {MANIFEST}): use another --out"
+        )
+    body = {
+        "key": key,
+        "study": study.name,
+        "flexdyn_version": __version__,
+        "n_chunks": study.n_chunks,
+        "n_cases": study.n_cases,
+    }
+    tmp = out / f".{MANIFEST}.part"
+    try:
+        tmp.write_text(json.dumps(body, indent=2), encoding="utf-8")
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise InputError(f"cannot write {path} ({exc.strerror or exc})") from exc
 
 
 def _done_chunks(out: Path, study: Study) -> set[int]:
@@ -146,7 +207,13 @@ def run_sweep(
         Stop after this many chunks (to test interruption).
     """
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"{out} is a file: give a folder for the results (--out)")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the results folder {out} ({exc.strerror or exc})") from exc
+    _claim(out, study, resume)
     done = _done_chunks(out, study)
     if done and not resume:
         raise InputError(
@@ -176,11 +243,46 @@ def run_sweep(
         for k in todo:
             finish(evaluate_chunk(study, k))
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        with ProcessPoolExecutor(
+            max_workers=workers, initializer=_die_with_parent, initargs=(os.getpid(),)
+        ) as pool:
             futures = [pool.submit(evaluate_chunk, study, k) for k in todo]
             for fut in as_completed(futures):
                 finish(fut.result())
     return SweepResult(out, study.n_chunks, tuple(sorted(computed)), tuple(sorted(done)))
+
+
+def _die_with_parent(parent: int) -> None:
+    """Worker initializer: end this worker when the sweep's process dies (even by SIGKILL).
+
+    Linux delivers SIGTERM on the parent's death (``PR_SET_PDEATHSIG``); elsewhere a
+    daemon thread polls the parent's pid.
+    """
+    import signal
+    import threading
+    import time
+
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent:  # already orphaned before the call took effect
+        os._exit(1)
+
+    def watch() -> None:
+        while True:
+            if os.getppid() != parent:
+                os._exit(1)
+            time.sleep(0.5)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
+#: How long to wait for a Dask scheduler before saying it cannot be reached, s.
+SCHEDULER_TIMEOUT_S = 10
 
 
 def _dask_results(study: Study, todo: list[int], scheduler: Any) -> Iterable[dict[str, Any]]:
@@ -191,7 +293,16 @@ def _dask_results(study: Study, todo: list[int], scheduler: Any) -> Iterable[dic
         raise InputError(
             "a Dask scheduler needs the distributed extra: pip install 'flexdyn[distributed]'"
         ) from exc
-    client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    if isinstance(scheduler, Client):
+        client = scheduler
+    else:
+        try:
+            client = Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT_S}s")
+        except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            raise InputError(
+                f"cannot reach the Dask scheduler {scheduler!r} within {SCHEDULER_TIMEOUT_S} s "
+                f"({type(exc).__name__}); check the address and that it is running"
+            ) from exc
     try:
         study_f = client.scatter(study, broadcast=True)
         futures = [client.submit(evaluate_chunk, study_f, k, pure=False) for k in todo]

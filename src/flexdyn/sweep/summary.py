@@ -92,6 +92,10 @@ def summarize(
     else:
         prob, ci = float("nan"), (float("nan"), float("nan"))
     worst: dict[str, list[dict[str, float]]] = {}
+    missing = [m for m in worst_by if f"m_{m}" not in table]
+    if missing:
+        have = sorted(k[2:] for k in table if k.startswith("m_"))
+        raise InputError(f"worst_by: no metric {missing!r} in the results; they hold {have}")
     for metric in worst_by:
         v = np.asarray(table[f"m_{metric}"], dtype=float)
         v = np.where(ok & np.isfinite(v), v, -np.inf)
