@@ -25,28 +25,86 @@ Errors
     :class:`SingularLayoutError`, :class:`ConvergenceError`.
 """
 
+from typing import TYPE_CHECKING
+
 from flexdyn._version import __version__
-from flexdyn.control.autopilot import PitchLoop, PitchLoopParameters
-from flexdyn.control.bending_stability import batch_stability, bending_branches, sign_cases
-from flexdyn.control.frequency import frequency_grid, loop_margins
-from flexdyn.control.rootlocus import RootLocus, root_locus
-from flexdyn.exceptions import ConvergenceError, FlexdynError, InputError, SingularLayoutError
-from flexdyn.sensing.blending import Blender
-from flexdyn.sensing.error_bounds import monte_carlo, slope_bias, worst_case
-from flexdyn.sensing.modal_errors import SlopeGroup, error_coefficients, grouped_table
-from flexdyn.sensing.placement import place_sensors
-from flexdyn.sensing.processing import (
-    ProcessingFunctions,
-    accelerometer_matrix,
-    gyro_processing,
-    processing_functions,
-    slope_matrix,
-)
-from flexdyn.sensing.schedule import ModalSchedule
-from flexdyn.sim.extraction import compare_extraction
-from flexdyn.structures.beam import Beam, LumpedMass, Spring
-from flexdyn.structures.beam_modes import BeamModes
-from flexdyn.structures.modal import ModalModel
+
+#: Where each public name lives; it is imported on first use, so that ``import flexdyn``
+#: (and the command line's ``--help`` and ``--version``) do not pay for python-control
+#: and SciPy's signal module until an analysis needs them.
+_WHERE = {
+    "Beam": "flexdyn.structures.beam",
+    "BeamModes": "flexdyn.structures.beam_modes",
+    "Blender": "flexdyn.sensing.blending",
+    "ConvergenceError": "flexdyn.exceptions",
+    "FlexdynError": "flexdyn.exceptions",
+    "InputError": "flexdyn.exceptions",
+    "LumpedMass": "flexdyn.structures.beam",
+    "ModalModel": "flexdyn.structures.modal",
+    "ModalSchedule": "flexdyn.sensing.schedule",
+    "PitchLoop": "flexdyn.control.autopilot",
+    "PitchLoopParameters": "flexdyn.control.autopilot",
+    "ProcessingFunctions": "flexdyn.sensing.processing",
+    "RootLocus": "flexdyn.control.rootlocus",
+    "SingularLayoutError": "flexdyn.exceptions",
+    "SlopeGroup": "flexdyn.sensing.modal_errors",
+    "Spring": "flexdyn.structures.beam",
+    "accelerometer_matrix": "flexdyn.sensing.processing",
+    "batch_stability": "flexdyn.control.bending_stability",
+    "bending_branches": "flexdyn.control.bending_stability",
+    "compare_extraction": "flexdyn.sim.extraction",
+    "error_coefficients": "flexdyn.sensing.modal_errors",
+    "frequency_grid": "flexdyn.control.frequency",
+    "grouped_table": "flexdyn.sensing.modal_errors",
+    "gyro_processing": "flexdyn.sensing.processing",
+    "loop_margins": "flexdyn.control.frequency",
+    "monte_carlo": "flexdyn.sensing.error_bounds",
+    "place_sensors": "flexdyn.sensing.placement",
+    "processing_functions": "flexdyn.sensing.processing",
+    "root_locus": "flexdyn.control.rootlocus",
+    "sign_cases": "flexdyn.control.bending_stability",
+    "slope_bias": "flexdyn.sensing.error_bounds",
+    "slope_matrix": "flexdyn.sensing.processing",
+    "worst_case": "flexdyn.sensing.error_bounds",
+}
+
+if TYPE_CHECKING:  # the names as type checkers and IDEs see them
+    from flexdyn.control.autopilot import PitchLoop, PitchLoopParameters
+    from flexdyn.control.bending_stability import batch_stability, bending_branches, sign_cases
+    from flexdyn.control.frequency import frequency_grid, loop_margins
+    from flexdyn.control.rootlocus import RootLocus, root_locus
+    from flexdyn.exceptions import ConvergenceError, FlexdynError, InputError, SingularLayoutError
+    from flexdyn.sensing.blending import Blender
+    from flexdyn.sensing.error_bounds import monte_carlo, slope_bias, worst_case
+    from flexdyn.sensing.modal_errors import SlopeGroup, error_coefficients, grouped_table
+    from flexdyn.sensing.placement import place_sensors
+    from flexdyn.sensing.processing import (
+        ProcessingFunctions,
+        accelerometer_matrix,
+        gyro_processing,
+        processing_functions,
+        slope_matrix,
+    )
+    from flexdyn.sensing.schedule import ModalSchedule
+    from flexdyn.sim.extraction import compare_extraction
+    from flexdyn.structures.beam import Beam, LumpedMass, Spring
+    from flexdyn.structures.beam_modes import BeamModes
+    from flexdyn.structures.modal import ModalModel
+
+
+def __getattr__(name: str) -> object:
+    if name in _WHERE:
+        import importlib
+
+        value = getattr(importlib.import_module(_WHERE[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'flexdyn' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)
+
 
 __all__ = [
     "Beam",

@@ -17,22 +17,6 @@ from typing import Any
 import numpy as np
 
 from flexdyn._version import __version__
-from flexdyn.app.commands import (
-    _cmd_autopilot,
-    _cmd_blend,
-    _cmd_check,
-    _cmd_errors,
-    _cmd_modes,
-    _cmd_place,
-    _cmd_report,
-)
-from flexdyn.app.commands_spacecraft import (
-    _cmd_array_modes,
-    _cmd_inertance,
-    _cmd_modify,
-    _cmd_simulate,
-)
-from flexdyn.app.commands_sweep import _cmd_sweep
 from flexdyn.app.options import OneLineParser, count, finite, seed
 from flexdyn.exceptions import FlexdynError
 
@@ -74,7 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("vehicle", nargs="?", help="vehicle file (default: embedded booster)")
     _common(p)
-    p.set_defaults(run=_cmd_check)
+    p.set_defaults(run="commands:_cmd_check")
 
     p = sub.add_parser(
         "blend",
@@ -89,7 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--modes", nargs="+", type=count(1, 100), metavar="J", help="modes to reject (1-based)"
     )
     _common(p, plot=True)
-    p.set_defaults(run=_cmd_blend)
+    p.set_defaults(run="commands:_cmd_blend")
 
     p = sub.add_parser(
         "errors",
@@ -120,7 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=seed, default=0, help="Monte Carlo seed (a whole number >= 0)")
     p.add_argument("--csv", metavar="FILE", help="write the grouped table as CSV")
     _common(p, plot=True)
-    p.set_defaults(run=_cmd_errors)
+    p.set_defaults(run="commands:_cmd_errors")
 
     p = sub.add_parser(
         "autopilot",
@@ -144,7 +128,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="largest root-locus gain multiplier (> 0)",
     )
     _common(p, plot=True)
-    p.set_defaults(run=_cmd_autopilot)
+    p.set_defaults(run="commands:_cmd_autopilot")
 
     p = sub.add_parser(
         "modes",
@@ -159,7 +143,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--n", type=count(1, 2000), default=5, help="number of elastic modes")
     _common(p, plot=True)
-    p.set_defaults(run=_cmd_modes)
+    p.set_defaults(run="commands:_cmd_modes")
 
     p = sub.add_parser(
         "place",
@@ -197,7 +181,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--nose", metavar="X", help="reference (nose) station")
     p.add_argument("--x-cg", metavar="X", help="centre of gravity for accelerometers")
     _common(p)
-    p.set_defaults(run=_cmd_place)
+    p.set_defaults(run="commands:_cmd_place")
 
     p = sub.add_parser(
         "inertance",
@@ -221,7 +205,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="truncations to compare (default 1 2 5)",
     )
     _common(p, plot=True)
-    p.set_defaults(run=_cmd_inertance)
+    p.set_defaults(run="commands_spacecraft:_cmd_inertance")
 
     p = sub.add_parser(
         "array-modes",
@@ -232,7 +216,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--case", choices=["A", "B", "C", "D", "E", "general"], help="report's case")
     p.add_argument("--n", type=count(1, 5000), default=10, help="number of modes of each kind")
     _common(p, plot=True)
-    p.set_defaults(run=_cmd_array_modes)
+    p.set_defaults(run="commands_spacecraft:_cmd_array_modes")
 
     p = sub.add_parser(
         "modify",
@@ -252,7 +236,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--modes", type=count(1, 50), default=5, help="modes tracked (default 5)")
     _common(p, plot=True)
-    p.set_defaults(run=_cmd_modify)
+    p.set_defaults(run="commands_spacecraft:_cmd_modify")
 
     p = sub.add_parser(
         "simulate",
@@ -269,7 +253,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--modes", type=count(1, 200), help="flexible modes simulated")
     p.add_argument("--out", metavar="FILE", help="write the histories as CSV")
     _common(p, plot=True)
-    p.set_defaults(run=_cmd_simulate)
+    p.set_defaults(run="commands_spacecraft:_cmd_simulate")
 
     p = sub.add_parser(
         "sweep",
@@ -290,7 +274,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--resume", action="store_true", help="keep finished chunks in --out, compute the rest"
     )
     _common(p, plot=True)
-    p.set_defaults(run=_cmd_sweep)
+    p.set_defaults(run="commands_sweep:_cmd_sweep")
 
     p = sub.add_parser(
         "report",
@@ -300,7 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("vehicles", nargs="*", help="vehicle files (default: the embedded vehicles)")
     p.add_argument("--out", default="report", help="output folder (default: report)")
     _common(p)
-    p.set_defaults(run=_cmd_report)
+    p.set_defaults(run="commands:_cmd_report")
     return parser
 
 
@@ -316,7 +300,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 0
     try:
-        result, text = args.run(args)
+        result, text = _command(args.run)(args)
         out = (
             json.dumps(_finite(result), indent=2, default=_jsonable, allow_nan=False)
             if args.json
@@ -338,6 +322,14 @@ def main(argv: Sequence[str] | None = None) -> int:
             devnull = os.open(os.devnull, os.O_WRONLY)
             os.dup2(devnull, sys.stdout.fileno())
     return 0
+
+
+def _command(ref: str) -> Any:
+    """The command function named ``module:function`` in flexdyn.app, imported only when run."""
+    import importlib
+
+    module, name = ref.split(":")
+    return getattr(importlib.import_module(f"flexdyn.app.{module}"), name)
 
 
 def _fail(command: str, message: str) -> int:

@@ -99,7 +99,7 @@ def parse_levels(text: str) -> np.ndarray:
 
 # ---------------------------------------------------------------------- commands
 def _cmd_check(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    from flexdyn.app.report import vehicle_parameters
+    from flexdyn.app.parameters import vehicle_parameters
 
     v = load_vehicle(args.vehicle)
     lines = [v.title, f"  file: {v.path}", f"  analyses: {', '.join(v.analyses)}"]

@@ -71,7 +71,10 @@ def registry() -> Any:
     """The one ``pint.UnitRegistry`` (a constant table of units, built on first use)."""
     import pint
 
-    return pint.UnitRegistry()
+    try:  # parsed definitions cached in the user's cache folder: 0.03 s instead of 0.4 s
+        return pint.UnitRegistry(cache_folder=":auto:")
+    except Exception:  # no writable cache folder (or no cache support): parse every time
+        return pint.UnitRegistry()
 
 
 def quantity_to_si(value: Any, dimension: str, *, where: str) -> float:

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -30,6 +30,9 @@ from flexdyn.numerics.continuation import continue_roots
 from flexdyn.numerics.contour import Rectangle, argument_count, roots_in_disc
 from flexdyn.numerics.roots import newton
 from flexdyn.structures.modes import ModeSet
+
+if TYPE_CHECKING:
+    pass
 
 __all__ = ["AttitudeLoop", "AttitudeParameters", "LoopPoles"]
 
@@ -280,6 +283,8 @@ class AttitudeLoop:
             or self.plant.law.func is not None
         ):
             raise InputError("the truncated comparison is for the loop without inner feedback")
+        import control
+
         sc = self.plant.spacecraft
         d = sc.truncated_attitude(unconstrained, n_modes)
         p = self.params

@@ -5,8 +5,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -19,6 +19,9 @@ from flexdyn.control.frequency import (
 )
 from flexdyn.control.rootlocus import RootLocus, root_locus
 from flexdyn.exceptions import InputError
+
+if TYPE_CHECKING:
+    import control
 
 __all__ = ["PitchLoop", "PitchLoopParameters"]
 
@@ -177,6 +180,8 @@ class PitchLoop:
 
     def open_loop(self) -> control.StateSpace:
         """``L(s)`` (including the gain ``x``) as a python-control ``StateSpace``."""
+        import control  # on first use: it takes a second to import
+
         a, b, c = self._abc
         return control.ss(
             a,
@@ -190,6 +195,8 @@ class PitchLoop:
 
     def closed_loop(self) -> control.StateSpace:
         """Closed loop from attitude command to (rigid attitude, processed feedback)."""
+        import control
+
         a, b, c = self._abc
         acl = a - np.outer(b, c)
         cout = np.vstack([np.eye(a.shape[0])[2], c])

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import brentq
 
 from flexdyn.exceptions import InputError
 
@@ -247,4 +246,6 @@ def _sign_changes(v: FloatArray) -> NDArray[np.intp]:
 
 
 def _refine(f: Callable[[float], float], lo: float, hi: float) -> float:
+    from scipy.optimize import brentq  # on first use
+
     return float(brentq(f, lo, hi, xtol=1e-14, rtol=1e-13, maxiter=200))

@@ -15,7 +15,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import linear_sum_assignment
 
 from flexdyn.exceptions import ConvergenceError, InputError
 
@@ -213,6 +212,14 @@ def root_locus(
     names = _labels(ordered[0], labels, label_poles, n)
     crossings = _crossings(am, bv, cv, g, ordered, names)
     return RootLocus(gains=g, roots=ordered, labels=names, crossings=crossings)
+
+
+def linear_sum_assignment(cost: NDArray[np.float64]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """scipy's optimal assignment, imported on first use (scipy.optimize is slow to import)."""
+    from scipy.optimize import linear_sum_assignment as lsa
+
+    rows, cols = lsa(cost)
+    return rows, cols
 
 
 def _track(eig: ComplexArray) -> ComplexArray:

@@ -14,7 +14,6 @@ from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import brentq
 
 from flexdyn.exceptions import ConvergenceError
 
@@ -50,6 +49,8 @@ def bracket_roots(
     >>> bracket_roots(np.sin, np.linspace(0.5, 10, 40)).round(12).tolist()
     [3.14159265359, 6.283185307180, 9.424777960769]
     """
+    from scipy.optimize import brentq  # on first use: scipy.optimize is slow to import
+
     x = np.asarray(grid, dtype=float)
     v = np.asarray(g(x), dtype=float)
     roots = list(x[v == 0])

@@ -22,16 +22,17 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
-from scipy.sparse.linalg import eigsh
 
 from flexdyn.exceptions import ConvergenceError, InputError
 from flexdyn.structures.beam_elements import element_matrices
 from flexdyn.structures.beam_modes import BeamModes
+
+if TYPE_CHECKING:
+    import scipy.sparse as sp
 
 __all__ = ["Beam", "BeamModes", "LumpedMass", "Spring"]
 
@@ -214,8 +215,8 @@ class Beam:
             )
 
         lumped = [replace(lm, x_m=snap(lm.x_m)) for lm in lumped]
-        springs = [replace(sp, x_m=snap(sp.x_m)) for sp in springs]
-        extra = np.asarray([lm.x_m for lm in lumped] + [sp.x_m for sp in springs], dtype=float)
+        springs = [replace(spr, x_m=snap(spr.x_m)) for spr in springs]
+        extra = np.asarray([lm.x_m for lm in lumped] + [spr.x_m for spr in springs], dtype=float)
         nodes = _merge_close([x, extra, base], tol)
         mid = 0.5 * (nodes[1:] + nodes[:-1])
 
@@ -266,6 +267,8 @@ class Beam:
         rows = np.broadcast_to(dofs[:, :, None], ke.shape).ravel()
         cols = np.broadcast_to(dofs[:, None, :], ke.shape).ravel()
         n = 2 * (self.n_elements + 1)
+        import scipy.sparse as sp  # on first use: sparse matrices only when a beam is solved
+
         k = sp.coo_matrix((ke.ravel(), (rows, cols)), shape=(n, n)).tolil()
         m = sp.coo_matrix((me.ravel(), (rows, cols)), shape=(n, n)).tolil()
         for lm in self.lumped:
@@ -439,7 +442,7 @@ class Beam:
         its dominant eigenvalues ``1/lambda`` are the low elastic modes, free of
         the round-off that a shift near the rigid modes picks up on fine meshes.
         """
-        from scipy.sparse.linalg import LinearOperator, splu
+        from scipy.sparse.linalg import LinearOperator, eigsh, splu
 
         n_free = kf.shape[0]
         if not rigid:

@@ -25,12 +25,15 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import CubicSpline
 
 from flexdyn.exceptions import InputError
+
+if TYPE_CHECKING:
+    from scipy.interpolate import CubicSpline
 
 __all__ = ["ModalModel"]
 
@@ -304,6 +307,8 @@ class ModalModel:
 
     @cached_property
     def _splines(self) -> tuple[CubicSpline, CubicSpline]:
+        from scipy.interpolate import CubicSpline  # on first use
+
         return CubicSpline(self.x_m, self.shapes, axis=0), CubicSpline(
             self.x_m, self.slopes, axis=0
         )
