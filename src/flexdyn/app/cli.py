@@ -119,13 +119,16 @@ def build_parser() -> argparse.ArgumentParser:
         help="fractional errors of the slopes used for the weights (psi11=-0.1: 10 %% low)",
     )
     p.add_argument(
-        "--gain", type=finite(0.0, 1e6), default=1.0, help="multiplier of the nominal loop gain"
+        "--gain",
+        type=finite(0.0, 1e6, lo_open=True),
+        default=1.0,
+        help="multiplier of the nominal loop gain (> 0)",
     )
     p.add_argument(
         "--x-max",
-        type=finite(0.0, 1e6, lo_open=True),
+        type=finite(1.0, 1e6),
         default=50.0,
-        help="largest root-locus gain multiplier (> 0)",
+        help="largest root-locus gain multiplier (>= 1: the locus holds the nominal gain)",
     )
     _common(p, plot=True)
     p.set_defaults(run="commands:_cmd_autopilot")
@@ -299,6 +302,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not getattr(args, "run", None):
         parser.print_help()
         return 0
+    for key, val in vars(args).items():  # "--modes --": argparse lets an empty list through
+        if isinstance(val, list) and not val and key != "vehicles":
+            return _fail(args.command, f"--{key.replace('_', '-')}: give at least one value")
     try:
         result, text = _command(args.run)(args)
         out = (

@@ -37,20 +37,30 @@ def _model_and_layout(
 
 
 def _stations_option(
-    args: argparse.Namespace, stations: tuple[float, ...] | None
+    args: argparse.Namespace, stations: tuple[float, ...] | None, model: ModalModel
 ) -> tuple[float, ...]:
     """``--sensors`` overrides the file's stations; a bare mode table needs it."""
     if getattr(args, "sensors", None):
         stations = parse_stations(args.sensors, where="--sensors")
+        _within(model, stations, "--sensors")
     if stations is None:
         raise InputError("a mode table has no sensor stations: give --sensors X [X ...]")
     return stations
 
 
+def _within(model: ModalModel, stations: tuple[float, ...], option: str) -> None:
+    lo, hi = model.span_m
+    for x in stations:
+        if not lo <= x <= hi:
+            raise InputError(f"{option} {x:g} m: outside the mode table's span [{lo:g}, {hi:g}] m")
+
+
 def _nose_option(args: argparse.Namespace, model: ModalModel, v: Vehicle | None) -> float:
     """``--nose`` overrides the file's nose station; default: the model's last station."""
     if args.nose is not None:
-        return parse_stations([args.nose], where="--nose")[0]
+        x = parse_stations([args.nose], where="--nose")
+        _within(model, x, "--nose")
+        return x[0]
     if v is not None and v.nose_station_m is not None:
         return v.nose_station_m
     return model.span_m[1]
@@ -92,8 +102,10 @@ def parse_levels(text: str) -> np.ndarray:
             f"--levels {text!r}: write START:STOP:STEP (e.g. -50:50:10) or a list"
         ) from exc
     levels = levels[np.abs(levels) > 1e-12]
-    if levels.size == 0 or np.any(levels <= -100):
-        raise InputError(f"--levels {text!r}: need at least one non-zero level above -100 %")
+    if levels.size == 0 or np.any(levels <= -100) or np.any(levels > 1000):
+        raise InputError(
+            f"--levels {text!r}: need non-zero levels between -100 % (excluded) and +1000 %"
+        )
     return levels
 
 
@@ -111,10 +123,11 @@ def _cmd_blend(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     from flexdyn.sensing.blending import Blender
 
     model, stations, kind, x_cg, v = _model_and_layout(args.vehicle)
-    stations = _stations_option(args, stations)
+    stations = _stations_option(args, stations, model)
     kind = args.kind or kind
     if args.x_cg is not None:
         x_cg = parse_stations([args.x_cg], where="--x-cg")[0]
+        _within(model, (x_cg,), "--x-cg")
     if kind == "accel":
         if x_cg is None:
             raise InputError("accelerometer blending needs the centre of gravity: give --x-cg X")
@@ -170,7 +183,7 @@ def _cmd_errors(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     from flexdyn.sensing.modal_errors import grouped_table, independent_groups
 
     model, found, _, _, v = _model_and_layout(args.vehicle)
-    stations = _stations_option(args, found)
+    stations = _stations_option(args, found, model)
     nose = _nose_option(args, model, v)
     if not 0 < args.spread < 1:
         raise InputError(f"--spread {args.spread}: must be a fraction between 0 and 1")
@@ -237,8 +250,6 @@ def _cmd_autopilot(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     v = load_vehicle(args.vehicle)
     if v.autopilot is None:
         raise InputError(f"{v.path}: the vehicle has no [autopilot] table")
-    if not np.isfinite(args.gain) or args.gain < 0:
-        raise InputError(f"--gain {args.gain}: must be a number >= 0")
     psi = v.require_modes().slopes_at(np.asarray(v.stations_m))
     err = parse_slope_errors(args.slope_errors, *psi.shape)
     a = error_coefficients(psi, psi * (1.0 + err)).a

@@ -94,7 +94,9 @@ class FeedbackLaw:
             return np.asarray(self.func(sv), dtype=complex)
         k = self.gain_kg_m * np.exp(-self.delay_s * sv)
         if self.lti is not None:
-            k = k * np.asarray(self.lti(sv), dtype=complex).reshape(sv.shape)
+            with np.errstate(under="ignore"):  # python-control's evaluation warns on underflow
+                h = self.lti(sv.ravel(), warn_infinite=False)
+            k = k * np.asarray(h, dtype=complex).reshape(sv.shape)
         return np.asarray(k, dtype=complex)
 
     def derivative(self, s: ArrayLike) -> ComplexArray:

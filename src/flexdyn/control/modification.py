@@ -142,7 +142,10 @@ def track_modes(
         # one analytic scale (e^{-a l s}) everywhere: disc moments at branch points need it;
         # the trivial zero at s = 0 divided out, so a mode that collapses onto it
         # (divergence, K -> -I/x) meets its own conjugate there and leaves along the real axis
-        return modified.with_law(modified.law.with_gain(k)).characteristic(z, "right") / z
+        # far left of the axis the fixed scale overflows to inf or nan: Newton then halves
+        # its step instead of warning (a root there is outside every region we track)
+        with np.errstate(over="ignore", invalid="ignore", under="ignore"):
+            return modified.with_law(modified.law.with_gain(k)).characteristic(z, "right") / z
 
     roots = np.empty((g.size, n_modes), dtype=complex)
     pos, neg = g[g >= 0], g[g < 0][::-1]

@@ -124,13 +124,17 @@ def newton(
     deriv = df if df is not None else (lambda w: numerical_derivative(f, w, hh[: w.size]))
     fz = f(z)
     done = np.zeros(z.shape, dtype=bool)
+    lost = ~np.isfinite(fz)  # a start where f is not finite cannot be followed
     for _ in range(max_iter):
-        act = ~done
+        act = ~done & ~lost
         if not np.any(act):
             break
         za, fa = z[act], fz[act]
         d = deriv(za) if df is not None else numerical_derivative(f, za, hh[act])
-        step = -fa / d
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            step = -fa / d
+        gone = ~np.isfinite(step)
+        step = np.where(gone, 0.0, step)
         mag = np.abs(step)
         big = mag > cap[act]
         shrink = np.ones(mag.shape)
@@ -139,15 +143,19 @@ def newton(
         znew = za + step
         fnew = f(znew)
         for _ in range(20):  # damping: halve the step while |f| grows by much
-            worse = np.abs(fnew) > 2 * np.abs(fa) + 1e-300
+            worse = ~np.isfinite(fnew) | (np.abs(fnew) > 2 * np.abs(fa) + 1e-300)
             if not np.any(worse):
                 break
             step = np.where(worse, 0.5 * step, step)
             znew = za + step
             fnew = np.where(worse, f(znew), fnew)
-        z[act], fz[act] = znew, fnew
-        conv = np.abs(step) <= tol * np.maximum(1.0, np.abs(znew))
-        done[np.flatnonzero(act)[conv]] = True
+        idx = np.flatnonzero(act)
+        gone |= ~np.isfinite(fnew)
+        keep = ~gone
+        z[idx[keep]], fz[idx[keep]] = znew[keep], fnew[keep]
+        lost[idx[gone]] = True
+        conv = keep & (np.abs(step) <= tol * np.maximum(1.0, np.abs(znew)))
+        done[idx[conv]] = True
     if not np.all(done):
         bad = z[~done]
         raise ConvergenceError(

@@ -34,7 +34,7 @@ from scipy.linalg import expm
 
 from flexdyn.control.attitude import AttitudeParameters
 from flexdyn.control.filters import Butterworth, DiscreteFilter
-from flexdyn.exceptions import InputError
+from flexdyn.exceptions import ConvergenceError, InputError
 from flexdyn.structures.membrane import MembraneArray
 from flexdyn.structures.spacecraft import Spacecraft
 
@@ -473,6 +473,11 @@ def simulate(
     h_wheel = 0.0
     for k in range(n_samples):  # the controller is sequential by nature: one sample at a time
         t = k * dt
+        if not np.all(np.abs(x) < 1e100):  # an explosively unstable loop: say so, do not overflow
+            raise ConvergenceError(
+                f"the simulated loop diverged at t = {t:g} s (states beyond 1e100): its linear "
+                "part is violently unstable; lower the inner-loop gain or change the delay"
+            )
         y_out = c @ x
         theta = float(y_out[0])
         acc = float(y_out[1] + d[1] * torque_prev)  # sampled just before the new torque

@@ -231,9 +231,9 @@ def detect_limit_cycle(
     t, u = result.t_s, result.command_bits
     start = max(result.excitation_end_s, t[0] + 0.5 * (t[-1] - t[0]))
     sel = t >= start
-    tt, uu = t[sel], u[sel] - np.mean(u[sel])
-    if tt.size < 8 * windows:
+    if int(sel.sum()) < 8 * windows:
         return SustainedOscillation(False, float("nan"), float("nan"), ())
+    tt, uu = t[sel], u[sel] - np.mean(u[sel])
     parts = np.array_split(np.arange(tt.size), windows)
     amp = np.array([0.5 * (uu[p].max() - uu[p].min()) for p in parts])
     growth = tuple(float(x) for x in amp[1:] / np.maximum(amp[:-1], 1e-300))

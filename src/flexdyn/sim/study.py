@@ -238,11 +238,10 @@ def _sampled_blocks(
     )
     n_delay = round(settings.ground_delay_s / dt)
     delay = control.tf([1.0], [1.0] + [0.0] * n_delay, dt)
-    acc_path = control.tf(
-        filt * delay * (settings.ground_gain_bits_per_mg / settings.g_milli_m_s2),
-        inputs="acc",
-        outputs="y_acc",
-    )
+    # the gain scales the state-space output, not the polynomial (a tiny gain would make
+    # the numerator "badly conditioned" for scipy's tf2ss)
+    path = control.ss(filt * delay) * (settings.ground_gain_bits_per_mg / settings.g_milli_m_s2)
+    acc_path = control.ss(path.A, path.B, path.C, path.D, dt, inputs="acc", outputs="y_acc")
     wheel = control.tf(
         [params.wheel_gain_nm_per_v * params.pwm_gain_v_per_bit],
         [1],

@@ -65,11 +65,13 @@ def _hyperbolic(lam: ComplexArray, scale: Scale = "auto") -> tuple[Any, Any, Any
         return np.sinh(lam), np.cosh(lam), cm1, np.ones_like(lam)
     if scale in ("right", "left"):
         fixed = 1.0 if scale == "right" else -1.0
-        with np.errstate(under="ignore"):
+        # off the scale's half-plane the factors overflow to inf (the callers treat a
+        # non-finite value as "not here": Newton halves its step, a contour refuses)
+        with np.errstate(under="ignore", over="ignore", invalid="ignore"):
             e2f = np.exp(-2.0 * fixed * lam)
             inv_ff = np.exp(-fixed * lam)
-        cf = (1.0 + e2f) / 2.0
-        return np.asarray(fixed * (1.0 - e2f) / 2.0), cf, np.asarray(cf - inv_ff), inv_ff
+            cf = (1.0 + e2f) / 2.0
+            return np.asarray(fixed * (1.0 - e2f) / 2.0), cf, np.asarray(cf - inv_ff), inv_ff
     big = np.abs(lam.real) > 1.0
     safe = np.where(big, 0.0, lam)
     s_small, c_small = np.sinh(safe), np.cosh(safe)
@@ -362,7 +364,9 @@ class MembraneArray:
             lb, ly = lam[use_exp], lam_y[use_exp]
             shift = _log_scale(np.asarray(lb, dtype=np.complex128), scale)  # log F
             g_r, z_r, eps, g_t, z_t, qp = (pc[k] for k in ("g_r", "z_r", "eps", "g_t", "z_t", "qp"))
-            with np.errstate(under="ignore"):
+            with np.errstate(
+                under="ignore", over="ignore", invalid="ignore"
+            ):  # inf: off its half-plane
                 out[use_exp] = 0.5 * (
                     -g_r * (qp - z_t) * np.exp(ly - lb - shift)
                     - g_t * (z_r + eps * qp) * np.exp(ly - shift)
