@@ -138,6 +138,8 @@ def _cheap(base: list[str], option: str, value: str) -> bool:
         return False  # a real sweep
     if option == "--top" and math.isfinite(x) and x > 50:
         return False
+    if base[0] == "simulate" and option == "--gain" and math.isfinite(x) and abs(x) > 500:
+        return False  # valid; tracking the modes to so strong a loop takes a while
     return not (option == "--modes" and base[0] == "inertance" and math.isfinite(x) and x > 50)
 
 

@@ -390,6 +390,7 @@ def _cmd_place(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
             )
         allowed = np.arange(start, stop + 0.5 * step, step)
         allowed = allowed[allowed <= stop + 1e-9 * max(1.0, abs(stop))]
+        _within(model, tuple(float(x) for x in (allowed[0], allowed[-1])), "--allowed")
     else:
         allowed = model.x_m
     nose = _nose_option(args, model, v)

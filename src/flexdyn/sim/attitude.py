@@ -286,9 +286,15 @@ class SimulationSettings:
                 f"{self.duration_s:g} s at {self.sample_s:g} s is {n:.3g} samples "
                 f"(about {n * 100 / 2**30:.3g} GiB of histories); at most {self.MAX_SAMPLES:,}"
             )
+        if n < 8:
+            raise InputError(
+                f"simulation duration {self.duration_s!r} s: shorter than 8 samples of "
+                f"{self.sample_s:g} s"
+            )
         if self.ground_delay_s > self.duration_s:
             raise InputError(
-                f"ground delay {self.ground_delay_s:g} s is longer than the run ({self.duration_s:g} s)"
+                f"ground delay {self.ground_delay_s:g} s is longer than the simulation duration "
+                f"({self.duration_s!r} s)"
             )
         if self.pwm_levels is not None and not 1 <= self.pwm_levels <= 10**6:
             raise InputError(f"pwm_levels = {self.pwm_levels}: must be from 1 to 10^6")

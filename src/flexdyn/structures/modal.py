@@ -253,15 +253,18 @@ class ModalModel:
         for j in order:
             if set(modes[j]) != {"phi", "sigma"}:
                 raise InputError(f"{label}: mode {j} needs both phi{j} and sigma{j} columns")
-        return cls.from_arrays(
-            body[:, 0],
-            shapes=body[:, [modes[j]["phi"] for j in order]],
-            slopes=body[:, [modes[j]["sigma"] for j in order]],
-            omega_rad_s=omega_rad_s,
-            generalized_mass_kg=generalized_mass_kg,
-            damping_ratio=damping_ratio,
-            names=tuple(names) or tuple(f"mode {j}" for j in order),
-        )
+        try:
+            return cls.from_arrays(
+                body[:, 0],
+                shapes=body[:, [modes[j]["phi"] for j in order]],
+                slopes=body[:, [modes[j]["sigma"] for j in order]],
+                omega_rad_s=omega_rad_s,
+                generalized_mass_kg=generalized_mass_kg,
+                damping_ratio=damping_ratio,
+                names=tuple(names) or tuple(f"mode {j}" for j in order),
+            )
+        except InputError as exc:
+            raise InputError(f"{label}: {exc}") from exc
 
     def to_csv(self, path: str | os.PathLike[str] | None = None) -> str:
         """Write the table as ``x_m, phi1, sigma1, ...`` (to ``path`` if given) and return it.
