@@ -6,7 +6,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 OUT    ?= report
 
-.PHONY: demo test lint typecheck pytest browser bench clean
+.PHONY: demo test lint typecheck pytest browser bench fuzz clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -47,6 +47,11 @@ pytest: $(VENV)/.installed-test browser
 # Lint, type check, then the suite (doctests included). pytest's exit code,
 # including 5 for "no tests collected", is passed through untouched.
 test: lint typecheck pytest
+
+# Long property runs (Hypothesis): every reader and option with 1,000 examples each
+# (FLEXDYN_FUZZ_EXAMPLES to change); not part of `make test`.
+fuzz: $(VENV)/.installed-test
+	$(VENV)/bin/pytest -m fuzz tests/app/test_properties.py
 
 bench: $(VENV)/.installed-test
 	for f in benchmarks/bench_*.py; do $(PY) $$f || exit 1; done

@@ -72,7 +72,7 @@ def test_blend_text_and_options(capsys, booster, tmp_path):
             ["blend", "--kind", "accel", "--sensors", "1", "2", "3", "4"],
             "needs the centre of gravity",
         ),
-        (["blend", "--sensors", "500"], "outside the tabulated span"),
+        (["blend", "--sensors", "500"], "--sensors 500 m: outside the mode table"),
         (["check", "/nonexistent.toml"], "cannot read"),
     ],
 )

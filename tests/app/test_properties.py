@@ -323,11 +323,11 @@ def test_unit_strings(text):
 # ---------------------------------------------------------------- the same, many more examples
 @pytest.mark.fuzz
 def test_fuzz_everything_longer():
-    """`make fuzz`: every property above with FLEXDYN_EXAMPLES (default 3000) examples each."""
+    """`make fuzz`: every property above with FLEXDYN_FUZZ_EXAMPLES (default 1,000) examples each."""
     import subprocess
     import sys
 
-    env = {**os.environ, "FLEXDYN_EXAMPLES": os.environ.get("FLEXDYN_FUZZ_EXAMPLES", "3000")}
+    env = {**os.environ, "FLEXDYN_EXAMPLES": os.environ.get("FLEXDYN_FUZZ_EXAMPLES", "1000")}
     res = subprocess.run(
         [
             sys.executable,

@@ -8,6 +8,8 @@ in one :class:`~flexdyn.exceptions.InputError` naming the file.
 from __future__ import annotations
 
 import contextlib
+import os
+import tempfile
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -60,9 +62,6 @@ def atomic_write_text(path: str | Path, text: str, *, what: str = "file") -> Pat
     Whatever goes wrong (a folder at ``path``, a missing or read-only folder, a full
     disk) is one InputError, and no temporary file is left behind.
     """
-    import os
-    import tempfile
-
     target = Path(path)
     if target.is_dir():
         raise InputError(f"{target}: is a folder; give a file name for the {what}")

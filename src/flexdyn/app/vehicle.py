@@ -78,6 +78,21 @@ SETTINGS: dict[str, dict[str, tuple[str, str]]] = {
     "sweeps": {"samples": ("int", "")},
 }
 
+#: Allowed range of each setting (inclusive), as the command-line options have.
+SETTING_RANGES: dict[str, tuple[float, float]] = {
+    "samples": (1, 10_000_000),
+    "spread": (1e-9, 0.99),
+    "levels_percent": (-99.999, 1000),
+    "x_max": (1, 1e6),
+    "level_percent": (-99.999, 1000),
+    "n": (1, 5000),
+    "gain_min": (-1e9, 1e9),
+    "gain_max": (-1e9, 1e9),
+    "n_gains": (1, 2000),
+    "delays": (0, 1e4),
+    "n_modes": (1, 5000),
+}
+
 
 @dataclass(frozen=True, eq=False)
 class Vehicle:
@@ -482,6 +497,12 @@ class _Reader(_StructureReaders):
                     vals[key] = self.qty(table, where, key, dim)
                 else:
                     vals[key] = self.qtys(table, where, key, dim)
+                lo, hi = SETTING_RANGES.get(key, (-np.inf, np.inf))
+                got = vals[key] if isinstance(vals[key], tuple) else (vals[key],)
+                if any(not lo <= x <= hi for x in got):
+                    raise InputError(
+                        f"{self.where(where, key)} = {raw!r}: must lie in [{lo:g}, {hi:g}]"
+                    )
             out[analysis] = vals
         return out
 
