@@ -98,11 +98,22 @@ def _check_out(out: Path) -> None:
     """``--out`` must be a new folder, an empty one, or an earlier flexdyn report."""
     if out.exists() and not out.is_dir():
         raise InputError(f"{out} is a file, not a folder: give a new folder for the report")
-    if out.is_dir() and any(out.iterdir()) and not (out / MARKER).exists():
+    if out.is_dir() and any(out.iterdir()) and not _is_report(out):
         raise InputError(
             f"{out} is a folder that does not hold a flexdyn report; the report replaces its "
             "folder, so give a new or empty one"
         )
+
+
+def _is_report(folder: Path) -> bool:
+    """A folder flexdyn wrote: its marker, or (reports before the marker) its index page."""
+    if (folder / MARKER).exists():
+        return True
+    try:
+        head = (folder / "index.html").read_text(encoding="utf-8", errors="replace")[:4000]
+    except OSError:
+        return False
+    return "flexdyn analysis report" in head
 
 
 def _repair(out: Path) -> None:
