@@ -11,7 +11,8 @@ import pytest
 
 from flexdyn.app.vehicle import embedded_path, load_vehicle
 from flexdyn.control.attitude import AttitudeParameters
-from flexdyn.sim.attitude import ModalPlant, SimulationSettings, identify_modes, simulate
+from flexdyn.sim.attitude import ModalPlant, SimulationSettings, simulate
+from flexdyn.sim.identify import identify_modes
 from flexdyn.sim.study import sampled_loop
 
 PARAMS = AttitudeParameters(57.2958, 0.25, 2.5, 105.0, 10.0, 0.05, 127.0, 0.0542327)

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from flexdyn.app.files import parse_toml, read_text
+from flexdyn.app.settings_spec import SETTING_RANGES, SETTINGS
 from flexdyn.app.tracked import refuse_unread, track
 from flexdyn.app.units import quantity_to_si
 from flexdyn.app.vehicle_structures import _StructureReaders
@@ -55,45 +56,8 @@ EMBEDDED_VEHICLES = ("booster", "saturn_class", "hermes")
 
 SENSOR_KINDS = ("attitude", "rate", "accel")
 
+
 #: ``[settings.<analysis>]`` keys: name -> (kind, dimension); kind is "int", "float", "list".
-SETTINGS: dict[str, dict[str, tuple[str, str]]] = {
-    "modal_errors": {
-        "levels_percent": ("list", ""),
-        "samples": ("int", ""),
-        "spread": ("float", ""),
-    },
-    "autopilot": {"x_max": ("float", ""), "level_percent": ("float", "")},
-    "array_modes": {"n": ("int", "")},
-    "modification": {
-        "gain_min": ("float", "[mass]*[length]"),
-        "gain_max": ("float", "[mass]*[length]"),
-        "n_gains": ("int", ""),
-        "delays": ("list", "[time]"),
-    },
-    "beam_modes": {},
-    "blending": {},
-    "inertance": {"n_modes": ("int", "")},
-    "attitude": {},
-    "simulation": {},
-    "sweeps": {"samples": ("int", "")},
-}
-
-#: Allowed range of each setting (inclusive), as the command-line options have.
-SETTING_RANGES: dict[str, tuple[float, float]] = {
-    "samples": (1, 10_000_000),
-    "spread": (1e-9, 0.99),
-    "levels_percent": (-99.999, 1000),
-    "x_max": (1, 1e6),
-    "level_percent": (-99.999, 1000),
-    "n": (1, 5000),
-    "gain_min": (-1e9, 1e9),
-    "gain_max": (-1e9, 1e9),
-    "n_gains": (1, 2000),
-    "delays": (0, 1e4),
-    "n_modes": (1, 5000),
-}
-
-
 @dataclass(frozen=True, eq=False)
 class Vehicle:
     """A vehicle as read from its file, every value in SI.

@@ -17,13 +17,8 @@ import numpy as np
 from flexdyn.control.attitude import AttitudeLoop, AttitudeParameters
 from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
 from flexdyn.control.filters import Butterworth
-from flexdyn.sim.attitude import (
-    ModalPlant,
-    SimulationResult,
-    SimulationSettings,
-    identify_modes,
-    simulate,
-)
+from flexdyn.sim.attitude import ModalPlant, SimulationResult, SimulationSettings, simulate
+from flexdyn.sim.identify import identify_modes
 from flexdyn.structures.spacecraft import Spacecraft
 
 if TYPE_CHECKING:
