@@ -120,9 +120,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--gain",
-        type=finite(0.0, 1e6, lo_open=True),
+        type=finite(1e-6, 1e6),
         default=1.0,
-        help="multiplier of the nominal loop gain (> 0)",
+        help="multiplier of the nominal loop gain (1e-6 to 1e6)",
     )
     p.add_argument(
         "--x-max",

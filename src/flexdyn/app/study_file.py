@@ -67,7 +67,10 @@ def _study(doc: dict[str, Any], p: Path, label: str) -> tuple[Study, dict[str, A
 
     vname = need(st, "vehicle", str, "study")
     vpath = embedded_path(vname) if vname in EMBEDDED_VEHICLES else (p.parent / vname)
-    vehicle = load_vehicle(vpath)
+    try:
+        vehicle = load_vehicle(vpath)
+    except InputError as exc:
+        raise InputError(f"{label}: [study] vehicle = {vname!r}: {exc}") from exc
     kind = st.get("evaluate", "pitch_loop")
     if kind not in EVALUATORS:
         raise InputError(f"{label}: [study] evaluate = {kind!r}: allowed {list(EVALUATORS)}")

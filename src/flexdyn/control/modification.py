@@ -139,11 +139,11 @@ def track_modes(
     z0 = sc.modes("unconstrained", n=n_modes).roots
 
     def f(z: ComplexArray, k: float) -> ComplexArray:
-        # one analytic scale (e^{-a l s}) everywhere: disc moments at branch points need it;
-        # the trivial zero at s = 0 divided out, so a mode that collapses onto it
-        # (divergence, K -> -I/x) meets its own conjugate there and leaves along the real axis
-        # far left of the axis the fixed scale overflows to inf or nan: Newton then halves
-        # its step instead of warning (a root there is outside every region we track)
+        # One analytic scale (e^{-a l s}) everywhere: the disc moments at branch points need
+        # it. The trivial zero at s = 0 is divided out, so a mode that collapses onto it
+        # (divergence, K -> -I/x) meets its own conjugate there and leaves along the real
+        # axis. Far left of the axis the fixed scale overflows to inf or nan: Newton then
+        # halves its step instead of warning (no tracked root lies there).
         with np.errstate(over="ignore", invalid="ignore", under="ignore"):
             return modified.with_law(modified.law.with_gain(k)).characteristic(z, "right") / z
 
@@ -208,7 +208,7 @@ def rhp_count(
 
     Roots within ``axis_tol`` of the mode spacing of the imaginary axis are the
     normal case of an undamped craft: they are counted apart as ``on_axis`` and never
-    as unstable (see :func:`flexdyn.numerics.roots.half_plane_count`). The contours use
+    as unstable (see :func:`flexdyn.numerics.contour.half_plane_count`). The contours use
     the analytic scaling ``e^{-a l s}``.
 
     Raises
