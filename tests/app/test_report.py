@@ -37,6 +37,26 @@ def test_report_writes_index_and_pages(built):
     assert {p["name"] for p in summary["pages"]} == {"booster", "saturn_class", "hermes"}
 
 
+def test_report_polish(built):
+    """Issue 15 (report polish, part): no absolute paths, saturation apart from the modes table,
+    each identified mode with its regime."""
+    out, _ = built
+    for name in ("booster", "hermes", "saturn_class"):
+        page = (out / f"{name}.html").read_text()
+        assert "Vehicle file: <code>embedded</code>" in page
+        assert "/src/flexdyn/data" not in page
+    hermes = (out / "hermes.html").read_text()
+    assert "<th>regime</th>" in hermes and "time in saturation (s)" in hermes
+    assert "<td>saturation (s)</td>" not in hermes
+
+
+def test_embedded_vehicle_by_name():
+    from flexdyn.app.vehicle import load_vehicle
+
+    v = load_vehicle("hermes")
+    assert v.name == "hermes" and v.path == "<embedded:hermes>" and v.arrays is not None
+
+
 def test_rewrite_replaces_whole_folder(tmp_path, monkeypatch):
     """Rewriting replaces the folder whole and leaves no temporary folders behind."""
     for name in list(sections.SECTIONS):

@@ -320,6 +320,31 @@ def test_truncations_and_export(hermes):
         sc.truncated_inertance(c, 30)
 
 
+def test_frequency_response_is_named_and_plots(hermes):
+    """Issue 15: the exported FRD has a name and signal names, so control.bode_plot takes it (it
+    raised TypeError on an unnamed one); its magnitude is |I_e(j w)|."""
+    import control
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    sc = hermes.spacecraft("A")
+    w = np.geomspace(0.05, 10, 200)
+    frd = sc.frequency_response(w)
+    assert (frd.name, frd.input_labels, frd.output_labels) == (
+        "inertance",
+        ["hub_accel"],
+        ["hub_torque"],
+    )
+    cplt = control.bode_plot(frd)
+    ax_mag = np.asarray(cplt.axes).ravel()[0]
+    np.testing.assert_allclose(ax_mag.get_lines()[0].get_ydata(), np.abs(sc.inertance(1j * w)))
+    plt.close("all")
+    with pytest.raises(InputError):
+        sc.frequency_response([0.0, 1.0])
+
+
 def test_validation_errors():
     with pytest.raises(InputError, match="tension_n"):
         MembraneArray(tension_n=0.0, area_density_kg_m2=1, width_m=1, length_m=1)

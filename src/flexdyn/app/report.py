@@ -60,7 +60,8 @@ def _page(title: str, body: str) -> str:
 def render_vehicle(v: Vehicle, *, progress: bool = False) -> tuple[str, list[dict[str, Any]]]:
     """The HTML page of one vehicle and the status of each of its sections."""
     status: list[dict[str, Any]] = []
-    parts = [f"<p>Source: {esc(v.source)}<br>Vehicle file: <code>{esc(v.path)}</code></p>"]
+    shown = "embedded" if v.path.startswith("<embedded") or _embedded(v.path) else Path(v.path).name
+    parts = [f"<p>Source: {esc(v.source)}<br>Vehicle file: <code>{esc(shown)}</code></p>"]
     params = vehicle_parameters(v)
     parts.append("<h2 id='parameters'>Parameters</h2>" + table(["quantity", "value"], params))
     for name in track(v.analyses, description=f"{v.name}", enabled=progress):
@@ -92,6 +93,14 @@ def render_vehicle(v: Vehicle, *, progress: bool = False) -> tuple[str, list[dic
 
 #: Marks a folder as a flexdyn report, the only kind of folder ``--out`` may replace.
 MARKER = ".flexdyn-report"
+
+
+def _embedded(path: str) -> bool:
+    """Whether a vehicle file is one of the package's own."""
+    try:
+        return Path(path).resolve().parent == embedded_path("booster").resolve().parent
+    except OSError:
+        return False
 
 
 def _check_out(out: Path) -> None:

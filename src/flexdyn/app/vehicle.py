@@ -180,7 +180,8 @@ def load_vehicle(path: str | os.PathLike[str] | None = None) -> Vehicle:
     Parameters
     ----------
     path : path-like, optional
-        The TOML file. Default: the embedded booster of NASA TN D-3109.
+        The TOML file, or the name of an embedded vehicle (``"booster"``, ``"hermes"``,
+        ``"saturn_class"``). Default: the embedded booster of NASA TN D-3109.
 
     Returns
     -------
@@ -198,8 +199,14 @@ def load_vehicle(path: str | os.PathLike[str] | None = None) -> Vehicle:
     >>> v.name, v.stations_m, v.modes.n_modes
     ('booster', (19.3, 48.1, 69.7), 2)
     """
-    p = embedded_path("booster") if path is None else Path(path)
-    label = str(p) if path is not None else "<embedded:booster>"
+    if path is None:
+        path = "booster"
+    name = os.fspath(path)
+    if isinstance(name, str) and name in EMBEDDED_VEHICLES and not Path(name).exists():
+        p, label = embedded_path(name), f"<embedded:{name}>"  # an embedded vehicle by name
+    else:
+        p = Path(path)
+        label = str(p)
     text = read_text(p, label, "vehicle file")
     doc = track(parse_toml(text, label))
     r = _Reader(label, p.parent)

@@ -566,8 +566,21 @@ class Spacecraft:
         return [(partial[n - 1] - exact) / exact for n in n_values]
 
     def frequency_response(self, omega_rad_s: ArrayLike):
-        """The exact ``I_e(j omega)`` as a python-control ``FrequencyResponseData``."""
+        """The exact ``I_e(j omega)`` as a named python-control ``FrequencyResponseData``.
+
+        Input ``hub_accel`` (rad/s^2), output ``hub_torque`` (N m), name ``inertance``:
+        named signals let ``control.bode_plot`` and interconnections use it directly.
+
+        Parameters
+        ----------
+        omega_rad_s : array_like, shape (n,)
+            Frequencies, rad/s, positive and finite.
+        """
         import control
 
         w = np.asarray(omega_rad_s, dtype=float)
-        return control.FrequencyResponseData(self.inertance(1j * w), w)
+        if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
+            raise InputError("omega_rad_s must be a non-empty 1-D array of positive frequencies")
+        return control.FrequencyResponseData(
+            self.inertance(1j * w), w, name="inertance", inputs="hub_accel", outputs="hub_torque"
+        )

@@ -113,6 +113,7 @@ def simulation_section(v: Vehicle) -> str:
     acc = d.accelerometer_xy_m or (d.array.width_m / 2, d.array.length_m)
     rows = []
     parts = []
+    runs = []
     for case, gain in (("C", 0.0), ("C", -40.0)):
         s = simulation_settings(v, ground_gain_bits_per_mg=gain)
         exp = run_experiment(
@@ -125,7 +126,8 @@ def simulation_section(v: Vehicle) -> str:
                     "Thruster pulses, then free decay under the attitude loop.",
                 )
             )
-        for j, (p, i) in enumerate(zip(exp.predicted, exp.identified, strict=True)):
+        regimes = exp.regimes or ("decay",) * len(exp.predicted)
+        for j, (p, i, r) in enumerate(zip(exp.predicted, exp.identified, regimes, strict=True)):
             rows.append(
                 [
                     f"{case}, Kbar = {gain:g}",
@@ -134,16 +136,36 @@ def simulation_section(v: Vehicle) -> str:
                     i["freq_hz"],
                     p["damping_ratio"],
                     i["damping_ratio"],
+                    r,
                 ]
             )
-        rows.append(
-            [f"{case}, Kbar = {gain:g}", "saturation (s)", exp.result.saturation_time_s, "", "", ""]
+        runs.append(
+            [
+                f"{case}, Kbar = {gain:g}",
+                exp.result.saturation_time_s,
+                float(np.abs(exp.result.theta_rad).max()),
+            ]
         )
     parts.append(
         table(
-            ["run", "mode", "predicted Hz", "identified Hz", "predicted zeta", "identified zeta"],
+            [
+                "run",
+                "mode",
+                "predicted Hz",
+                "identified Hz",
+                "predicted zeta",
+                "identified zeta",
+                "regime",
+            ],
             rows,
             caption="Modes identified from the simulated histories against the linear prediction",
+        )
+    )
+    parts.append(
+        table(
+            ["run", "time in saturation (s)", "largest attitude (rad)"],
+            runs,
+            caption="Each run's modulator saturation and largest attitude",
         )
     )
     return "\n".join(parts)
