@@ -104,3 +104,21 @@ def test_pages_are_complete_html(built, name):
     text = (built[0] / name).read_text()
     assert text.startswith("<!DOCTYPE html>") and text.rstrip().endswith("</html>")
     assert "flexdyn 0." in text and "generated" in text
+
+
+def test_root_locus_window_follows_the_modes(booster):
+    """Issue 15: a 25 rad/s bending mode fell off the fixed 14 rad/s window."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from dataclasses import replace
+
+    import matplotlib.pyplot as plt
+
+    from flexdyn.app.plots import plot_root_locus
+    from flexdyn.control.autopilot import PitchLoop
+
+    params = replace(booster.autopilot, omega_rad_s=(5.039, 25.0))
+    fig = plot_root_locus(PitchLoop(params, (0.0, 0.0)).root_locus(x_max=5.0))
+    assert fig.axes[0].get_ylim()[1] >= 25.0
+    plt.close(fig)

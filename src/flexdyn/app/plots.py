@@ -162,9 +162,13 @@ def plot_error_table(table: GroupedTable) -> Figure:
 
 
 def plot_root_locus(
-    locus: RootLocus, *, title: str = "", ax: Axes | None = None, window: float | None = 14.0
+    locus: RootLocus, *, title: str = "", ax: Axes | None = None, window: float | None = None
 ) -> Figure:
-    """Root locus, one colour per block of the loop; crossings marked; the unit-gain roots dotted."""
+    """Root locus, one colour per block of the loop; crossings marked; the unit-gain roots dotted.
+
+    The window follows the modes: up to 1.2 times the highest bending branch's open-loop
+    frequency (or ``window`` rad/s if given); ``window=0`` shows everything.
+    """
     fig = cast(Figure, ax.figure) if ax is not None else plt.figure(figsize=(6.4, 5.2))
     ax = ax if ax is not None else fig.add_subplot(1, 1, 1)
     colours = {"rigid": "C0", "bending 1": "C3", "bending 2": "C2", "filter": "C1", "servo": "C4"}
@@ -181,9 +185,13 @@ def plot_root_locus(
     for c in locus.crossings:
         ax.plot(0, c.omega_rad_s, "k^" if c.direction == "unstable" else "kv", ms=6)
     ax.axvline(0.0, color="grey", lw=0.8)
-    if window is not None:
-        ax.set_xlim(-1.2, 1.2)
-        ax.set_ylim(-0.5, window)
+    bend = [k for k, lab in enumerate(locus.labels) if lab.startswith("bending")]
+    top = window
+    if top is None and bend:
+        top = 1.2 * float(np.max(np.abs(locus.roots[0, bend].imag)))
+    if top:
+        ax.set_xlim(-max(1.2, 0.1 * top), max(1.2, 0.1 * top))
+        ax.set_ylim(-0.5, top)
     ax.set_xlabel("real (1/s)")
     ax.set_ylabel("imaginary (rad/s)")
     ax.set_title(title or "root locus", fontsize=9)
