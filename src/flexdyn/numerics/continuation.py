@@ -60,16 +60,36 @@ class ContinuationResult:
 
 
 def _separation(z: ComplexArray, scale: float, conjugate: bool) -> tuple[FloatArray, IntArray]:
-    """Distance of each root to its nearest partner, and that partner (``-1``: its own conjugate)."""
+    """Distance of each root to its nearest partner, and that partner (``-1``: its own conjugate).
+
+    Exact (all pairs) for up to 64 roots; beyond, among the 4 neighbours on each side in
+    order of ``Im z`` (linear memory: many roots are modes ordered by frequency). The
+    distance only bounds steps and flags close pairs; a step that jumps branches is
+    caught by the backward check of :func:`continue_roots`.
+    """
     n = z.size
-    d = np.abs(z[:, None] - z[None, :]) + np.diag(np.full(n, np.inf))
+    if n <= 64:
+        d = np.abs(z[:, None] - z[None, :]) + np.diag(np.full(n, np.inf))
+        cand = np.broadcast_to(np.arange(n), (n, n))
+    else:
+        order = np.argsort(z.imag, kind="stable")
+        rank = np.empty(n, dtype=np.intp)
+        rank[order] = np.arange(n)
+        offs = np.array([-4, -3, -2, -1, 1, 2, 3, 4])
+        pos = np.clip(rank[:, None] + offs[None, :], 0, n - 1)
+        cand = order[pos]
+        d = np.abs(z[:, None] - z[cand])
+        d = np.where(cand == np.arange(n)[:, None], np.inf, d)
     if conjugate:
         own = np.where(np.abs(z.imag) > 1e-12 * scale, 2 * np.abs(z.imag), np.inf)
         d = np.concatenate([d, own[:, None]], axis=1)
-    j = np.argmin(d, axis=1) if n > 1 or conjugate else np.zeros(n, dtype=int)
-    sep = d[np.arange(n), j] if d.shape[1] else np.full(n, np.inf)
-    j = np.where(j == n, -1, j)
-    return np.minimum(sep, scale), j
+    if d.shape[1] == 0:
+        return np.full(n, min(np.inf, scale)), np.zeros(n, dtype=np.intp)
+    k = np.argmin(d, axis=1)
+    sep = d[np.arange(n), k]
+    cols = cand.shape[1]
+    partner = np.where(k == cols, -1, cand[np.arange(n), np.minimum(k, cols - 1)])
+    return np.minimum(sep, scale), np.asarray(partner, dtype=np.intp)
 
 
 def _reseed_pair(
