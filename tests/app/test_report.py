@@ -122,3 +122,35 @@ def test_root_locus_window_follows_the_modes(booster):
     fig = plot_root_locus(PitchLoop(params, (0.0, 0.0)).root_locus(x_max=5.0))
     assert fig.axes[0].get_ylim()[1] >= 25.0
     plt.close(fig)
+
+
+def test_sweep_histograms_and_heat_map_are_labelled(booster, tmp_path):
+    """Issue 15 (report polish): the sweep histograms had no axis labels or units; the heat map's
+    row labels were about 5 px."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from dataclasses import replace
+
+    import matplotlib.pyplot as plt
+
+    from flexdyn.app.plots import plot_error_table, plot_sweep
+    from flexdyn.app.study_file import load_study
+    from flexdyn.sensing.modal_errors import grouped_table
+    from flexdyn.sweep.run import load_results, run_sweep
+    from flexdyn.sweep.summary import summarize
+
+    study, opts = load_study()
+    study = replace(study, n_samples=200, chunk_size=600)
+    run_sweep(study, tmp_path / "s")
+    table = load_results(tmp_path / "s")
+    fig = plot_sweep(table, summarize(table, study.names(), worst_by=opts["worst_by"]))
+    for ax in fig.axes:
+        assert ax.get_ylabel() == "cases" and "(" in ax.get_xlabel()
+    plt.close(fig)
+    m = booster.require_modes()
+    gt = grouped_table(m.slopes_at(booster.stations_m), m.slopes_at(booster.nose_station_m))
+    fig = plot_error_table(gt)
+    labels = fig.axes[0].get_yticklabels()
+    assert len(labels) == len(gt.groups) and min(t.get_fontsize() for t in labels) >= 8
+    plt.close(fig)

@@ -129,7 +129,11 @@ def plot_error_table(table: GroupedTable) -> Figure:
     """Heat map of the grouped display-error table: groups down, levels across, one panel per mode."""
     n = table.n_modes
     fig, axes = plt.subplots(
-        1, n, figsize=(4.2 * n + 1.5, 0.16 * len(table.groups) + 2.2), sharey=True
+        1,
+        n,
+        figsize=(4.2 * n + 1.5, 0.24 * len(table.groups) + 2.0),
+        sharey=True,
+        layout="constrained",  # no blank band under the title, labels never clipped
     )
     axes = np.atleast_1d(axes)
     vmax = float(np.max(np.abs(table.display)))
@@ -149,7 +153,8 @@ def plot_error_table(table: GroupedTable) -> Figure:
         ax.set_xlabel("slope error (%)")
         ax.set_title(f"mode {j + 1}")
     axes[0].set_yticks(range(len(labels)))
-    axes[0].set_yticklabels(labels, fontsize=6)
+    axes[0].set_yticklabels(labels, fontsize=8)
+    axes[0].set_ylabel("slopes in error (group)")
     if image is not None:
         fig.colorbar(image, ax=list(axes), shrink=0.8, label="dphi_p (rad/rad)")
     g, lv, j, val = table.worst()
@@ -433,6 +438,13 @@ def plot_dampers(study: DamperStudy) -> Figure:
     return fig
 
 
+#: Axis labels (with units) of the sweep's figures of merit.
+_SWEEP_AXES = {
+    "display_bound": "display error bound max |dphi_p| (rad/rad)",
+    "max_real": "largest closed-loop real part (1/s)",
+}
+
+
 def plot_sweep(table: dict[str, NDArray[Any]], summary: SweepSummary, *, title: str = "") -> Figure:
     """Distributions of the sweep's figures of merit."""
     metrics = [k for k in table if k.startswith("m_") and k != "m_stable"]
@@ -445,7 +457,10 @@ def plot_sweep(table: dict[str, NDArray[Any]], summary: SweepSummary, *, title: 
         ax.hist(v, bins=60, color="C0", alpha=0.8)
         if key == "m_max_real":
             ax.axvline(0.0, color="C3", lw=1.2)
-        ax.set_title(key[2:], fontsize=9)
+        name = key[2:]
+        ax.set_title(name, fontsize=9)
+        ax.set_xlabel(_SWEEP_AXES.get(name, f"stability error coefficient {name} (-)"), fontsize=8)
+        ax.set_ylabel("cases", fontsize=8)
         ax.grid(alpha=0.3)
     lo, hi = summary.probability_unstable_ci
     fig.suptitle(
