@@ -154,3 +154,10 @@ def test_sweep_histograms_and_heat_map_are_labelled(booster, tmp_path):
     labels = fig.axes[0].get_yticklabels()
     assert len(labels) == len(gt.groups) and min(t.get_fontsize() for t in labels) >= 8
     plt.close(fig)
+
+
+def test_no_negative_zero_in_the_report(built):
+    """Issue 15 (report polish): damping values printed as "-0.0000" (a marginal -4e-6)."""
+    out, _ = built
+    for page in out.glob("*.html"):
+        assert "-0.0000" not in page.read_text(), page.name

@@ -201,7 +201,11 @@ def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         f"gains {gains[0]:g} .. {gains[-1]:g} kg m ({gains.size} values)",
     ]
     for j in range(args.modes):
-        r0, r1 = tr.roots[0, j], tr.roots[-1, j]
+        # a real part below 1e-12 of |s| is round-off of an on-axis root: print it as 0
+        r0, r1 = (
+            complex(0.0 if abs(z.real) <= 1e-12 * abs(z) else z.real, z.imag)
+            for z in (tr.roots[0, j], tr.roots[-1, j])
+        )
         n_st = int(tr.stable[:, j].sum())
         lines.append(
             f"  mode {j + 1}: {abs(tr.open_loop[j]):.4f} rad/s at K = 0; "

@@ -69,7 +69,8 @@ def attitude_section(v: Vehicle) -> str:
             [
                 label,
                 ", ".join(_fmt(z) for z in lp.rigid if z.imag >= 0),
-                ", ".join(f"{-z.real / abs(z):+.4f}" for z in lp.flexible),
+                # 3 significant digits: a marginal -4e-6 shows as such, not as "-0.0000"
+                ", ".join(f"{-z.real / abs(z):+.3g}" for z in lp.flexible),
                 "yes" if lp.stable else "NO",
             ]
         )
