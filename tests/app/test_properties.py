@@ -149,8 +149,6 @@ def _cheap(base: list[str], option: str, value: str) -> bool:
 @FAST
 @given(value=NUMBERS)
 def test_every_option_keeps_the_contract(base, option, names, value, tmp_path):
-    if option == "--modify-gain":
-        return
     if not _cheap(base, option, value):
         return
     if base[0] == "modify" and ":" in value:

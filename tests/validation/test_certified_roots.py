@@ -7,8 +7,6 @@ independent: a closed form, the finite-element array model of
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
@@ -239,7 +237,9 @@ def test_rhp_count_refuses_when_it_cannot_certify(craft):
         half_plane_count(
             lambda z: ms.characteristic(z, "right") * np.nan, re_max=1.0, im_max=2.0, band=1e-9
         )
-    assert math.isfinite(rhp_count(ms, re_max=1.0, im_max=2.0).band)
+    # undamped, no delay: the loop is conservative, every root on the axis, none unstable
+    c = rhp_count(ms, re_max=1.0, im_max=2.0)
+    assert c.total == 0 and c.on_axis == 1
 
 
 # ---------------------------------------------------------------- item 6: where numerics gave up

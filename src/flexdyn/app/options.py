@@ -14,7 +14,7 @@ import sys
 from collections.abc import Callable
 from typing import NoReturn
 
-__all__ = ["OneLineParser", "count", "finite", "grid", "seed"]
+__all__ = ["OneLineParser", "count", "finite", "seed"]
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -64,19 +64,3 @@ def count(lo: int = 1, hi: int = 10**6) -> Callable[[str], int]:
 def seed(text: str) -> int:
     """A random seed: a whole number from 0 to 2**63 - 1."""
     return count(0, 2**63 - 1)(text)
-
-
-def grid(
-    name: str, *, lo: float = -math.inf, hi: float = math.inf, max_n: int = 10**5
-) -> Callable[[str], tuple[float, float, int]]:
-    """``START:STOP:N`` with finite ends in ``[lo, hi]`` and ``1 <= N <= max_n``."""
-
-    def parse(text: str) -> tuple[float, float, int]:
-        parts = text.split(":")
-        if len(parts) != 3:
-            raise argparse.ArgumentTypeError(f"{text!r}: write START:STOP:N")
-        a, b = (finite(lo, hi)(t) for t in parts[:2])
-        n = count(1, max_n)(parts[2])
-        return a, b, n
-
-    return parse

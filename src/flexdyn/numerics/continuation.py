@@ -94,7 +94,6 @@ def _separation(z: ComplexArray, scale: float, conjugate: bool) -> tuple[FloatAr
 
 def _reseed_pair(
     g: ComplexFunction,
-    z: ComplexArray,
     pred: ComplexArray,
     i: int,
     j: int,
@@ -127,12 +126,14 @@ def _reseed_pair(
         return None
     if found.size != 2:
         return None
+    real_pair = False
     if j < 0:  # a root meets its own conjugate on the real axis
         upper = found[found.imag > 1e-9 * scale]
+        real_pair = upper.size == 0
         # two real roots: follow the larger (divergence when it is positive)
         larger = np.array([complex(float(np.max(found.real)), 0.0)])
-        new = upper[:1] if upper.size else larger
-        mate = None if upper.size else complex(float(np.min(found.real)), 0.0)
+        new = larger if real_pair else upper[:1]
+        mate = complex(float(np.min(found.real)), 0.0) if real_pair else None
         idx = [i]
     else:
         a, b = found
@@ -148,7 +149,7 @@ def _reseed_pair(
                 mate = complex(newton(g, np.array([mate]), tol=tol, max_step=gap / 3, h=h)[0])
     except ConvergenceError:
         pass
-    if j < 0 and not np.any(upper):  # real roots of a real function stay real
+    if real_pair:  # real roots of a real function stay real
         new = new.real + 0j
         mate = None if mate is None else complex(mate.real, 0.0)
     out = pred.copy()
@@ -223,13 +224,13 @@ def continue_roots(
         target = float(p_out[k])
         while p != target:
             step = target - p
+            sep, partner = _separation(z, scale, conjugate)  # z is fixed while the step halves
             for _ in range(max_halvings):
                 p_new = p + step
                 if prev_z is not None and prev_p is not None and prev_p != p:
                     pred = z + (z - prev_z) * (step / (p - prev_p))
                 else:
                     pred = z.copy()
-                sep, partner = _separation(z, scale, conjugate)
                 g = functools.partial(_at, f, p_new)
                 try:
                     z_new = newton(g, pred, tol=tol, max_step=sep / 3, h=h)
@@ -245,12 +246,10 @@ def continue_roots(
                     new_mates = _follow_mates(g, mates, z_new, tol=tol, h=h)
                     if new_mates is not None:
                         break
-                    ok = False
                 i = int(np.argmin(sep))
                 if sep[i] < 0.3 * scale:  # a close pair: re-seed it from a certified disc
                     reseed = _reseed_pair(
                         g,
-                        z,
                         pred,
                         i,
                         int(partner[i]),
@@ -268,7 +267,7 @@ def continue_roots(
                                 seeded[rest] = newton(
                                     g, pred[rest], tol=tol, max_step=sep[rest] / 3, h=h
                                 )
-                            z_new, ok = seeded, True
+                            z_new = seeded
                             new_mates = _follow_mates(g, mates, z_new, tol=tol, h=h)
                             if new_mates is not None:
                                 if mate is not None:

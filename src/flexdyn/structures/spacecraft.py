@@ -172,7 +172,7 @@ class Spacecraft:
             del a
         return np.asarray(total)
 
-    @property
+    @cached_property
     def undamped(self) -> bool:
         """True when no appendage has a damper (roots on the imaginary axis).
 
@@ -190,7 +190,7 @@ class Spacecraft:
                 return False
         return True
 
-    @property
+    @cached_property
     def _scalable_damping(self) -> bool:
         """Every damped appendage is a membrane array, whose dampers can be scaled to zero."""
         return all(
