@@ -1,28 +1,58 @@
 """flexdyn: dynamics and control of flexible aerospace vehicles.
 
-The public API (everything here is stable; anything else is internal):
+Everything an analysis needs is one name away: ``import flexdyn`` and use
+``flexdyn.<name>``. The names below are the public, stable API (semantic
+versioning applies to them); anything reached by a deeper path is internal. The
+command line is built on these names alone. Each is imported on first use, so
+``import flexdyn`` is cheap.
+
+Quick start::
+
+    import flexdyn
+    booster = flexdyn.load_vehicle("tn-d3109")      # an embedded reference vehicle
+    blender = flexdyn.Blender.gyros(booster.modal, booster.gyro_stations_m)
+    hermes = flexdyn.load_vehicle("hermes").spacecraft()
+    hermes.modes("unconstrained", n=5)              # certified modes, a ModeSet
 
 Structures
-    :class:`ModalModel` -- tabulated bending modes (shapes, slopes, frequencies);
-    :class:`Beam`, :class:`BeamModes`, :class:`LumpedMass`, :class:`Spring` -- free-free
-    beam finite elements (Euler-Bernoulli, Timoshenko) producing a ModalModel.
+    ``ModalModel``, ``Beam``, ``LumpedMass``, ``Spring``, ``BeamModes``, ``CASES``,
+    ``MembraneArray``, ``Appendage``, ``Spacecraft``, ``SpacecraftDescription``,
+    ``ModeSet``
 Sensing
-    :class:`Blender` -- processing functions that blend gyros or accelerometers
-    into rigid-body motion; :func:`gyro_processing`, :func:`processing_functions`,
-    :func:`slope_matrix`, :func:`accelerometer_matrix` -- the batched kernels behind it;
-    :func:`error_coefficients`, :func:`grouped_table`, :func:`monte_carlo`,
-    :func:`worst_case`, :func:`slope_bias` -- modal-data errors;
-    :func:`place_sensors` -- sensor-location search; :class:`ModalSchedule` -- gains
-    scheduled against flight time.
+    ``Blender``, ``ProcessingFunctions``, ``accelerometer_matrix``,
+    ``gyro_processing``, ``processing_functions``, ``slope_matrix``,
+    ``REPORT_GROUPS``, ``ErrorCoefficients``, ``GroupedTable``, ``SlopeGroup``,
+    ``error_coefficients``, ``grouped_table``, ``independent_groups``,
+    ``parse_slope_errors``, ``slope_groups``, ``BiasResult``, ``MonteCarloResult``,
+    ``WorstCase``, ``monte_carlo``, ``slope_bias``, ``worst_case``,
+    ``PlacementResult``, ``place_sensors``, ``ModalSchedule``
 Control
-    :class:`PitchLoop`, :class:`PitchLoopParameters` -- the launch-vehicle pitch
-    autopilot with bending modes; :func:`batch_stability`, :func:`bending_branches`,
-    :func:`sign_cases`; :func:`root_locus`, :func:`loop_margins`, :func:`frequency_grid`.
+    ``PitchLoop``, ``PitchLoopParameters``, ``BatchStability``, ``BendingBranch``,
+    ``SignCase``, ``batch_stability``, ``bending_branches``, ``sign_cases``,
+    ``BranchCrossing``, ``RootLocus``, ``root_locus``, ``FrequencyResponse``,
+    ``Margins``, ``frequency_grid``, ``loop_margins``, ``Accelerometer``,
+    ``FeedbackLaw``, ``ModifiedSpacecraft``, ``DelayMargin``, ``OneModeComparison``,
+    ``RhpCount``, ``RootTrack``, ``delay_margin``, ``one_mode_comparison``,
+    ``rhp_count``, ``track_modes``, ``DamperStudy``, ``damper_study``,
+    ``AttitudeLoop``, ``AttitudeParameters``, ``LoopPoles``, ``Butterworth``,
+    ``DiscreteFilter``
 Time domain
-    :func:`compare_extraction` -- blended against single and filtered gyros.
+    ``ExtractionComparison``, ``compare_extraction``, ``ModalPlant``,
+    ``SimulationResult``, ``SimulationSettings``, ``simulate``, ``Experiment``,
+    ``run_experiment``, ``LimitCycle``, ``SustainedOscillation``,
+    ``detect_limit_cycle``, ``predict_limit_cycles``, ``identify_modes``
+Studies
+    ``CorrelatedGroup``, ``Parameter``, ``Study``, ``PitchLoopEvaluator``,
+    ``SweepResult``, ``load_results``, ``run_sweep``, ``SweepSummary``,
+    ``summarize``
+Vehicle and study files
+    ``EMBEDDED_VEHICLES``, ``Vehicle``, ``load_vehicle``, ``load_study``
 Errors
-    :class:`FlexdynError` and its kinds :class:`InputError`,
-    :class:`SingularLayoutError`, :class:`ConvergenceError`.
+    ``ConvergenceError``, ``ContourError``, ``FlexdynError``, ``InputError``,
+    ``SingularLayoutError``
+
+Result objects show themselves (see :mod:`flexdyn.display`): a one-line ``repr``,
+an HTML table in notebooks, ``to_dict()``, ``to_frame()`` (pandas) and ``plot(ax=None)``.
 """
 
 from typing import TYPE_CHECKING
@@ -33,51 +63,163 @@ from flexdyn._version import __version__
 #: (and the command line's ``--help`` and ``--version``) do not pay for python-control
 #: and SciPy's signal module until an analysis needs them.
 _WHERE = {
+    "Accelerometer": "flexdyn.control.feedback",
+    "accelerometer_matrix": "flexdyn.sensing.processing",
+    "Appendage": "flexdyn.structures.spacecraft",
+    "AttitudeLoop": "flexdyn.control.attitude",
+    "AttitudeParameters": "flexdyn.control.attitude",
+    "batch_stability": "flexdyn.control.bending_stability",
+    "BatchStability": "flexdyn.control.bending_stability",
     "Beam": "flexdyn.structures.beam",
     "BeamModes": "flexdyn.structures.beam_modes",
-    "Blender": "flexdyn.sensing.blending",
-    "ConvergenceError": "flexdyn.exceptions",
-    "FlexdynError": "flexdyn.exceptions",
-    "InputError": "flexdyn.exceptions",
-    "LumpedMass": "flexdyn.structures.beam",
-    "ModalModel": "flexdyn.structures.modal",
-    "ModalSchedule": "flexdyn.sensing.schedule",
-    "PitchLoop": "flexdyn.control.autopilot",
-    "PitchLoopParameters": "flexdyn.control.autopilot",
-    "ProcessingFunctions": "flexdyn.sensing.processing",
-    "RootLocus": "flexdyn.control.rootlocus",
-    "SingularLayoutError": "flexdyn.exceptions",
-    "SlopeGroup": "flexdyn.sensing.modal_errors",
-    "Spring": "flexdyn.structures.beam",
-    "accelerometer_matrix": "flexdyn.sensing.processing",
-    "batch_stability": "flexdyn.control.bending_stability",
     "bending_branches": "flexdyn.control.bending_stability",
+    "BendingBranch": "flexdyn.control.bending_stability",
+    "BiasResult": "flexdyn.sensing.error_bounds",
+    "Blender": "flexdyn.sensing.blending",
+    "BranchCrossing": "flexdyn.control.rootlocus",
+    "Butterworth": "flexdyn.control.filters",
+    "CASES": "flexdyn.structures.membrane",
     "compare_extraction": "flexdyn.sim.extraction",
+    "ContourError": "flexdyn.exceptions",
+    "ConvergenceError": "flexdyn.exceptions",
+    "CorrelatedGroup": "flexdyn.sweep.study",
+    "damper_study": "flexdyn.control.passive",
+    "DamperStudy": "flexdyn.control.passive",
+    "delay_margin": "flexdyn.control.modification",
+    "DelayMargin": "flexdyn.control.modification",
+    "detect_limit_cycle": "flexdyn.sim.limit_cycle",
+    "DiscreteFilter": "flexdyn.control.filters",
+    "EMBEDDED_VEHICLES": "flexdyn.app.vehicle",
     "error_coefficients": "flexdyn.sensing.modal_errors",
+    "ErrorCoefficients": "flexdyn.sensing.modal_errors",
+    "Experiment": "flexdyn.sim.study",
+    "ExtractionComparison": "flexdyn.sim.extraction",
+    "FeedbackLaw": "flexdyn.control.feedback",
+    "FlexdynError": "flexdyn.exceptions",
     "frequency_grid": "flexdyn.control.frequency",
+    "FrequencyResponse": "flexdyn.control.frequency",
     "grouped_table": "flexdyn.sensing.modal_errors",
+    "GroupedTable": "flexdyn.sensing.modal_errors",
     "gyro_processing": "flexdyn.sensing.processing",
+    "identify_modes": "flexdyn.sim.identify",
+    "independent_groups": "flexdyn.sensing.modal_errors",
+    "InputError": "flexdyn.exceptions",
+    "LimitCycle": "flexdyn.sim.limit_cycle",
+    "load_results": "flexdyn.sweep.run",
+    "load_study": "flexdyn.app.study_file",
+    "load_vehicle": "flexdyn.app.vehicle",
     "loop_margins": "flexdyn.control.frequency",
+    "LoopPoles": "flexdyn.control.attitude",
+    "LumpedMass": "flexdyn.structures.beam",
+    "Margins": "flexdyn.control.frequency",
+    "MembraneArray": "flexdyn.structures.membrane",
+    "ModalModel": "flexdyn.structures.modal",
+    "ModalPlant": "flexdyn.sim.attitude",
+    "ModalSchedule": "flexdyn.sensing.schedule",
+    "ModeSet": "flexdyn.structures.modes",
+    "ModifiedSpacecraft": "flexdyn.control.feedback",
     "monte_carlo": "flexdyn.sensing.error_bounds",
+    "MonteCarloResult": "flexdyn.sensing.error_bounds",
+    "one_mode_comparison": "flexdyn.control.modification",
+    "OneModeComparison": "flexdyn.control.modification",
+    "Parameter": "flexdyn.sweep.study",
+    "parse_slope_errors": "flexdyn.sensing.modal_errors",
+    "PitchLoop": "flexdyn.control.autopilot",
+    "PitchLoopEvaluator": "flexdyn.sweep.evaluators",
+    "PitchLoopParameters": "flexdyn.control.autopilot",
     "place_sensors": "flexdyn.sensing.placement",
+    "PlacementResult": "flexdyn.sensing.placement",
+    "predict_limit_cycles": "flexdyn.sim.limit_cycle",
     "processing_functions": "flexdyn.sensing.processing",
+    "ProcessingFunctions": "flexdyn.sensing.processing",
+    "REPORT_GROUPS": "flexdyn.sensing.modal_errors",
+    "rhp_count": "flexdyn.control.modification",
+    "RhpCount": "flexdyn.control.modification",
     "root_locus": "flexdyn.control.rootlocus",
+    "RootLocus": "flexdyn.control.rootlocus",
+    "RootTrack": "flexdyn.control.modification",
+    "run_experiment": "flexdyn.sim.study",
+    "run_sweep": "flexdyn.sweep.run",
     "sign_cases": "flexdyn.control.bending_stability",
+    "SignCase": "flexdyn.control.bending_stability",
+    "simulate": "flexdyn.sim.attitude",
+    "SimulationResult": "flexdyn.sim.attitude",
+    "SimulationSettings": "flexdyn.sim.attitude",
+    "SingularLayoutError": "flexdyn.exceptions",
     "slope_bias": "flexdyn.sensing.error_bounds",
+    "slope_groups": "flexdyn.sensing.modal_errors",
     "slope_matrix": "flexdyn.sensing.processing",
+    "SlopeGroup": "flexdyn.sensing.modal_errors",
+    "Spacecraft": "flexdyn.structures.spacecraft",
+    "SpacecraftDescription": "flexdyn.structures.description",
+    "Spring": "flexdyn.structures.beam",
+    "Study": "flexdyn.sweep.study",
+    "summarize": "flexdyn.sweep.summary",
+    "SustainedOscillation": "flexdyn.sim.limit_cycle",
+    "SweepResult": "flexdyn.sweep.run",
+    "SweepSummary": "flexdyn.sweep.summary",
+    "track_modes": "flexdyn.control.modification",
+    "Vehicle": "flexdyn.app.vehicle",
     "worst_case": "flexdyn.sensing.error_bounds",
+    "WorstCase": "flexdyn.sensing.error_bounds",
 }
 
 if TYPE_CHECKING:  # the names as type checkers and IDEs see them
+    from flexdyn.app.study_file import load_study
+    from flexdyn.app.vehicle import EMBEDDED_VEHICLES, Vehicle, load_vehicle
+    from flexdyn.control.attitude import AttitudeLoop, AttitudeParameters, LoopPoles
     from flexdyn.control.autopilot import PitchLoop, PitchLoopParameters
-    from flexdyn.control.bending_stability import batch_stability, bending_branches, sign_cases
-    from flexdyn.control.frequency import frequency_grid, loop_margins
-    from flexdyn.control.rootlocus import RootLocus, root_locus
-    from flexdyn.exceptions import ConvergenceError, FlexdynError, InputError, SingularLayoutError
+    from flexdyn.control.bending_stability import (
+        BatchStability,
+        BendingBranch,
+        SignCase,
+        batch_stability,
+        bending_branches,
+        sign_cases,
+    )
+    from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
+    from flexdyn.control.filters import Butterworth, DiscreteFilter
+    from flexdyn.control.frequency import FrequencyResponse, Margins, frequency_grid, loop_margins
+    from flexdyn.control.modification import (
+        DelayMargin,
+        OneModeComparison,
+        RhpCount,
+        RootTrack,
+        delay_margin,
+        one_mode_comparison,
+        rhp_count,
+        track_modes,
+    )
+    from flexdyn.control.passive import DamperStudy, damper_study
+    from flexdyn.control.rootlocus import BranchCrossing, RootLocus, root_locus
+    from flexdyn.exceptions import (
+        ContourError,
+        ConvergenceError,
+        FlexdynError,
+        InputError,
+        SingularLayoutError,
+    )
     from flexdyn.sensing.blending import Blender
-    from flexdyn.sensing.error_bounds import monte_carlo, slope_bias, worst_case
-    from flexdyn.sensing.modal_errors import SlopeGroup, error_coefficients, grouped_table
-    from flexdyn.sensing.placement import place_sensors
+    from flexdyn.sensing.error_bounds import (
+        BiasResult,
+        MonteCarloResult,
+        WorstCase,
+        monte_carlo,
+        slope_bias,
+        worst_case,
+    )
+    from flexdyn.sensing.modal_errors import (
+        REPORT_GROUPS,
+        ErrorCoefficients,
+        GroupedTable,
+        SlopeGroup,
+        error_coefficients,
+        grouped_table,
+        independent_groups,
+        parse_slope_errors,
+        slope_groups,
+    )
+    from flexdyn.sensing.placement import PlacementResult, place_sensors
     from flexdyn.sensing.processing import (
         ProcessingFunctions,
         accelerometer_matrix,
@@ -86,10 +228,27 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         slope_matrix,
     )
     from flexdyn.sensing.schedule import ModalSchedule
-    from flexdyn.sim.extraction import compare_extraction
+    from flexdyn.sim.attitude import ModalPlant, SimulationResult, SimulationSettings, simulate
+    from flexdyn.sim.extraction import ExtractionComparison, compare_extraction
+    from flexdyn.sim.identify import identify_modes
+    from flexdyn.sim.limit_cycle import (
+        LimitCycle,
+        SustainedOscillation,
+        detect_limit_cycle,
+        predict_limit_cycles,
+    )
+    from flexdyn.sim.study import Experiment, run_experiment
     from flexdyn.structures.beam import Beam, LumpedMass, Spring
     from flexdyn.structures.beam_modes import BeamModes
+    from flexdyn.structures.description import SpacecraftDescription
+    from flexdyn.structures.membrane import CASES, MembraneArray
     from flexdyn.structures.modal import ModalModel
+    from flexdyn.structures.modes import ModeSet
+    from flexdyn.structures.spacecraft import Appendage, Spacecraft
+    from flexdyn.sweep.evaluators import PitchLoopEvaluator
+    from flexdyn.sweep.run import SweepResult, load_results, run_sweep
+    from flexdyn.sweep.study import CorrelatedGroup, Parameter, Study
+    from flexdyn.sweep.summary import SweepSummary, summarize
 
 
 def __getattr__(name: str) -> object:
@@ -107,38 +266,104 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "CASES",
+    "EMBEDDED_VEHICLES",
+    "REPORT_GROUPS",
+    "Accelerometer",
+    "Appendage",
+    "AttitudeLoop",
+    "AttitudeParameters",
+    "BatchStability",
     "Beam",
     "BeamModes",
+    "BendingBranch",
+    "BiasResult",
     "Blender",
+    "BranchCrossing",
+    "Butterworth",
+    "ContourError",
     "ConvergenceError",
+    "CorrelatedGroup",
+    "DamperStudy",
+    "DelayMargin",
+    "DiscreteFilter",
+    "ErrorCoefficients",
+    "Experiment",
+    "ExtractionComparison",
+    "FeedbackLaw",
     "FlexdynError",
+    "FrequencyResponse",
+    "GroupedTable",
     "InputError",
+    "LimitCycle",
+    "LoopPoles",
     "LumpedMass",
+    "Margins",
+    "MembraneArray",
     "ModalModel",
+    "ModalPlant",
     "ModalSchedule",
+    "ModeSet",
+    "ModifiedSpacecraft",
+    "MonteCarloResult",
+    "OneModeComparison",
+    "Parameter",
     "PitchLoop",
+    "PitchLoopEvaluator",
     "PitchLoopParameters",
+    "PlacementResult",
     "ProcessingFunctions",
+    "RhpCount",
     "RootLocus",
+    "RootTrack",
+    "SignCase",
+    "SimulationResult",
+    "SimulationSettings",
     "SingularLayoutError",
     "SlopeGroup",
+    "Spacecraft",
+    "SpacecraftDescription",
     "Spring",
+    "Study",
+    "SustainedOscillation",
+    "SweepResult",
+    "SweepSummary",
+    "Vehicle",
+    "WorstCase",
     "__version__",
     "accelerometer_matrix",
     "batch_stability",
     "bending_branches",
     "compare_extraction",
+    "damper_study",
+    "delay_margin",
+    "detect_limit_cycle",
     "error_coefficients",
     "frequency_grid",
     "grouped_table",
     "gyro_processing",
+    "identify_modes",
+    "independent_groups",
+    "load_results",
+    "load_study",
+    "load_vehicle",
     "loop_margins",
     "monte_carlo",
+    "one_mode_comparison",
+    "parse_slope_errors",
     "place_sensors",
+    "predict_limit_cycles",
     "processing_functions",
+    "rhp_count",
     "root_locus",
+    "run_experiment",
+    "run_sweep",
     "sign_cases",
+    "simulate",
     "slope_bias",
+    "slope_groups",
     "slope_matrix",
+    "summarize",
+    "track_modes",
     "worst_case",
 ]

@@ -11,9 +11,9 @@ from typing import Any
 
 import numpy as np
 
+from flexdyn import ModalModel
 from flexdyn.app.vehicle import Vehicle, load_vehicle, parse_stations
 from flexdyn.exceptions import InputError
-from flexdyn.structures.modal import ModalModel
 
 __all__ = [
     "_cmd_autopilot",
@@ -120,7 +120,7 @@ def _cmd_check(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 
 
 def _cmd_blend(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    from flexdyn.sensing.blending import Blender
+    from flexdyn import Blender
 
     model, stations, kind, x_cg, v = _model_and_layout(args.vehicle)
     stations = _stations_option(args, stations, model)
@@ -142,12 +142,12 @@ def _cmd_blend(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
             raise InputError(
                 "--plot draws the gyro extraction comparison; it needs --kind attitude or rate"
             )
+        from flexdyn import compare_extraction
         from flexdyn.app.plots import plot_extraction
-        from flexdyn.sim.extraction import compare_extraction
 
         w_rigid = 0.8
         if v is not None and v.autopilot is not None:
-            from flexdyn.control.autopilot import PitchLoop
+            from flexdyn import PitchLoop
 
             w_rigid = PitchLoop(v.autopilot).rigid_body_mode()[0]
         res = compare_extraction(
@@ -179,8 +179,7 @@ def _cmd_report(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 
 
 def _cmd_errors(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    from flexdyn.sensing.error_bounds import monte_carlo, worst_case
-    from flexdyn.sensing.modal_errors import grouped_table, independent_groups
+    from flexdyn import grouped_table, independent_groups, monte_carlo, worst_case
 
     model, found, _, _, v = _model_and_layout(args.vehicle)
     stations = _stations_option(args, found, model)
@@ -192,7 +191,7 @@ def _cmd_errors(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     levels = parse_levels(args.levels)
     psi = model.slopes_at(np.asarray(stations))
     psi_n = model.slopes_at(nose)
-    from flexdyn.sensing.blending import Blender
+    from flexdyn import Blender
 
     Blender.attitude(model, stations)  # names a singular layout before anything else
     table = grouped_table(psi, psi_n, levels_percent=levels)
@@ -243,9 +242,7 @@ def _cmd_errors(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 
 
 def _cmd_autopilot(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    from flexdyn.control.autopilot import PitchLoop
-    from flexdyn.control.bending_stability import bending_branches
-    from flexdyn.sensing.modal_errors import error_coefficients, parse_slope_errors
+    from flexdyn import PitchLoop, bending_branches, error_coefficients, parse_slope_errors
 
     v = load_vehicle(args.vehicle)
     if v.autopilot is None:
@@ -372,7 +369,7 @@ def _worst_text(value: float) -> str:
 
 
 def _cmd_place(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    from flexdyn.sensing.placement import place_sensors
+    from flexdyn import place_sensors
 
     model, _, _, x_cg, v = _model_and_layout(args.vehicle)
     if args.allowed:

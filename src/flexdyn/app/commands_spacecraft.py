@@ -130,8 +130,7 @@ def _cmd_array_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 
 
 def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
-    from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
-    from flexdyn.control.modification import rhp_count, track_modes
+    from flexdyn import Accelerometer, FeedbackLaw, ModifiedSpacecraft, rhp_count, track_modes
 
     v, sc, case = _spacecraft_vehicle(args)
     d = v.require_arrays()
@@ -239,7 +238,7 @@ def _cmd_modify(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 
 def simulation_settings(v: Vehicle, **override: Any) -> Any:
     """SimulationSettings from a vehicle's ``[simulation]`` table, with overrides (None ignored)."""
-    from flexdyn.sim.attitude import SimulationSettings
+    from flexdyn import SimulationSettings
 
     t = v.simulation
     kw: dict[str, Any] = {
@@ -260,8 +259,8 @@ def simulation_settings(v: Vehicle, **override: Any) -> Any:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn import run_experiment
     from flexdyn.app.progress import track
-    from flexdyn.sim.study import run_experiment
 
     v, sc, case = _spacecraft_vehicle(args)
     if v.attitude is None:

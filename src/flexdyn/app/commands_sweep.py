@@ -12,10 +12,9 @@ __all__ = ["_cmd_sweep"]
 
 
 def _cmd_sweep(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn import load_results, run_sweep, summarize
     from flexdyn.app.progress import track
     from flexdyn.app.study_file import load_study
-    from flexdyn.sweep.run import load_results, run_sweep
-    from flexdyn.sweep.summary import summarize
 
     study, opts = load_study(args.study)
     if args.workers < 1:

@@ -11,12 +11,15 @@ import contextlib
 import io
 import os
 import re
+import sys
 from pathlib import Path
 from typing import Any, cast
 
 import matplotlib
 
-matplotlib.use("Agg")
+# The command line draws off-screen; a notebook (or a user who chose a backend) keeps its own.
+if "matplotlib.pyplot" not in sys.modules and "MPLBACKEND" not in os.environ:
+    matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -24,17 +27,20 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
-from flexdyn.control.filters import Butterworth, DiscreteFilter
-from flexdyn.control.modification import RootTrack
-from flexdyn.control.passive import DamperStudy
-from flexdyn.control.rootlocus import RootLocus
-from flexdyn.sensing.modal_errors import GroupedTable
-from flexdyn.sim.attitude import SimulationResult
-from flexdyn.sim.extraction import ExtractionComparison
-from flexdyn.structures.modal import ModalModel
-from flexdyn.structures.modes import ModeSet
-from flexdyn.structures.spacecraft import Spacecraft
-from flexdyn.sweep.summary import SweepSummary
+from flexdyn import (
+    Butterworth,
+    DamperStudy,
+    DiscreteFilter,
+    ExtractionComparison,
+    GroupedTable,
+    ModalModel,
+    ModeSet,
+    RootLocus,
+    RootTrack,
+    SimulationResult,
+    Spacecraft,
+    SweepSummary,
+)
 
 FloatArray = NDArray[np.float64]
 

@@ -17,17 +17,20 @@ from typing import Any
 
 import numpy as np
 
+from flexdyn import (
+    AttitudeParameters,
+    Beam,
+    BeamModes,
+    ModalModel,
+    PitchLoopParameters,
+    SpacecraftDescription,
+)
 from flexdyn.app.files import parse_toml, read_text
 from flexdyn.app.settings_spec import SETTING_RANGES, SETTINGS
 from flexdyn.app.tracked import refuse_unread, track
 from flexdyn.app.units import quantity_to_si
 from flexdyn.app.vehicle_structures import _StructureReaders
-from flexdyn.control.attitude import AttitudeParameters
-from flexdyn.control.autopilot import PitchLoopParameters
 from flexdyn.exceptions import InputError
-from flexdyn.structures.beam import Beam, BeamModes
-from flexdyn.structures.description import SpacecraftDescription
-from flexdyn.structures.modal import ModalModel
 
 __all__ = [
     "ANALYSES",

@@ -9,11 +9,16 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
+from flexdyn import (
+    CASES,
+    Beam,
+    BeamModes,
+    LumpedMass,
+    MembraneArray,
+    ModalModel,
+    SpacecraftDescription,
+)
 from flexdyn.exceptions import InputError
-from flexdyn.structures.beam import Beam, BeamModes, LumpedMass
-from flexdyn.structures.description import SpacecraftDescription
-from flexdyn.structures.membrane import CASES, MembraneArray
-from flexdyn.structures.modal import ModalModel
 
 if TYPE_CHECKING:
     from flexdyn.app.vehicle import Vehicle

@@ -57,6 +57,7 @@ class FeedbackLaw:
     delay_s: float = 0.0
     lti: Any = None
     func: Callable[[ComplexArray], ComplexArray] | None = None
+    hold: bool = True
 
     def __post_init__(self) -> None:
         if not np.isfinite(self.gain_kg_m):
@@ -75,9 +76,56 @@ class FeedbackLaw:
         return cls(float(gain_kg_m), float(delay_s))
 
     @classmethod
-    def from_lti(cls, system: Any, *, gain_kg_m: float = 1.0, delay_s: float = 0.0) -> FeedbackLaw:
-        """``K(s) = gain e^{-T s} H(s)`` with ``H`` a python-control system (e.g. a filter)."""
-        return cls(float(gain_kg_m), float(delay_s), lti=system)
+    def from_lti(
+        cls, system: Any, *, gain_kg_m: float = 1.0, delay_s: float = 0.0, hold: bool = True
+    ) -> FeedbackLaw:
+        """``K(s) = gain e^{-T s} H(s)`` with ``H`` a SISO python-control system (e.g. a filter).
+
+        Parameters
+        ----------
+        system : control.TransferFunction or control.StateSpace
+            One input, one output. A continuous system is evaluated at ``s``. A
+            discrete-time one (sample time ``dt``) is a digital controller between a
+            sampler and a zero-order hold: ``H(e^{s dt})`` times the hold's
+            ``(1 - e^{-s dt}) / (s dt)`` (``hold=False`` leaves the hold out), the
+            fundamental-band model that ignores aliasing.
+        gain_kg_m : float
+            Scalar gain in front, kg m.
+        delay_s : float
+            Transport delay, s.
+        hold : bool
+            Include the zero-order hold of a discrete system.
+
+        Raises
+        ------
+        InputError
+            If ``system`` is not a python-control LTI system or is not SISO.
+
+        Examples
+        --------
+        A digital low-pass ``0.5 / (z - 0.5)`` at 0.1 s, unit gain at DC:
+
+        >>> import control
+        >>> law = FeedbackLaw.from_lti(control.tf([0.5], [1.0, -0.5], 0.1), gain_kg_m=2.0)
+        >>> complex(law(1e-9j)).real
+        2.0
+        """
+        ninputs, noutputs = getattr(system, "ninputs", None), getattr(system, "noutputs", None)
+        if ninputs is None or noutputs is None or not callable(system):
+            raise InputError(
+                f"feedback system must be a python-control LTI system, got {type(system).__name__}"
+            )
+        if (ninputs, noutputs) != (1, 1):
+            raise InputError(
+                f"feedback system must be SISO (one input, one output); this one has "
+                f"{ninputs} inputs and {noutputs} outputs: pick one channel, e.g. sys[0, 0]"
+            )
+        dt = getattr(system, "dt", 0)
+        if dt is True:
+            raise InputError(
+                "discrete feedback system has an unspecified sample time (dt=True): give dt in s"
+            )
+        return cls(float(gain_kg_m), float(delay_s), lti=system, hold=bool(hold))
 
     @classmethod
     def from_callable(cls, func: Callable[[ComplexArray], ComplexArray]) -> FeedbackLaw:
@@ -86,7 +134,7 @@ class FeedbackLaw:
 
     def with_gain(self, gain_kg_m: float) -> FeedbackLaw:
         """The same law with another scalar gain."""
-        return FeedbackLaw(float(gain_kg_m), self.delay_s, self.lti, self.func)
+        return FeedbackLaw(float(gain_kg_m), self.delay_s, self.lti, self.func, self.hold)
 
     def __call__(self, s: ArrayLike) -> ComplexArray:
         sv = np.asarray(s, dtype=complex)
@@ -94,9 +142,16 @@ class FeedbackLaw:
             return np.asarray(self.func(sv), dtype=complex)
         k = self.gain_kg_m * np.exp(-self.delay_s * sv)
         if self.lti is not None:
+            dt = float(getattr(self.lti, "dt", 0) or 0)
+            x = np.exp(sv * dt) if dt else sv  # a digital controller is evaluated at z = e^{s dt}
             with np.errstate(under="ignore"):  # python-control's evaluation warns on underflow
-                h = self.lti(sv.ravel(), warn_infinite=False)
-            k = k * np.asarray(h, dtype=complex).reshape(sv.shape)
+                h = np.asarray(self.lti(x.ravel(), warn_infinite=False), dtype=complex)
+            k = k * h.reshape(sv.shape)
+            if dt and self.hold:  # zero-order hold (1 - e^{-s dt}) / (s dt), 1 at s = 0
+                sdt = sv * dt
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    zoh = np.where(sdt == 0, 1.0, -np.expm1(-sdt) / np.where(sdt == 0, 1.0, sdt))
+                k = k * zoh
         return np.asarray(k, dtype=complex)
 
     def derivative(self, s: ArrayLike) -> ComplexArray:

@@ -11,10 +11,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 
 __all__ = [
@@ -113,8 +115,8 @@ def ss_frequency_response(
     return np.asarray(x @ cv + d, dtype=complex).reshape(w.shape)
 
 
-@dataclass(frozen=True)
-class FrequencyResponse:
+@dataclass(frozen=True, repr=False)
+class FrequencyResponse(Displayable):
     """A loop's frequency response with Bode and Nichols coordinates.
 
     Attributes
@@ -147,9 +149,40 @@ class FrequencyResponse:
             "phase_deg": self.phase_deg.tolist(),
         }
 
+    def _summary(self) -> str:
+        w = self.omega_rad_s
+        return (
+            f"{w.size} frequencies {w.min():.4g}..{w.max():.4g} rad/s,"
+            f" peak {np.max(self.magnitude_db):.4g} dB"
+        )
 
-@dataclass(frozen=True)
-class Margins:
+    def _table(self) -> dict[str, object]:
+        return {
+            "omega_rad_s": self.omega_rad_s,
+            "magnitude_db": self.magnitude_db,
+            "phase_deg": self.phase_deg,
+        }
+
+    def plot(self, ax: Any = None, *, kind: str = "bode") -> Any:
+        """Bode (``kind="bode"``: magnitude on ``ax``, phase on a twin axis) or Nichols chart.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes, optional
+            Drawn on and returned; a new figure when None.
+        kind : {"bode", "nichols"}
+        """
+        import importlib
+
+        plots = importlib.import_module("flexdyn.app.result_plots")
+        if kind not in ("bode", "nichols"):
+            raise InputError(f"kind must be 'bode' or 'nichols', not {kind!r}")
+        draw = plots.plot_bode if kind == "bode" else plots.plot_nichols
+        return draw(self, plots.axes_for(ax))
+
+
+@dataclass(frozen=True, repr=False)
+class Margins(Displayable):
     """Every gain and phase crossing of a loop.
 
     Attributes
@@ -192,6 +225,21 @@ class Margins:
             "phase_crossover_rad_s": self.phase_crossover_rad_s.tolist(),
             "phase_margins_deg": self.phase_margins_deg.tolist(),
             "gain_crossover_rad_s": self.gain_crossover_rad_s.tolist(),
+        }
+
+    def _summary(self) -> str:
+        return (
+            f"gain margin x{self.gain_margin:.4g}, phase margin {self.phase_margin_deg:.4g} deg"
+            f" ({self.gain_margins.size} phase and {self.phase_margins_deg.size} gain crossings)"
+        )
+
+    def _table(self) -> dict[str, object]:
+        n_p, n_g = self.gain_margins.size, self.phase_margins_deg.size
+        return {
+            "crossing": ["phase"] * n_p + ["gain"] * n_g,
+            "omega_rad_s": np.concatenate([self.phase_crossover_rad_s, self.gain_crossover_rad_s]),
+            "gain_margin": np.concatenate([self.gain_margins, np.full(n_g, np.nan)]),
+            "phase_margin_deg": np.concatenate([np.full(n_p, np.nan), self.phase_margins_deg]),
         }
 
 

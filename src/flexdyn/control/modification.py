@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from flexdyn.control.feedback import FeedbackLaw, ModifiedSpacecraft
+from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 from flexdyn.numerics.continuation import continue_roots
 from flexdyn.numerics.contour import half_plane_count
@@ -39,8 +40,8 @@ FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 
-@dataclass(frozen=True, eq=False)
-class RootTrack:
+@dataclass(frozen=True, eq=False, repr=False)
+class RootTrack(Displayable):
     """Modified unconstrained modes versus feedback gain.
 
     Attributes
@@ -120,6 +121,22 @@ class RootTrack:
             "flutter_gain_ranges": self.gain_ranges(np.any(self.status == "flutter", axis=1)),
             "divergence_gain_ranges": self.gain_ranges(np.any(self.divergent, axis=1)),
         }
+
+    def _summary(self) -> str:
+        g = self.gains_kg_m
+        ranges = self.stable_gain_ranges()
+        stable = ", ".join(f"{a:.4g}..{b:.4g}" for a, b in ranges) or "none"
+        return (
+            f"{self.roots.shape[1]} modes over {g.size} gains {g[0]:.4g}..{g[-1]:.4g} kg m,"
+            f" delay {self.delay_s:g} s; stable for K in [{stable}] kg m"
+        )
+
+    def _table(self) -> dict[str, object]:
+        table: dict[str, object] = {"gain_kg_m": self.gains_kg_m}
+        for j in range(self.roots.shape[1]):
+            table[f"mode {j + 1}"] = self.roots[:, j]
+        table["unstable_modes"] = np.count_nonzero(self.unstable, axis=1)
+        return table
 
 
 def track_modes(

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flexdyn.display import Displayable
 from flexdyn.exceptions import ConvergenceError, InputError
 
 __all__ = ["BranchCrossing", "RootLocus", "closed_loop_eigenvalues", "root_locus"]
@@ -82,8 +83,8 @@ class BranchCrossing:
         }
 
 
-@dataclass(frozen=True, eq=False)
-class RootLocus:
+@dataclass(frozen=True, eq=False, repr=False)
+class RootLocus(Displayable):
     """Closed-loop roots tracked branch by branch over a range of gain multipliers.
 
     Attributes
@@ -127,6 +128,21 @@ class RootLocus:
             "roots": [[[z.real, z.imag] for z in row] for row in self.roots.T],
             "crossings": [c.to_dict() for c in self.crossings],
         }
+
+    def _summary(self) -> str:
+        unstable = self.first_unstable_gain()
+        onset = "stable throughout" if not np.isfinite(unstable) else (
+            f"first unstable at gain x{unstable:.4g}")
+        return (
+            f"{len(self.labels)} branches over {self.gains.size} gains"
+            f" x{self.gains[0]:g}..x{self.gains[-1]:g}; {onset}"
+        )
+
+    def _table(self) -> dict[str, object]:
+        table: dict[str, object] = {"gain": self.gains}
+        for k, label in enumerate(self.labels):
+            table[label] = self.roots[:, k]
+        return table
 
 
 def root_locus(

@@ -27,6 +27,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 from flexdyn.sensing.processing import gyro_processing
 
@@ -307,8 +308,8 @@ def independent_groups(
     return tuple(reps), mapping
 
 
-@dataclass(frozen=True, eq=False)
-class GroupedTable:
+@dataclass(frozen=True, eq=False, repr=False)
+class GroupedTable(Displayable):
     """Display and stability error coefficients for groups of slopes at common percentage errors.
 
     Attributes
@@ -374,6 +375,27 @@ class GroupedTable:
                     ",".join([g.label, repr(float(level))] + [repr(float(v)) for v in vals])
                 )
         return "\n".join(lines) + "\n"
+
+    def _summary(self) -> str:
+        group, level, j, value = self.worst()
+        return (
+            f"{len(self.groups)} slope groups x {self.levels_percent.size} levels"
+            f" ({self.n_sensors} sensors, {self.n_modes} modes);"
+            f" worst dphi_p = {value:.4g} rad/rad ({group.label} at {level:g} %, mode {j + 1})"
+        )
+
+    def _table(self) -> dict[str, object]:
+        g, lv = np.meshgrid(np.arange(len(self.groups)), np.arange(self.levels_percent.size),
+                            indexing="ij")
+        table: dict[str, object] = {
+            "group": [self.groups[k].label for k in g.ravel()],
+            "level_percent": self.levels_percent[lv.ravel()],
+        }
+        for j in range(self.n_modes):
+            table[f"display_{j + 1}"] = self.display[..., j].ravel()
+        for j in range(self.n_modes):
+            table[f"a_{j + 1}"] = self.a[..., j].ravel()
+        return table
 
 
 def _group_errors(groups: Sequence[SlopeGroup], levels: FloatArray, m: int, n: int) -> FloatArray:

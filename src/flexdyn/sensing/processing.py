@@ -18,6 +18,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError, SingularLayoutError
 from flexdyn.numerics.small import cond2_small, inv_small
 
@@ -39,8 +40,8 @@ FloatArray = NDArray[np.float64]
 DEFAULT_MAX_CONDITION = 1e8
 
 
-@dataclass(frozen=True, eq=False)
-class ProcessingFunctions:
+@dataclass(frozen=True, eq=False, repr=False)
+class ProcessingFunctions(Displayable):
     """The (pseudo-)inverse of a stack of measurement matrices.
 
     Attributes
@@ -102,6 +103,32 @@ class ProcessingFunctions:
         else:
             cond = _cond_svd(h)
         return np.asarray(np.where(self.singular, np.nan, cond))
+
+    def _summary(self) -> str:
+        batch = self.inverse.shape[:-2]
+        n_out, n_sens = self.inverse.shape[-2:]
+        kind = "gyro" if self.n_rigid == 1 else "accelerometer"
+        if batch:
+            bad = int(np.count_nonzero(self.singular))
+            return f"{int(np.prod(batch))} {kind} layouts of {n_sens} sensors ({bad} singular)"
+        w = ", ".join(f"{v:.6g}" for v in self.weights)
+        return f"{n_sens} {kind}s, {n_out - self.n_rigid} modes, attitude weights P = [{w}]"
+
+    def _table(self) -> dict[str, object]:
+        if self.inverse.ndim > 2:
+            flat = self.inverse.reshape(-1, *self.inverse.shape[-2:])
+            table: dict[str, object] = {"layout": np.arange(flat.shape[0])}
+            for i in range(flat.shape[-1]):
+                table[f"P_{i + 1}"] = flat[:, 0, i]
+            table["noise_gain"] = np.ravel(self.noise_gain)
+            table["singular"] = np.ravel(self.singular)
+            return table
+        names = ["attitude", "offset (1/m)"][: self.n_rigid]
+        names += [f"mode {j + 1}" for j in range(self.inverse.shape[0] - self.n_rigid)]
+        table = {"unknown": names}
+        for i in range(self.inverse.shape[1]):
+            table[f"sensor {i + 1}"] = self.inverse[:, i]
+        return table
 
 
 def slope_matrix(slopes: ArrayLike) -> FloatArray:

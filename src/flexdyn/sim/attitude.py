@@ -34,6 +34,7 @@ from scipy.linalg import expm
 
 from flexdyn.control.attitude import AttitudeParameters
 from flexdyn.control.filters import Butterworth, DiscreteFilter
+from flexdyn.display import Displayable
 from flexdyn.exceptions import ConvergenceError, InputError
 from flexdyn.structures.membrane import MembraneArray
 from flexdyn.structures.spacecraft import Spacecraft
@@ -302,8 +303,8 @@ class SimulationSettings:
             raise InputError(f"n_pulses = {self.n_pulses}: must be from 0 to 10,000")
 
 
-@dataclass(frozen=True, eq=False)
-class SimulationResult:
+@dataclass(frozen=True, eq=False, repr=False)
+class SimulationResult(Displayable):
     """Sampled histories of a run (one row per controller sample).
 
     Attributes
@@ -366,6 +367,27 @@ class SimulationResult:
                 ]
             )
         return out.getvalue()
+
+    def _summary(self) -> str:
+        return (
+            f"{self.t_s[-1] - self.t_s[0]:.6g} s at {self.sample_s:g} s samples,"
+            f" peak |theta| {np.max(np.abs(self.theta_rad)):.4g} rad,"
+            f" saturated {self.saturation_time_s:.4g} s"
+        )
+
+    def _table(self) -> dict[str, object]:
+        table: dict[str, object] = {
+            "t_s": self.t_s,
+            "theta_rad": self.theta_rad,
+            "command_bits": self.command_bits,
+            "torque_nm": self.torque_nm,
+            "wheel_momentum_nms": self.wheel_momentum_nms,
+            "saturated": self.saturated,
+        }
+        modal = np.asarray(self.modal).reshape(self.t_s.size, -1)
+        for j in range(modal.shape[1]):
+            table[f"q_{j + 1}"] = modal[:, j]
+        return table
 
 
 def _acea(params: AttitudeParameters, dt: float) -> tuple[float, float, float]:

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from flexdyn.display import Displayable
+
 __all__ = ["ModeSet", "nearest_other"]
 
 FloatArray = NDArray[np.float64]
@@ -37,8 +39,8 @@ def nearest_other(r: ComplexArray, pool: ComplexArray, *, same: bool) -> FloatAr
     return best
 
 
-@dataclass(frozen=True, eq=False)
-class ModeSet:
+@dataclass(frozen=True, eq=False, repr=False)
+class ModeSet(Displayable):
     """Poles or zeros of the whole-vehicle inertance.
 
     Attributes
@@ -111,4 +113,22 @@ class ModeSet:
             "roots": [[float(z.real), float(z.imag)] for z in self.roots],
             "overdamped": self.overdamped.tolist(),
             "certified": self.certified,
+        }
+
+    def _summary(self) -> str:
+        n = self.roots.size
+        cert = "certified complete" if self.certified else "NOT certified"
+        if n == 0:
+            return f"no {self.kind} modes ({cert})"
+        f = self.freq_hz
+        return f"{n} {self.kind} modes, {f[0]:.4g}..{f[-1]:.4g} Hz ({cert})"
+
+    def _table(self) -> dict[str, object]:
+        return {
+            "root": self.roots,
+            "omega_rad_s": self.omega_rad_s,
+            "freq_hz": self.freq_hz,
+            "damping_ratio": self.damping_ratio,
+            "gain": self.gains,
+            "overdamped": self.overdamped,
         }

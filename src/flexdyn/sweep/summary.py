@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.stats import beta
 
+from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 
 __all__ = ["SweepSummary", "clopper_pearson", "summarize"]
@@ -26,8 +27,8 @@ def clopper_pearson(k: int, n: int, confidence: float = 0.95) -> tuple[float, fl
     return lo, hi
 
 
-@dataclass(frozen=True, eq=False)
-class SweepSummary:
+@dataclass(frozen=True, eq=False, repr=False)
+class SweepSummary(Displayable):
     """The figures an engineer signs off on."""
 
     cases: int
@@ -47,6 +48,20 @@ class SweepSummary:
             "percentiles": self.percentiles,
             "worst": self.worst,
         }
+
+    def _summary(self) -> str:
+        lo, hi = self.probability_unstable_ci
+        return (
+            f"{self.cases} cases ({self.failed_cases} failed),"
+            f" P(unstable) = {self.probability_unstable:.4g} [{lo:.4g}, {hi:.4g}]"
+        )
+
+    def _table(self) -> dict[str, object]:
+        metrics = list(self.percentiles)
+        table: dict[str, object] = {"metric": metrics}
+        for k in ("p1", "p50", "p95", "p99", "max"):
+            table[k] = [self.percentiles[m].get(k, np.nan) for m in metrics]
+        return table
 
 
 def summarize(

@@ -18,12 +18,16 @@ def _fmt(z: complex) -> str:
 
 def attitude_section(v: Vehicle) -> str:
     """Rigid-controller poles: rigid craft, flexible craft, flexible craft with the inner loop."""
+    from flexdyn import (
+        Accelerometer,
+        AttitudeLoop,
+        Butterworth,
+        FeedbackLaw,
+        ModifiedSpacecraft,
+        damper_study,
+    )
     from flexdyn.app.commands_spacecraft import simulation_settings
     from flexdyn.app.sections.spacecraft import ASSUMED
-    from flexdyn.control.attitude import AttitudeLoop
-    from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
-    from flexdyn.control.filters import Butterworth
-    from flexdyn.control.passive import damper_study
 
     if v.attitude is None:
         raise InputError(f"{v.path}: no [attitude] table")
@@ -105,8 +109,8 @@ def attitude_section(v: Vehicle) -> str:
 
 def simulation_section(v: Vehicle) -> str:
     """A simulated thruster-pulse experiment: histories, identified against predicted modes."""
+    from flexdyn import run_experiment
     from flexdyn.app.commands_spacecraft import simulation_settings
-    from flexdyn.sim.study import run_experiment
 
     if v.attitude is None:
         raise InputError(f"{v.path}: no [attitude] table")

@@ -4,13 +4,20 @@ from __future__ import annotations
 
 import numpy as np
 
+from flexdyn import (
+    REPORT_GROUPS,
+    PitchLoop,
+    SlopeGroup,
+    batch_stability,
+    bending_branches,
+    grouped_table,
+    sign_cases,
+    slope_groups,
+)
 from flexdyn.app.html import figure, note, table
 from flexdyn.app.plots import plot_sign_cases, to_svg
 from flexdyn.app.vehicle import Vehicle
-from flexdyn.control.autopilot import PitchLoop
-from flexdyn.control.bending_stability import batch_stability, bending_branches, sign_cases
 from flexdyn.exceptions import InputError
-from flexdyn.sensing.modal_errors import REPORT_GROUPS, SlopeGroup, grouped_table, slope_groups
 
 __all__ = ["autopilot_section"]
 

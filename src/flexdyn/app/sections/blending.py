@@ -4,12 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from flexdyn import Blender, PitchLoop, compare_extraction
 from flexdyn.app.html import figure, note, table
 from flexdyn.app.plots import plot_extraction, to_svg
 from flexdyn.app.vehicle import Vehicle
-from flexdyn.control.autopilot import PitchLoop
-from flexdyn.sensing.blending import Blender
-from flexdyn.sim.extraction import compare_extraction
 
 __all__ = ["blending_section"]
 

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from flexdyn import grouped_table, independent_groups, monte_carlo, slope_bias, worst_case
 from flexdyn.app.html import esc, figure, note, table
 from flexdyn.app.plots import plot_error_table, to_svg
 from flexdyn.app.vehicle import Vehicle
-from flexdyn.sensing.error_bounds import monte_carlo, slope_bias, worst_case
-from flexdyn.sensing.modal_errors import grouped_table, independent_groups
 
 __all__ = ["modal_errors_section"]
 

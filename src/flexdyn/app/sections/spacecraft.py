@@ -88,9 +88,14 @@ def array_modes_section(v: Vehicle) -> str:
 
 def modification_section(v: Vehicle) -> str:
     """Acceleration feedback: frequency versus gain, root loci with 1 s and 2 s delays, one-mode model."""
+    from flexdyn import (
+        Accelerometer,
+        FeedbackLaw,
+        ModifiedSpacecraft,
+        one_mode_comparison,
+        track_modes,
+    )
     from flexdyn.app.plots import plot_modification
-    from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
-    from flexdyn.control.modification import one_mode_comparison, track_modes
 
     d = v.require_arrays()
     sc = d.spacecraft()

@@ -14,9 +14,8 @@ __all__ = ["sweep_section"]
 
 def sweep_section(v: Vehicle) -> str:
     """The embedded study, at the vehicle's settings (``[settings.sweeps] samples``)."""
+    from flexdyn import load_results, run_sweep, summarize
     from flexdyn.app.study_file import default_study_path, load_study
-    from flexdyn.sweep.run import load_results, run_sweep
-    from flexdyn.sweep.summary import summarize
 
     study, opts = load_study(default_study_path())
     study = replace(study, n_samples=int(v.setting("sweeps", "samples", 5000)))

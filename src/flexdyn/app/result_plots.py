@@ -1,0 +1,200 @@
+"""The ``plot(ax=None)`` figures of the result objects, each drawn on one matplotlib Axes.
+
+:meth:`flexdyn.display.Displayable.plot` looks up ``plot_<ClassName>`` here when it is
+called, so the analysis layers never import matplotlib. Each function draws on the Axes
+it is given and returns it; :func:`axes_for` makes a new figure when none is given.
+"""
+
+from __future__ import annotations
+
+from typing import Any, cast
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+
+from flexdyn import (
+    FrequencyResponse,
+    GroupedTable,
+    Margins,
+    ModeSet,
+    ProcessingFunctions,
+    RootLocus,
+    RootTrack,
+    SimulationResult,
+    SweepSummary,
+)
+
+__all__ = [
+    "axes_for",
+    "plot_FrequencyResponse",
+    "plot_GroupedTable",
+    "plot_Margins",
+    "plot_ModeSet",
+    "plot_ProcessingFunctions",
+    "plot_RootLocus",
+    "plot_RootTrack",
+    "plot_SimulationResult",
+    "plot_SweepSummary",
+    "plot_bode",
+    "plot_nichols",
+]
+
+
+def axes_for(ax: Any) -> Axes:
+    """The Axes to draw on: ``ax`` itself, or a new figure's single Axes when None."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
+    if not isinstance(ax, Axes):
+        raise TypeError(f"ax must be a matplotlib Axes, not {type(ax).__name__}")
+    return ax
+
+
+def _finish(ax: Axes, xlabel: str, ylabel: str, title: str) -> Axes:
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def plot_ProcessingFunctions(pf: ProcessingFunctions, ax: Axes) -> Axes:
+    """One layout: the weights of each unknown per sensor; a stack: noise gains by layout."""
+    if pf.inverse.ndim > 2:
+        g = np.ravel(pf.noise_gain)
+        g = g[np.isfinite(g)]
+        ax.hist(g, bins=60, color="C0")
+        return _finish(ax, "noise gain sum P_i^2 (-)", "layouts", "noise gain of the layouts")
+    n_out, n_sens = pf.inverse.shape
+    width = 0.8 / n_out
+    names = cast(list[str], pf._table()["unknown"])
+    for k, name in enumerate(names):
+        ax.bar(np.arange(n_sens) + k * width, pf.inverse[k], width, label=name)
+    ax.set_xticks(np.arange(n_sens) + 0.4 - width / 2, [f"sensor {i + 1}" for i in range(n_sens)])
+    ax.axhline(0.0, color="grey", lw=0.8)
+    ax.legend(fontsize=8)
+    return _finish(ax, "", "weight (-, or 1/m for offsets)", "processing functions")
+
+
+def plot_GroupedTable(table: GroupedTable, ax: Axes) -> Axes:
+    """Largest |dphi_p| over the modes, groups down and levels across."""
+    worst = np.max(np.abs(table.display), axis=-1)
+    image = ax.imshow(worst, aspect="auto", cmap="viridis", interpolation="nearest")
+    ax.set_xticks(
+        range(table.levels_percent.size),
+        [f"{v:+g}" for v in table.levels_percent],
+        fontsize=7,
+        rotation=90,
+    )
+    ax.set_yticks(range(len(table.groups)), [g.label for g in table.groups], fontsize=7)
+    ax.figure.colorbar(image, ax=ax, label="max over modes |dphi_p| (rad/rad)")
+    ax.set_xlabel("slope error (%)")
+    ax.set_ylabel("slopes in error (group)")
+    ax.set_title("display error per unit nose bending", fontsize=9)
+    return ax
+
+
+def plot_RootLocus(locus: RootLocus, ax: Axes) -> Axes:
+    """The root locus, windowed on the bending modes (see :func:`flexdyn.app.plots.plot_root_locus`)."""
+    from flexdyn.app.plots import plot_root_locus
+
+    plot_root_locus(locus, ax=ax)
+    return ax
+
+
+def plot_Margins(margins: Margins, ax: Axes) -> Axes:
+    """Gain margins (dB) at the phase crossings and phase margins (deg) at the gain crossings."""
+    gm = 20.0 * np.log10(margins.gain_margins)
+    ax.plot(margins.phase_crossover_rad_s, gm, "C0o", label="gain margin (dB)")
+    ax.plot(
+        margins.gain_crossover_rad_s, margins.phase_margins_deg, "C3s", label="phase margin (deg)"
+    )
+    ax.axhline(0.0, color="grey", lw=0.8)
+    ax.set_xscale("log")
+    ax.legend(fontsize=8)
+    return _finish(ax, "crossing frequency (rad/s)", "margin (dB or deg)", "loop margins")
+
+
+def plot_bode(response: FrequencyResponse, ax: Axes) -> Axes:
+    """Magnitude (dB) on ``ax`` and the unwrapped phase (deg) on a twin axis, log frequency."""
+    ax.semilogx(response.omega_rad_s, response.magnitude_db, "C0", lw=1.3)
+    ax.axhline(0.0, color="C0", lw=0.6, ls=":")
+    twin = ax.twinx()
+    twin.semilogx(response.omega_rad_s, response.phase_deg, "C3", lw=1.0)
+    twin.set_ylabel("phase (deg)", color="C3")
+    ax.set_ylabel("magnitude (dB)", color="C0")
+    ax.set_xlabel("frequency (rad/s)")
+    ax.set_title("Bode diagram", fontsize=9)
+    ax.grid(alpha=0.3, which="both")
+    return ax
+
+
+def plot_nichols(response: FrequencyResponse, ax: Axes) -> Axes:
+    """Nichols chart: magnitude (dB) against phase (deg), the critical points marked."""
+    ax.plot(response.phase_deg, response.magnitude_db, "C0", lw=1.3)
+    lo, hi = np.min(response.phase_deg), np.max(response.phase_deg)
+    for k in range(int(np.floor((lo + 180.0) / 360.0)), int(np.ceil((hi + 180.0) / 360.0)) + 1):
+        ax.plot(-180.0 + 360.0 * k, 0.0, "r+", ms=10, mew=1.5)
+    return _finish(ax, "open-loop phase (deg)", "open-loop magnitude (dB)", "Nichols chart")
+
+
+def plot_FrequencyResponse(response: FrequencyResponse, ax: Axes) -> Axes:
+    """The Bode diagram (``response.plot(kind="nichols")`` for the Nichols chart)."""
+    return plot_bode(response, ax)
+
+
+def plot_ModeSet(modes: ModeSet, ax: Axes) -> Axes:
+    """|gain| of each mode against its frequency (log scale)."""
+    ax.stem(modes.freq_hz, np.abs(modes.gains), basefmt=" ")
+    ax.set_yscale("log")
+    return _finish(ax, "frequency (Hz)", "|modal gain|", f"{modes.kind} modes")
+
+
+def plot_RootTrack(track: RootTrack, ax: Axes) -> Axes:
+    """Each mode's root in the plane as the gain runs, start and end marked."""
+    for j in range(track.roots.shape[1]):
+        r = track.roots[:, j]
+        line = ax.plot(r.real, r.imag, lw=1.3, label=f"U{j + 1}")[0]
+        ax.plot(r[0].real, r[0].imag, "<", color=line.get_color(), ms=5)
+        ax.plot(r[-1].real, r[-1].imag, ">", color=line.get_color(), ms=5)
+    ax.axvline(0.0, color="grey", lw=0.8)
+    ax.legend(fontsize=7)
+    g = track.gains_kg_m
+    return _finish(
+        ax,
+        "real (1/s)",
+        "imaginary (rad/s)",
+        f"roots, K = {g[0]:g} (<) to {g[-1]:g} (>) kg m, delay {track.delay_s:g} s",
+    )
+
+
+def plot_SimulationResult(result: SimulationResult, ax: Axes) -> Axes:
+    """Hub attitude (deg) against time, saturated samples shaded."""
+    ax.plot(result.t_s, np.rad2deg(result.theta_rad), "k", lw=1.0)
+    if result.saturated.any():
+        ax.fill_between(
+            result.t_s,
+            0,
+            1,
+            where=result.saturated,
+            color="C3",
+            alpha=0.2,
+            transform=ax.get_xaxis_transform(),
+            label="saturated",
+        )
+        ax.legend(fontsize=8)
+    return _finish(ax, "time (s)", "hub attitude (deg)", "simulation")
+
+
+def plot_SweepSummary(summary: SweepSummary, ax: Axes) -> Axes:
+    """Each metric's 1st-99th percentile band and median, scaled by its largest magnitude."""
+    names = list(summary.percentiles)
+    for k, name in enumerate(names):
+        p = summary.percentiles[name]
+        scale = max(abs(p["p1"]), abs(p["max"])) or 1.0
+        ax.plot([p["p1"] / scale, p["p99"] / scale], [k, k], "C0", lw=4, alpha=0.5)
+        ax.plot(p["p50"] / scale, k, "C3o")
+    ax.set_yticks(range(len(names)), names)
+    return _finish(
+        ax, "value / largest magnitude (-)", "", f"{summary.cases} cases: p1-p99 band, median dot"
+    )
