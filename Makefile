@@ -6,7 +6,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 OUT    ?= report
 
-.PHONY: demo test lint typecheck pytest browser bench fuzz clean
+.PHONY: demo test lint typecheck pytest browser docs bench fuzz clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -26,7 +26,7 @@ demo: $(VENV)/.installed
 	$(PY) examples/blending_demo.py --out $(OUT)/blending_demo.png
 
 lint: $(VENV)/.installed-test
-	$(VENV)/bin/ruff check src tests benchmarks examples
+	$(VENV)/bin/ruff check src tests benchmarks examples docs
 
 typecheck: $(VENV)/.installed-test
 	$(VENV)/bin/mypy
@@ -44,9 +44,18 @@ browser:
 pytest: $(VENV)/.installed-test browser
 	$(VENV)/bin/pytest
 
-# Lint, type check, then the suite (doctests included). pytest's exit code,
-# including 5 for "no tests collected", is passed through untouched.
-test: lint typecheck pytest
+# The documentation site: API reference from the docstrings, theory notes, file formats,
+# and the tutorials executed at build time. Warnings (broken cross-references included,
+# -n) fail the build.
+docs: $(VENV)/.installed-test
+	rm -rf docs/_build docs/api docs/auto_tutorials docs/_generated
+	MPLBACKEND=Agg $(VENV)/bin/sphinx-build -W --keep-going -n -q -b html docs docs/_build/html
+	@echo "documentation: docs/_build/html/index.html"
+
+# Lint, type check, the suite (doctests and the executed tutorials included), then the
+# documentation site. pytest's exit code, including 5 for "no tests collected", is passed
+# through untouched.
+test: lint typecheck pytest docs
 
 # Long property runs (Hypothesis): every reader and option with 1,000 examples each
 # (FLEXDYN_FUZZ_EXAMPLES to change); not part of `make test`.
@@ -57,4 +66,4 @@ bench: $(VENV)/.installed-test
 	for f in benchmarks/bench_*.py; do $(PY) $$f || exit 1; done
 
 clean:
-	rm -rf $(VENV) $(OUT) .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(VENV) $(OUT) .pytest_cache .mypy_cache .ruff_cache docs/_build docs/api docs/auto_tutorials docs/_generated

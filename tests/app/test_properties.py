@@ -117,6 +117,7 @@ OPTIONS = [
     (["simulate", "--json", "--modes", "1", "--duration", "5"], "--delay", "delay"),
     (["simulate", "--json", "--modes", "1"], "--duration", "duration"),
     (["sweep", "--json"], "--workers", "workers"),
+    (["report", "--json", "--out", "REPORT_OUT"], "--workers", "workers"),
 ]
 
 
@@ -135,7 +136,7 @@ def _cheap(base: list[str], option: str, value: str) -> bool:
     if option == "--x-max" and math.isfinite(x) and x > 100:
         return False
     if option == "--workers" and math.isfinite(x) and x >= 1:
-        return False  # a real sweep
+        return False  # a real sweep or report
     if option == "--top" and math.isfinite(x) and x > 50:
         return False
     if base[0] == "simulate" and option == "--gain" and math.isfinite(x) and abs(x) > 500:
@@ -158,7 +159,8 @@ def test_every_option_keeps_the_contract(base, option, names, value, tmp_path):
                 return  # a legitimate long gain sweep
         except ValueError:
             pass
-    argv = [*base, f"{option}={value}"]
+    argv = [str(tmp_path / "report") if a == "REPORT_OUT" else a for a in base]
+    argv.append(f"{option}={value}")
     if base[0] == "sweep":
         argv += ["--out", str(tmp_path / "sweep")]
     assert_contract(argv, names, value)
@@ -319,6 +321,15 @@ def test_unit_strings(text):
 
 
 # ---------------------------------------------------------------- the same, many more examples
+@FAST
+@given(shell=st.one_of(st.sampled_from(["bash", "zsh", "fish", "tcsh", "", "BASH"]), st.text(max_size=12)))
+def test_completion_shell_argument(shell):
+    assert_contract(["completion", shell], "shell", shell)
+    code, out, _ = run(["completion", shell])
+    if code == 0:
+        assert shell in ("bash", "zsh", "fish") and "flexdyn" in out
+
+
 @pytest.mark.fuzz
 def test_fuzz_everything_longer():
     """`make fuzz`: every property above with FLEXDYN_FUZZ_EXAMPLES (default 1,000) examples each."""

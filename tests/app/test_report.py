@@ -10,6 +10,8 @@ import pytest
 from flexdyn.app import sections
 from flexdyn.app.cli import main
 from flexdyn.app.report import write_report
+from flexdyn.app.vehicle import embedded_path, load_vehicle
+from flexdyn.exceptions import InputError
 
 
 @pytest.fixture(scope="module")
@@ -62,9 +64,9 @@ def test_rewrite_replaces_whole_folder(tmp_path, monkeypatch):
     for name in list(sections.SECTIONS):
         monkeypatch.setitem(sections.SECTIONS, name, (name, lambda v: "<p>x</p>"))
     out = tmp_path / "rep"
-    write_report(None, out)
+    write_report(None, out, workers=1)  # monkeypatched sections live in this process only
     (out / "stale.txt").write_text("old")
-    write_report(None, out)
+    write_report(None, out, workers=1)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]
     assert not (out / "stale.txt").exists()
 
@@ -76,7 +78,7 @@ def test_failing_analysis_is_shown_and_others_kept(tmp_path, monkeypatch):
     for name in list(sections.SECTIONS):
         monkeypatch.setitem(sections.SECTIONS, name, (name, lambda v: "<p>kept</p>"))
     monkeypatch.setitem(sections.SECTIONS, "blending", ("Blending", broken))
-    summary = write_report(None, tmp_path / "rep")
+    summary = write_report(None, tmp_path / "rep", workers=1)
     page = (tmp_path / "rep" / "booster.html").read_text()
     assert "deliberate failure" in page and "Parameters" in page and "kept" in page
     status = {s["analysis"]: s for s in summary["pages"][0]["sections"]}
@@ -86,7 +88,7 @@ def test_failing_analysis_is_shown_and_others_kept(tmp_path, monkeypatch):
 def test_report_cli_json(tmp_path, capsys, monkeypatch):
     for name in list(sections.SECTIONS):
         monkeypatch.setitem(sections.SECTIONS, name, (name, lambda v: "<p>z</p>"))
-    code = main(["report", "--out", str(tmp_path / "r"), "--json"])
+    code = main(["report", "--out", str(tmp_path / "r"), "--json", "--workers", "1"])
     assert code == 0
     d = json.loads(capsys.readouterr().out)
     assert d["index"].endswith("index.html")
@@ -161,3 +163,27 @@ def test_no_negative_zero_in_the_report(built):
     out, _ = built
     for page in out.glob("*.html"):
         assert "-0.0000" not in page.read_text(), page.name
+
+
+def _text(page: str) -> str:
+    """A page without what differs between runs: the time stamp and the SVG ids."""
+    page = re.sub(r"generated [0-9-]+ [0-9:]+ UTC", "", page)
+    return re.sub(r"<svg.*?</svg>", "<svg/>", page, flags=re.S)
+
+
+def test_parallel_report_equals_the_sequential_one(tmp_path):
+    """The analyses in two processes give the same pages as in this one, in the same order."""
+    booster = str(embedded_path("booster"))
+    one = write_report([booster], tmp_path / "one", workers=1)
+    two = write_report([booster], tmp_path / "two", workers=2)
+    a = (tmp_path / "one" / "booster.html").read_text()
+    b = (tmp_path / "two" / "booster.html").read_text()
+    assert _text(a) == _text(b)
+    assert a.count("<svg") == b.count("<svg") > 0
+    names = [[s["analysis"] for s in p["sections"]] for p in (one["pages"][0], two["pages"][0])]
+    assert names[0] == names[1] == list(load_vehicle(booster).analyses)
+
+
+def test_report_workers_must_be_positive(tmp_path):
+    with pytest.raises(InputError, match="workers"):
+        write_report(None, tmp_path / "r", workers=0)

@@ -286,8 +286,23 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("vehicles", nargs="*", help="vehicle files (default: the embedded vehicles)")
     p.add_argument("--out", default="report", help="output folder (default: report)")
+    p.add_argument(
+        "--workers",
+        type=count(1, 64),
+        default=None,
+        help="processes running the analyses (default: up to 2, one per core)",
+    )
     _common(p)
     p.set_defaults(run="commands:_cmd_report")
+
+    p = sub.add_parser(
+        "completion",
+        help="print a shell completion script (bash, zsh or fish)",
+        epilog='example: eval "$(flexdyn completion bash)"   (in ~/.bashrc)',
+    )
+    p.add_argument("shell", choices=["bash", "zsh", "fish"], help="the shell to complete in")
+    _common(p)
+    p.set_defaults(run="completion:_cmd_completion")
     return parser
 
 

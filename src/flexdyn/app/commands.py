@@ -173,7 +173,12 @@ def _cmd_blend(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 def _cmd_report(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     from flexdyn.app.report import write_report
 
-    summary = write_report(args.vehicles or None, args.out, progress=not (args.json or args.quiet))
+    summary = write_report(
+        args.vehicles or None,
+        args.out,
+        progress=not (args.json or args.quiet),
+        workers=args.workers,
+    )
     text = f"report written to {summary['index']} ({summary['seconds']:.1f} s)"
     return summary, text
 

@@ -32,6 +32,7 @@ from flexdyn import (
     DamperStudy,
     DiscreteFilter,
     ExtractionComparison,
+    FrequencyResponse,
     GroupedTable,
     ModalModel,
     ModeSet,
@@ -46,6 +47,7 @@ FloatArray = NDArray[np.float64]
 
 __all__ = [
     "plot_array_mode_shapes",
+    "plot_bode_nichols",
     "plot_dampers",
     "plot_error_table",
     "plot_extraction",
@@ -475,4 +477,14 @@ def plot_sweep(table: dict[str, NDArray[Any]], summary: SweepSummary, *, title: 
         fontsize=10,
     )
     fig.tight_layout()
+    return fig
+
+
+def plot_bode_nichols(response: FrequencyResponse) -> Figure:
+    """Bode diagram and Nichols chart of a loop's open-loop response, side by side."""
+    from flexdyn.app.result_plots import plot_bode, plot_nichols
+
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    plot_bode(response, ax1)
+    plot_nichols(response, ax2)
     return fig

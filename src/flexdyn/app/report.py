@@ -26,7 +26,7 @@ from flexdyn.app.sections import SECTIONS
 from flexdyn.app.vehicle import EMBEDDED_VEHICLES, Vehicle, embedded_path, load_vehicle
 from flexdyn.exceptions import InputError
 
-__all__ = ["render_vehicle", "write_report"]
+__all__ = ["render_vehicle", "render_vehicles", "write_report"]
 
 CSS = """
 body { font-family: system-ui, sans-serif; max-width: 1180px; margin: 2em auto; color: #222;
@@ -57,38 +57,76 @@ def _page(title: str, body: str) -> str:
     )
 
 
-def render_vehicle(v: Vehicle, *, progress: bool = False) -> tuple[str, list[dict[str, Any]]]:
-    """The HTML page of one vehicle and the status of each of its sections."""
-    status: list[dict[str, Any]] = []
+def _section(v: Vehicle, name: str) -> tuple[str, dict[str, Any]]:
+    """One analysis of one vehicle: its HTML and its status (a failure is shown, not raised)."""
+    title, build = SECTIONS[name]
+    t0 = time.perf_counter()
+    try:
+        body = build(v)
+        ok, err = True, None
+    except Exception as exc:  # one failing analysis must not lose the others
+        body = (
+            "<div class='error'><b>This analysis failed:</b> "
+            f"{esc(type(exc).__name__)}: {esc(exc)}"
+            f"<pre>{esc(traceback.format_exc(limit=3))}</pre></div>"
+        )
+        ok, err = False, f"{type(exc).__name__}: {exc}"
+    status = {
+        "analysis": name,
+        "ok": ok,
+        "error": err,
+        "seconds": round(time.perf_counter() - t0, 3),
+    }
+    return f"<h2 id='{esc(name)}'>{esc(title)}</h2>{body}", status
+
+
+def _assemble(v: Vehicle, sections: Sequence[tuple[str, dict[str, Any]]]) -> str:
     shown = "embedded" if v.path.startswith("<embedded") or _embedded(v.path) else Path(v.path).name
     parts = [f"<p>Source: {esc(v.source)}<br>Vehicle file: <code>{esc(shown)}</code></p>"]
     params = vehicle_parameters(v)
     parts.append("<h2 id='parameters'>Parameters</h2>" + table(["quantity", "value"], params))
-    for name in track(v.analyses, description=f"{v.name}", enabled=progress):
-        if name not in SECTIONS:
-            continue
-        title, build = SECTIONS[name]
-        t0 = time.perf_counter()
-        try:
-            body = build(v)
-            ok, err = True, None
-        except Exception as exc:  # one failing analysis must not lose the others
-            body = (
-                "<div class='error'><b>This analysis failed:</b> "
-                f"{esc(type(exc).__name__)}: {esc(exc)}"
-                f"<pre>{esc(traceback.format_exc(limit=3))}</pre></div>"
-            )
-            ok, err = False, f"{type(exc).__name__}: {exc}"
-        status.append(
-            {
-                "analysis": name,
-                "ok": ok,
-                "error": err,
-                "seconds": round(time.perf_counter() - t0, 3),
-            }
-        )
-        parts.append(f"<h2 id='{esc(name)}'>{esc(title)}</h2>{body}")
-    return _page(v.title, "\n".join(parts)), status
+    parts += [html for html, _ in sections]
+    return _page(v.title, "\n".join(parts))
+
+
+def render_vehicle(v: Vehicle, *, progress: bool = False) -> tuple[str, list[dict[str, Any]]]:
+    """The HTML page of one vehicle and the status of each of its sections."""
+    names = [n for n in v.analyses if n in SECTIONS]
+    done = [_section(v, n) for n in track(names, description=f"{v.name}", enabled=progress)]
+    return _assemble(v, done), [status for _, status in done]
+
+
+#: Rough relative cost of each analysis, to start the longest first when run in parallel.
+_COST = {"attitude": 5.0, "modification": 2.0, "modal_errors": 2.0, "sweeps": 1.0, "blending": 1.0}
+
+
+def render_vehicles(
+    vehicles: Sequence[Vehicle], *, workers: int = 1, progress: bool = False
+) -> list[tuple[str, list[dict[str, Any]]]]:
+    """The pages of ``vehicles`` (see :func:`render_vehicle`), their analyses spread over
+    ``workers`` processes (longest first); 1 worker: in this process."""
+    units = [(i, n) for i, v in enumerate(vehicles) for n in v.analyses if n in SECTIONS]
+    results: dict[tuple[int, str], tuple[str, dict[str, Any]]] = {}
+    if workers <= 1 or len(units) <= 1:
+        for i, n in track(units, description="report", enabled=progress):
+            results[(i, n)] = _section(vehicles[i], n)
+    else:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        order = sorted(units, key=lambda u: -_COST.get(u[1], 0.5))
+        ctx = multiprocessing.get_context("spawn")  # no fork of a threaded process
+        with ProcessPoolExecutor(max_workers=min(workers, len(units)), mp_context=ctx) as pool:
+            futures = {pool.submit(_section, vehicles[i], n): (i, n) for i, n in order}
+            for future in track(
+                as_completed(futures), description="report", enabled=progress, total=len(futures)
+            ):
+                results[futures[future]] = future.result()
+    pages = []
+    for i, v in enumerate(vehicles):
+        done = [results[(i, n)] for n in v.analyses if n in SECTIONS]
+        pages.append((_assemble(v, done), [status for _, status in done]))
+    return pages
 
 
 #: Marks a folder as a flexdyn report, the only kind of folder ``--out`` may replace.
@@ -151,8 +189,12 @@ def write_report(
     out_dir: str | os.PathLike[str],
     *,
     progress: bool = False,
+    workers: int | None = None,
 ) -> dict[str, Any]:
     """Write the report of each vehicle (default: the embedded ones) to ``out_dir``.
+
+    The analyses run in ``workers`` processes (default: up to 2, one per core); the
+    pages are the same whatever the number.
 
     Returns
     -------
@@ -161,6 +203,10 @@ def write_report(
         their status), ``seconds``.
     """
     t0 = time.perf_counter()
+    if workers is None:
+        workers = min(2, os.cpu_count() or 1)
+    if workers < 1:
+        raise InputError(f"workers must be at least 1, got {workers}")
     if vehicle_paths:
         vehicles = [load_vehicle(p) for p in vehicle_paths]
     else:
@@ -178,8 +224,9 @@ def write_report(
     used: set[str] = set()
     try:
         (tmp / MARKER).write_text("flexdyn report\n", encoding="utf-8")
-        for v in vehicles:
-            html, status = render_vehicle(v, progress=progress)
+        for v, (html, status) in zip(
+            vehicles, render_vehicles(vehicles, workers=workers, progress=progress), strict=True
+        ):
             fname = _page_name(v.name, used)
             (tmp / fname).write_text(html, encoding="utf-8")
             pages.append({"name": v.name, "title": v.title, "file": fname, "sections": status})

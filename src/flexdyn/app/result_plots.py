@@ -14,28 +14,40 @@ import numpy as np
 from matplotlib.axes import Axes
 
 from flexdyn import (
+    BatchStability,
+    DamperStudy,
+    ExtractionComparison,
     FrequencyResponse,
     GroupedTable,
     Margins,
     ModeSet,
+    MonteCarloResult,
+    PlacementResult,
     ProcessingFunctions,
     RootLocus,
     RootTrack,
     SimulationResult,
     SweepSummary,
+    WorstCase,
 )
 
 __all__ = [
     "axes_for",
+    "plot_BatchStability",
+    "plot_DamperStudy",
+    "plot_ExtractionComparison",
     "plot_FrequencyResponse",
     "plot_GroupedTable",
     "plot_Margins",
     "plot_ModeSet",
+    "plot_MonteCarloResult",
+    "plot_PlacementResult",
     "plot_ProcessingFunctions",
     "plot_RootLocus",
     "plot_RootTrack",
     "plot_SimulationResult",
     "plot_SweepSummary",
+    "plot_WorstCase",
     "plot_bode",
     "plot_nichols",
 ]
@@ -132,9 +144,14 @@ def plot_bode(response: FrequencyResponse, ax: Axes) -> Axes:
 def plot_nichols(response: FrequencyResponse, ax: Axes) -> Axes:
     """Nichols chart: magnitude (dB) against phase (deg), the critical points marked."""
     ax.plot(response.phase_deg, response.magnitude_db, "C0", lw=1.3)
-    lo, hi = np.min(response.phase_deg), np.max(response.phase_deg)
-    for k in range(int(np.floor((lo + 180.0) / 360.0)), int(np.ceil((hi + 180.0) / 360.0)) + 1):
-        ax.plot(-180.0 + 360.0 * k, 0.0, "r+", ms=10, mew=1.5)
+    lo, hi = float(np.min(response.phase_deg)), float(np.max(response.phase_deg))
+    critical = -180.0 + 360.0 * np.arange(
+        np.ceil((lo - 45.0 + 180.0) / 360.0), np.floor((hi + 45.0 + 180.0) / 360.0) + 1
+    )
+    if critical.size == 0:  # the curve stays between two: mark the nearer
+        mid = 0.5 * (lo + hi)
+        critical = np.array([-180.0 + 360.0 * np.round((mid + 180.0) / 360.0)])
+    ax.plot(critical, np.zeros_like(critical), "r+", ms=10, mew=1.5, ls="none")
     return _finish(ax, "open-loop phase (deg)", "open-loop magnitude (dB)", "Nichols chart")
 
 
@@ -198,3 +215,62 @@ def plot_SweepSummary(summary: SweepSummary, ax: Axes) -> Axes:
     return _finish(
         ax, "value / largest magnitude (-)", "", f"{summary.cases} cases: p1-p99 band, median dot"
     )
+
+
+def plot_MonteCarloResult(mc: MonteCarloResult, ax: Axes) -> Axes:
+    """Histogram of the display bound over the samples, 95 and 99 % marked."""
+    b = mc.bound[np.isfinite(mc.bound)]
+    ax.hist(b, bins=80, color="C0")
+    for q, style in zip(mc.percentiles((95.0, 99.0)), ("--", ":"), strict=True):
+        ax.axvline(q, color="C3", ls=style, lw=1.0)
+    return _finish(
+        ax,
+        "display bound max_j |dphi_pj| (rad/rad)",
+        "samples",
+        f"{mc.bound.size} random slope errors (95 % dashed, 99 % dotted)",
+    )
+
+
+def plot_WorstCase(wc: WorstCase, ax: Axes) -> Axes:
+    """The fractional slope errors of the worst vertex, per sensor and mode."""
+    m, n = wc.errors.shape
+    width = 0.8 / n
+    for j in range(n):
+        ax.bar(np.arange(m) + j * width, 100.0 * wc.errors[:, j], width, label=f"mode {j + 1}")
+    ax.set_xticks(np.arange(m) + 0.4 - width / 2, [f"sensor {i + 1}" for i in range(m)])
+    ax.legend(fontsize=8)
+    return _finish(ax, "", "slope error (%)", f"worst case: bound {wc.bound:.4g} rad/rad")
+
+
+def plot_ExtractionComparison(result: ExtractionComparison, ax: Axes) -> Axes:
+    """Rigid attitude and its estimates against time, degrees."""
+    ax.plot(result.t_s, np.rad2deg(result.rigid_rad), "k", lw=2.2, label="rigid (truth)")
+    for name, est in result.estimates_rad.items():
+        ax.plot(result.t_s, np.rad2deg(est), lw=1.1, label=name)
+    ax.legend(fontsize=8)
+    return _finish(
+        ax, "time (s)", "pitch attitude (deg)", "blended against single and filtered gyro"
+    )
+
+
+def plot_BatchStability(batch: BatchStability, ax: Axes) -> Axes:
+    """Histogram of each case's largest closed-loop real part, the axis marked."""
+    ax.hist(np.ravel(batch.max_real), bins=60, color="C0")
+    ax.axvline(0.0, color="C3", lw=1.2)
+    return _finish(ax, "largest closed-loop real part (1/s)", "cases", "stability of the cases")
+
+
+def plot_DamperStudy(study: DamperStudy, ax: Axes) -> Axes:
+    """Damping ratio of each mode against the tip damper (log scale), the best marked."""
+    c = study.damper_nms_rad
+    for j in range(study.damping_ratio.shape[1]):
+        ax.semilogx(c[1:], study.damping_ratio[1:, j], lw=1.3, label=f"U{j + 1}")
+    ax.axvline(study.best_damper_nms_rad, color="grey", ls=":", lw=1)
+    ax.legend(fontsize=8)
+    return _finish(ax, "tip damper c'_t (N m s/rad)", "damping ratio", "passive tip dampers")
+
+
+def plot_PlacementResult(result: PlacementResult, ax: Axes) -> Axes:
+    """The ranked layouts' scores, best first."""
+    ax.bar(np.arange(1, len(result.score) + 1), result.score, color="C0")
+    return _finish(ax, "rank", result.criterion, f"best sensor layouts ({result.method})")

@@ -17,6 +17,7 @@ from scipy.optimize import linear_sum_assignment
 
 from flexdyn.control.autopilot import PitchLoop, PitchLoopParameters
 from flexdyn.control.rootlocus import RootLocus
+from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 from flexdyn.sensing.modal_errors import SlopeGroup, error_coefficients, slope_groups
 
@@ -33,8 +34,8 @@ FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 
-@dataclass(frozen=True, eq=False)
-class BatchStability:
+@dataclass(frozen=True, eq=False, repr=False)
+class BatchStability(Displayable):
     """Closed-loop roots for a stack of error-coefficient sets.
 
     Attributes
@@ -56,6 +57,16 @@ class BatchStability:
     def stable(self) -> NDArray[np.bool_]:
         """True where every root is in the open left half-plane."""
         return np.asarray(self.max_real < 0)
+
+    def _summary(self) -> str:
+        stable = self.stable
+        return (
+            f"{stable.size} cases, {int(np.count_nonzero(~stable))} unstable;"
+            f" largest real part {float(np.max(self.max_real)):.4g} 1/s"
+        )
+
+    def _table(self) -> dict[str, object]:
+        return {"max_real": np.ravel(self.max_real), "stable": np.ravel(self.stable)}
 
 
 def batch_stability(

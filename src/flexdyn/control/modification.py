@@ -124,11 +124,14 @@ class RootTrack(Displayable):
 
     def _summary(self) -> str:
         g = self.gains_kg_m
-        ranges = self.stable_gain_ranges()
-        stable = ", ".join(f"{a:.4g}..{b:.4g}" for a, b in ranges) or "none"
+
+        def ranges(mask: ArrayLike) -> str:
+            return ", ".join(f"{a:.4g}..{b:.4g}" for a, b in self.gain_ranges(mask)) or "none"
+
         return (
             f"{self.roots.shape[1]} modes over {g.size} gains {g[0]:.4g}..{g[-1]:.4g} kg m,"
-            f" delay {self.delay_s:g} s; stable for K in [{stable}] kg m"
+            f" delay {self.delay_s:g} s; stable for K in [{ranges(self.stable.all(axis=1))}],"
+            f" unstable for K in [{ranges(self.unstable.any(axis=1))}] kg m"
         )
 
     def _table(self) -> dict[str, object]:
@@ -225,7 +228,7 @@ def rhp_count(
 
     Roots within ``axis_tol`` of the mode spacing of the imaginary axis are the
     normal case of an undamped craft: they are counted apart as ``on_axis`` and never
-    as unstable (see :func:`flexdyn.numerics.contour.half_plane_count`). The contours use
+    as unstable (see ``flexdyn.numerics.contour.half_plane_count``). The contours use
     the analytic scaling ``e^{-a l s}``.
 
     Raises
@@ -301,7 +304,7 @@ def delay_margin(
     margin is that of the first crossing found. The band is searched on a grid of
     1/64 of the mode spacing and searched again to twice its top: a smaller delay
     there means the margin has not converged (the loop gain does not roll off), and
-    :attr:`DelayMargin.converged` says so.
+    ``DelayMargin.converged`` says so.
     """
     sc = modified.spacecraft
     spacing = math.pi / sc.transit_time_s

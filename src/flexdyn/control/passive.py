@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import minimize_scalar
 
+from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 from flexdyn.numerics.continuation import continue_roots
 from flexdyn.numerics.roots import newton
@@ -27,8 +28,8 @@ FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 
 
-@dataclass(frozen=True, eq=False)
-class DamperStudy:
+@dataclass(frozen=True, eq=False, repr=False)
+class DamperStudy(Displayable):
     """Damping of the first unconstrained modes versus the tip damper.
 
     Attributes
@@ -61,6 +62,19 @@ class DamperStudy:
             "best_damping_ratio": self.best_damping_ratio,
             "critical": self.critical,
         }
+
+    def _summary(self) -> str:
+        kind = "critically damped" if self.critical else f"zeta = {self.best_damping_ratio:.4g}"
+        return (
+            f"{self.damper_nms_rad.size} dampers; best for mode 1:"
+            f" {self.best_damper_nms_rad:.4g} N m s/rad ({kind})"
+        )
+
+    def _table(self) -> dict[str, object]:
+        table: dict[str, object] = {"damper_nms_rad": self.damper_nms_rad}
+        for j in range(self.damping_ratio.shape[1]):
+            table[f"zeta_{j + 1}"] = self.damping_ratio[:, j]
+        return table
 
 
 def _with_damper(sc: Spacecraft, c: float) -> Spacecraft:

@@ -62,7 +62,7 @@ class BranchCrossing:
     direction : {"unstable", "stable"}
         ``"unstable"`` when the branch enters the right half-plane.
     branch : int
-        Column of :attr:`RootLocus.roots` that crosses (a conjugate pair shares a
+        Column of ``RootLocus.roots`` that crosses (a conjugate pair shares a
         label but not a column).
     """
 
@@ -140,8 +140,8 @@ class RootLocus(Displayable):
 
     def _table(self) -> dict[str, object]:
         table: dict[str, object] = {"gain": self.gains}
-        for k, label in enumerate(self.labels):
-            table[label] = self.roots[:, k]
+        for k, label in enumerate(self.labels):  # labels repeat (a pair per mode): number them
+            table[f"{k}: {label}"] = self.roots[:, k]
         return table
 
 

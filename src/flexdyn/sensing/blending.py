@@ -69,7 +69,7 @@ class Blender:
     mode_names : tuple of str
         The modelled (rejected) bending modes.
     channels : tuple of str
-        Names of the rows of :attr:`rows`: rigid channels first, then the modes.
+        Names of the rows of ``rows``: rigid channels first, then the modes.
     rows : ndarray, shape (n_rigid + n_modes, n_sensors)
         Blending rows for every estimated coordinate.
     n_rigid : int
@@ -77,7 +77,7 @@ class Blender:
     condition_number : float
         2-norm condition number of the measurement matrix.
     noise_gain : float
-        Noise-variance gain of the pitch channel (see :class:`ProcessingFunctions`).
+        Noise-variance gain of the pitch channel (see :class:`~flexdyn.sensing.processing.ProcessingFunctions`).
     x_cg_m : float or None
         Centre-of-gravity station used by accelerometer layouts, m.
 
@@ -124,7 +124,7 @@ class Blender:
         noise_cov : array_like, optional
             Relative gyro-noise covariance for least-squares layouts.
         max_condition : float
-            Threshold of :class:`SingularLayoutError`.
+            Threshold of :class:`~flexdyn.exceptions.SingularLayoutError`.
         """
         return cls._gyros("attitude", model, stations_m, modes, noise_cov, max_condition)
 
@@ -223,7 +223,7 @@ class Blender:
     def weights(self) -> FloatArray:
         """Gains of the pitch channel, shape ``(n_sensors,)``.
 
-        Attitude (rad), rate (rad/s) or nose-up pitch acceleration (rad/s^2) by :attr:`kind`.
+        Attitude (rad), rate (rad/s) or nose-up pitch acceleration (rad/s^2) by ``kind``.
         """
         return self.rows[0]
 
@@ -238,7 +238,7 @@ class Blender:
         Parameters
         ----------
         measurements : array_like, shape (..., n_sensors)
-            Sensor outputs (rad, rad/s or m/s^2 by :attr:`kind`), sensors last.
+            Sensor outputs (rad, rad/s or m/s^2 by ``kind``), sensors last.
 
         Returns
         -------
@@ -248,7 +248,7 @@ class Blender:
         return self._check(measurements) @ self.weights
 
     def coordinates(self, measurements: ArrayLike) -> FloatArray:
-        """Every estimated coordinate, shape ``(..., n_channels)``, ordered as :attr:`channels`."""
+        """Every estimated coordinate, shape ``(..., n_channels)``, ordered as ``channels``."""
         return self._check(measurements) @ self.rows.T
 
     def _check(self, measurements: ArrayLike) -> FloatArray:

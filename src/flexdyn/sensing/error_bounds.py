@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import differential_evolution
 
+from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 from flexdyn.sensing.modal_errors import error_coefficients
 from flexdyn.sensing.processing import gyro_processing
@@ -43,8 +44,8 @@ FloatArray = NDArray[np.float64]
 Sampler = Callable[[np.random.Generator, tuple[int, ...]], FloatArray]
 
 
-@dataclass(frozen=True, eq=False)
-class MonteCarloResult:
+@dataclass(frozen=True, eq=False, repr=False)
+class MonteCarloResult(Displayable):
     """Distributions of the error coefficients under random slope errors.
 
     Attributes
@@ -93,6 +94,22 @@ class MonteCarloResult:
             "a_min": np.nanmin(self.a, axis=0).tolist(),
             "a_max": np.nanmax(self.a, axis=0).tolist(),
         }
+
+    def _summary(self) -> str:
+        p50, p95, p99 = self.percentiles()
+        return (
+            f"{self.bound.size} samples ({self.n_singular} singular), display bound"
+            f" median {p50:.4g}, 95 % {p95:.4g}, 99 % {p99:.4g}, max {np.nanmax(self.bound):.4g}"
+            " rad/rad"
+        )
+
+    def _table(self) -> dict[str, object]:
+        table: dict[str, object] = {"bound": self.bound}
+        for j in range(self.a.shape[-1]):
+            table[f"display_{j + 1}"] = self.display[:, j]
+        for j in range(self.a.shape[-1]):
+            table[f"a_{j + 1}"] = self.a[:, j]
+        return table
 
 
 def monte_carlo(
@@ -179,8 +196,8 @@ def monte_carlo(
     )
 
 
-@dataclass(frozen=True, eq=False)
-class WorstCase:
+@dataclass(frozen=True, eq=False, repr=False)
+class WorstCase(Displayable):
     """The largest display bound over a box of independent slope errors.
 
     Attributes
@@ -231,6 +248,20 @@ class WorstCase:
             "min_abs_det_ratio": self.min_abs_det_ratio,
             "vertex_max": self.vertex_max,
         }
+
+    def _summary(self) -> str:
+        proof = "certified maximum" if self.certified else "a lower bound"
+        return (
+            f"worst display bound {self.bound:.4g} rad/rad (mode {self.mode + 1}, {self.method},"
+            f" {proof}); box comes within {self.min_abs_det_ratio:.3g} x |det| of singular"
+        )
+
+    def _table(self) -> dict[str, object]:
+        m, n = self.errors.shape
+        table: dict[str, object] = {"sensor": np.arange(1, m + 1)}
+        for j in range(n):
+            table[f"error_mode_{j + 1}"] = self.errors[:, j]
+        return table
 
 
 def worst_case(

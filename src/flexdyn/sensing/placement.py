@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import differential_evolution
 
+from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 from flexdyn.sensing.modal_errors import error_coefficients
 from flexdyn.sensing.processing import accelerometer_matrix, gyro_processing, processing_functions
@@ -36,8 +37,8 @@ FloatArray = NDArray[np.float64]
 Criterion = Literal["noise", "cond", "worst-error"]
 
 
-@dataclass(frozen=True, eq=False)
-class PlacementResult:
+@dataclass(frozen=True, eq=False, repr=False)
+class PlacementResult(Displayable):
     """Ranked sensor layouts.
 
     Attributes
@@ -86,6 +87,24 @@ class PlacementResult:
                 }
                 for k in range(self.score.size)
             ],
+        }
+
+    def _summary(self) -> str:
+        best = ", ".join(f"{x:g}" for x in self.stations_m[0]) if len(self.score) else "none"
+        return (
+            f"best of {self.n_evaluated} layouts by {self.criterion} ({self.method}):"
+            f" stations [{best}] m, score {self.score[0]:.4g}"
+            if len(self.score)
+            else f"no layout of {self.n_evaluated} evaluated"
+        )
+
+    def _table(self) -> dict[str, object]:
+        return {
+            "stations_m": [", ".join(f"{x:g}" for x in row) for row in self.stations_m],
+            "score": self.score,
+            "noise_gain": self.noise_gain,
+            "condition_number": self.condition_number,
+            "worst_error": self.worst_error,
         }
 
 

@@ -206,7 +206,7 @@ def processing_functions(
     max_condition : float
         Layouts whose 2-norm condition number exceeds this are singular.
     on_singular : {"raise", "nan"}
-        Raise :class:`SingularLayoutError` at the first singular layout, or mark
+        Raise :class:`~flexdyn.exceptions.SingularLayoutError` at the first singular layout, or mark
         its rows and figures ``nan`` and carry on (for large batches).
     stations_m : array_like, shape (..., n_sensors), optional
         Only used to name the stations in error messages.

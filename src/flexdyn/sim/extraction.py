@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import signal
 
+from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 from flexdyn.sensing.blending import Blender
 from flexdyn.structures.modal import ModalModel
@@ -50,8 +51,8 @@ def gyro_outputs(
     return np.asarray(theta_rad, dtype=float)[:, None] + np.asarray(q, dtype=float) @ psi.T
 
 
-@dataclass(frozen=True, eq=False)
-class ExtractionComparison:
+@dataclass(frozen=True, eq=False, repr=False)
+class ExtractionComparison(Displayable):
     """Result of :func:`compare_extraction`.
 
     Attributes
@@ -100,6 +101,18 @@ class ExtractionComparison:
             "sweep_ratio": self.sweep_ratio.tolist(),
             "sweep_rms_rad": {k: v.tolist() for k, v in self.sweep_rms_rad.items()},
         }
+
+    def _summary(self) -> str:
+        rms = ", ".join(f"{k} {v:.3g}" for k, v in self.rms_error_rad.items())
+        return (
+            f"bending at {self.bending_freq_rad_s:.4g} rad/s"
+            f" (rigid {self.rigid_freq_rad_s:.4g} rad/s); RMS attitude error (rad): {rms}"
+        )
+
+    def _table(self) -> dict[str, object]:
+        table: dict[str, object] = {"t_s": self.t_s, "rigid_rad": self.rigid_rad}
+        table.update({f"{k} (rad)": v for k, v in self.estimates_rad.items()})
+        return table
 
 
 def compare_extraction(

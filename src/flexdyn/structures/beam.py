@@ -14,7 +14,7 @@ The matrices are assembled sparse (banded, 2 DOFs per node) and the lowest
 modes come from a shift-invert Lanczos solve, so 10^4 elements is routine.
 
 Sign convention of the output (NASA TN D-3109): the slope of the
-:class:`ModalModel` is the local nose-up rotation ``sigma = -theta``.
+:class:`~flexdyn.structures.modal.ModalModel` is the local nose-up rotation ``sigma = -theta``.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Modes of a :class:`~flexdyn.structures.beam.Beam`: frequencies, shapes anywhere, participation.
 
-Sign convention of the :class:`ModalModel` output (NASA TN D-3109): the slope is
+Sign convention of the :class:`~flexdyn.structures.modal.ModalModel` output (NASA TN D-3109): the slope is
 the local nose-up rotation ``sigma = -theta``.
 """
 
@@ -27,7 +27,7 @@ FloatArray = NDArray[np.float64]
 
 @dataclass(frozen=True, eq=False)
 class BeamModes:
-    """Elastic modes of a :class:`Beam` (unit generalised mass as computed).
+    """Elastic modes of a :class:`~flexdyn.structures.beam.Beam` (unit generalised mass as computed).
 
     Attributes
     ----------
@@ -128,7 +128,7 @@ class BeamModes:
         reference_station_m: float | None = None,
         damping_ratio: float | ArrayLike | None = None,
     ) -> ModalModel:
-        """The modes as a :class:`ModalModel` at the given stations (default: the nodes).
+        """The modes as a :class:`~flexdyn.structures.modal.ModalModel` at the given stations (default: the nodes).
 
         Parameters
         ----------

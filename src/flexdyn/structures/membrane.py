@@ -91,7 +91,7 @@ def _hyperbolic(lam: ComplexArray, scale: Scale = "auto") -> tuple[Any, Any, Any
 
 
 def _log_scale(lam: ComplexArray, scale: Scale = "auto") -> ComplexArray:
-    """``log F`` of :func:`_hyperbolic`."""
+    """``log F`` of ``_hyperbolic``."""
     if scale == "none":
         return np.zeros_like(lam)
     if scale in ("right", "left"):
@@ -294,7 +294,7 @@ class MembraneArray:
 
         ``N`` includes the normalisation ``w^2/12``; zeros of ``Delta`` are the
         constrained (C-) modes. The common factor is set by ``scale`` (see
-        :func:`_hyperbolic`); ``"auto"`` is ``1`` for ``|Re lambda| <= 1``.
+        ``_hyperbolic``); ``"auto"`` is ``1`` for ``|Re lambda| <= 1``.
         """
         sv = np.asarray(s, dtype=complex)
         pc = self._pieces(sv, scale)

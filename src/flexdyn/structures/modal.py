@@ -60,7 +60,7 @@ class ModalModel:
     """Bending modes of a slender vehicle tabulated at stations along its axis.
 
     Build one with :meth:`from_csv` or :meth:`from_arrays`; it is immutable,
-    and every transformation (:meth:`select`, :meth:`at_stations`) returns a new
+    and every transformation (:meth:`select`, :meth:`with_frequencies`) returns a new
     model.
 
     Parameters

@@ -49,7 +49,7 @@ class ModeSet(Displayable):
     roots : ndarray of complex, shape (n,)
         Upper-half-plane roots ``s_n``, ascending in frequency, 1/s.
     gains : ndarray, shape (n,)
-        ``K_n`` (constrained) or ``k_n`` (unconstrained), real parts (see :meth:`Spacecraft.gains`).
+        ``K_n`` (constrained) or ``k_n`` (unconstrained), real parts (see :meth:`~flexdyn.structures.spacecraft.Spacecraft.gains`).
     certified : bool
         True when an argument-principle count equals the number of roots found.
     transit_time_s : float
@@ -90,7 +90,7 @@ class ModeSet(Displayable):
     @property
     def damping_ratio(self) -> FloatArray:
         """``-Re s / |s|``; ``-(r_1 + r_2) / (2 sqrt(r_1 r_2)) > 1`` when over-critical."""
-        z = np.asarray(-self.roots.real / np.abs(self.roots))
+        z = np.asarray(-self.roots.real / np.abs(self.roots) + 0.0)  # + 0.0: no -0.0
         if self.mates is not None:
             over = self.overdamped
             r2 = np.where(over, self.mates, 0).real

@@ -459,7 +459,7 @@ class Spacecraft:
 
         Unconstrained: normalised to a unit hub rotation (``theta = 1``), the
         twist relative to the hub. Constrained (hub held): the null solution of
-        the boundary equations with ``theta = 0``, scaled to a largest |value| of 1.
+        the boundary equations with ``theta = 0``, scaled to a largest ``|value|`` of 1.
         """
         arr = self._array(index)
         y = np.asarray(y_m, dtype=float)

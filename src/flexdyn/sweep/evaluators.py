@@ -26,7 +26,7 @@ class PitchLoopEvaluator:
     Parameters read from the columns (missing ones are 0 or the default): ``psi<i><j>``
     (fractional error of the slope used for the weights) and ``gain`` (loop-gain multiplier).
 
-    Metrics: ``display_bound`` (max_j |dphi_pj|), ``a<j>`` (error coefficients),
+    Metrics: ``display_bound`` (``max_j |dphi_pj|``), ``a<j>`` (error coefficients),
     ``max_real`` (largest real part of the closed-loop roots, 1/s), ``stable`` (0/1).
     """
 

@@ -15,7 +15,7 @@ from flexdyn import (
     slope_groups,
 )
 from flexdyn.app.html import figure, note, table
-from flexdyn.app.plots import plot_sign_cases, to_svg
+from flexdyn.app.plots import plot_bode_nichols, plot_sign_cases, to_svg
 from flexdyn.app.vehicle import Vehicle
 from flexdyn.exceptions import InputError
 
@@ -46,6 +46,12 @@ def autopilot_section(v: Vehicle) -> str:
         f"{m.phase_margin_deg:.4g}&deg; at {m.gain_crossover_rad_s[0]:.4g} rad/s. "
         f"First-order instability thresholds: a<sub>j</sub> &lt; "
         f"{', '.join(f'{t:.5f}' for t in loop.stability_thresholds())}.</p>",
+        figure(
+            to_svg(plot_bode_nichols(loop.frequency_response())),
+            "Open loop L(j&omega;) of the nominal loop: Bode diagram (magnitude, and phase on "
+            "the right axis) and Nichols chart, the critical points (0 dB, -180&deg; mod "
+            "360&deg;) marked +.",
+        ),
     ]
     psi = v.require_modes().slopes_at(np.asarray(v.stations_m))
     if psi.shape[1] == 2:

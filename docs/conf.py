@@ -1,0 +1,139 @@
+"""Sphinx configuration of the flexdyn documentation site (``make docs``).
+
+Sphinx because the package's docstrings are numpydoc (numpydoc renders them as
+written), the theory notes and file formats are Markdown (MyST reads them
+unchanged) and sphinx-gallery runs the tutorials at build time, so that every
+figure and number on the site comes from the code being documented. The build
+runs with warnings as errors (``-W``): a broken cross-reference fails it.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import flexdyn
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+sys.path.insert(0, str(Path(__file__).parent))
+
+project = "flexdyn"
+author = "flexdyn developers"
+copyright = "flexdyn developers; BSD-3-Clause"
+release = version = flexdyn.__version__
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.intersphinx",
+    "sphinx.ext.mathjax",
+    "numpydoc",
+    "myst_parser",
+    "sphinx_gallery.gen_gallery",
+]
+
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+exclude_patterns = ["_build", "_generated", "tutorials/*.py", "tutorials/README.txt", "figures"]
+myst_heading_anchors = 3
+myst_enable_extensions = ["dollarmath", "amsmath"]
+suppress_warnings = ["myst.xref_missing", "config.cache"]
+
+autosummary_generate = True
+autodoc_typehints = "none"  # numpydoc's Parameters sections carry the types
+autodoc_default_options = {"members": True, "inherited-members": False}
+numpydoc_show_class_members = False
+numpydoc_xref_param_type = False
+numpydoc_validation_checks: set[str] = set()
+
+# No network at build time: intersphinx inventories are not fetched.
+intersphinx_mapping: dict[str, tuple[str, str | None]] = {}
+
+sphinx_gallery_conf = {
+    "examples_dirs": ["tutorials"],
+    "gallery_dirs": ["auto_tutorials"],
+    "filename_pattern": r"/tutorial_",
+    "download_all_examples": False,
+    "remove_config_comments": True,
+    "reset_argv": lambda gallery_conf, script_vars: [],
+    "matplotlib_animations": False,
+    "within_subsection_order": "FileNameSortKey",
+}
+
+html_theme = "pydata_sphinx_theme"
+html_title = f"flexdyn {release}"
+html_theme_options = {"navigation_with_keys": False, "show_toc_level": 2}
+html_static_path: list[str] = []
+
+# ----------------------------------------------------------------------------- API pages
+# The API reference is generated from flexdyn's own list of public names (flexdyn._WHERE):
+# one page per layer, each public name documented where it is defined, so that the
+# docstrings' cross-references to their home modules resolve (and a broken one fails -W).
+LAYERS = {
+    "structures": "Structures: what flexes",
+    "sensing": "Sensing: how the motion is seen",
+    "control": "Control: how the vehicle is acted on",
+    "sim": "Time domain: simulation",
+    "sweep": "Studies: sweeps and Monte Carlo",
+    "app": "Vehicle and study files",
+    "exceptions": "Errors",
+}
+
+
+def _write_api_pages() -> None:
+    from collections import defaultdict
+
+    where = flexdyn._WHERE
+    by_layer: dict[str, dict[str, list[str]]] = defaultdict(lambda: defaultdict(list))
+    for name, module in sorted(where.items()):
+        layer = module.split(".")[1]
+        by_layer[layer][module].append(name)
+    out = Path(__file__).parent / "api"
+    out.mkdir(exist_ok=True)
+    index = [
+        "API reference",
+        "=============",
+        "",
+        "Every name below is reached as ``flexdyn.<name>`` (``import flexdyn``); the",
+        "pages document each where it is defined.",
+        "",
+        ".. toctree::",
+        "   :maxdepth: 1",
+        "",
+    ]
+    index += [f"   {layer}" for layer in LAYERS if layer in by_layer]
+    index += ["", "All public names", "----------------", "", ".. list-table::", "   :widths: 30 70", ""]
+    for name, module in sorted(where.items(), key=lambda kv: kv[0].lower()):
+        role = "py:obj"
+        index += [f"   * - ``flexdyn.{name}``", f"     - :{role}:`{module}.{name}`"]
+    (out / "index.rst").write_text("\n".join(index) + "\n")
+    for layer, title in LAYERS.items():
+        if layer not in by_layer:
+            continue
+        lines = [title, "=" * len(title), ""]
+        for module, names in sorted(by_layer[layer].items()):
+            lines += [
+                f".. automodule:: {module}",
+                f"   :members: {', '.join(names)}",
+                "",
+            ]
+        (out / f"{layer}.rst").write_text("\n".join(lines) + "\n")
+
+
+_write_api_pages()
+
+
+def _write_cli_help() -> None:
+    from flexdyn.app.cli import build_parser
+    from flexdyn.app.completion import _commands
+
+    parser = build_parser()
+    parts = []
+    for name, (_, sub) in _commands(parser).items():
+        parts += [f"### `flexdyn {name}`", "", "```text", sub.format_help().rstrip(), "```", ""]
+    out = Path(__file__).parent / "_generated"
+    out.mkdir(exist_ok=True)
+    (out / "cli-help.md").write_text("\n".join(parts) + "\n")
+
+
+_write_cli_help()
