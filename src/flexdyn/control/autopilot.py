@@ -5,11 +5,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flexdyn.control.blocks import siso_matrices
 from flexdyn.control.frequency import (
     FrequencyResponse,
     Margins,
@@ -99,6 +100,10 @@ class PitchLoop:
         ``a_j`` per mode (default zeros).
     gain : float
         Root-locus gain multiplier ``x`` (1 = nominal).
+    filter, servo : control.TransferFunction or control.StateSpace, optional
+        The user's own filter ``F(s)`` and actuator ``S(s)`` in place of the report's
+        first-order blocks (continuous, SISO, strictly proper, any order); the
+        parameters' break frequencies are then not used.
 
     Examples
     --------
@@ -111,6 +116,8 @@ class PitchLoop:
     params: PitchLoopParameters
     error_coefficients: tuple[float, ...] = ()
     gain: float = 1.0
+    filter: Any = None
+    servo: Any = None
 
     def __post_init__(self) -> None:
         n = self.params.n_modes
@@ -122,6 +129,9 @@ class PitchLoop:
         if not np.isfinite(self.gain) or self.gain < 0:
             raise InputError(f"gain must be a finite number >= 0, got {self.gain}")
         object.__setattr__(self, "error_coefficients", a)
+        for block in ("filter", "servo"):  # refuse an unusable block now, not at first use
+            if getattr(self, block) is not None:
+                siso_matrices(getattr(self, block), block)
 
     def with_(
         self, *, error_coefficients: Sequence[float] | None = None, gain: float | None = None
@@ -133,13 +143,36 @@ class PitchLoop:
             if error_coefficients is not None
             else self.error_coefficients,
             self.gain if gain is None else float(gain),
+            self.filter,
+            self.servo,
         )
 
     # ---------------------------------------------------------------- matrices
     @cached_property
+    def _blocks(self) -> tuple[tuple[FloatArray, FloatArray, FloatArray], ...]:
+        """``(A, B, C)`` of the filter and of the servo (the report's first-order ones by default)."""
+        p = self.params
+        out = []
+        for block, w in (("filter", p.filter_break_rad_s), ("servo", p.servo_break_rad_s)):
+            system = getattr(self, block)
+            if system is None:
+                out.append((np.array([[-w]]), np.array([w]), np.array([1.0])))
+            else:
+                out.append(siso_matrices(system, block))
+        return tuple(out)
+
+    @cached_property
     def state_names(self) -> tuple[str, ...]:
         """Names of the states of :meth:`matrices`."""
-        names = ["filter", "servo (delta)", "theta", "theta_dot"]
+        (af, _, _), (a_s, _, _) = self._blocks
+        names = ["filter"] if af.shape[0] == 1 else [f"filter {i + 1}" for i in range(af.shape[0])]
+        if self.servo is None:
+            names.append("servo (delta)")
+        else:
+            names += (
+                ["servo"] if a_s.shape[0] == 1 else [f"servo {i + 1}" for i in range(a_s.shape[0])]
+            )
+        names += ["theta", "theta_dot"]
         for j in range(self.params.n_modes):
             names += [f"eta{j + 1}", f"eta{j + 1}_dot"]
         return tuple(names)
@@ -147,19 +180,23 @@ class PitchLoop:
     @cached_property
     def _abc(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         p = self.params
-        n = 4 + 2 * p.n_modes
+        (af, bf, cf), (a_s, bs, cs) = self._blocks
+        nf, ns = af.shape[0], a_s.shape[0]
+        f, sv, th = slice(0, nf), slice(nf, nf + ns), nf + ns
+        n = th + 2 + 2 * p.n_modes
         a = np.zeros((n, n))
         b = np.zeros(n)
         c = np.zeros(n)
-        wf, ws, kt, kr = p.filter_break_rad_s, p.servo_break_rad_s, p.attitude_gain, p.rate_ratio_s
-        a[0, 0], b[0] = -wf, wf  # filter:  f' = wF (e - f)
-        a[1, 0] = ws * kt * (1.0 - kr * wf)  # servo:   delta' = wS (u - delta),
-        a[1, 1], b[1] = -ws, ws * kt * kr * wf  #   u = K_theta (f + K_R f')
-        a[2, 3] = 1.0  # rigid:   theta'' = K_p1 delta
-        a[3, 1] = p.control_effectiveness
-        c[2] = 1.0
+        kt, kr = p.attitude_gain, p.rate_ratio_s
+        a[f, f], b[f] = af, bf  # filter:  xf' = Af xf + Bf e,  f = Cf xf
+        # controller u = K_theta (f + K_R f') = K_theta (Cf + K_R Cf Af) xf + K_theta K_R Cf Bf e
+        a[sv, f] = np.outer(bs, kt * (cf + kr * cf @ af))
+        a[sv, sv], b[sv] = a_s, bs * kt * kr * float(cf @ bf)  # servo: xs' = As xs + Bs u
+        a[th, th + 1] = 1.0  # rigid:   theta'' = K_p1 delta,  delta = Cs xs
+        a[th + 1, sv] = p.control_effectiveness * cs
+        c[th] = 1.0
         for j in range(p.n_modes):
-            k = 4 + 2 * j
+            k = th + 2 + 2 * j
             w, z = p.omega_rad_s[j], p.damping_ratio[j]
             k1, k2, aj = (
                 p.force_coefficients[j],
@@ -167,10 +204,11 @@ class PitchLoop:
                 self.error_coefficients[j],
             )
             a[k, k + 1] = 1.0  # eta'' + 2 z w eta' + w^2 eta = delta
-            a[k + 1, k], a[k + 1, k + 1], a[k + 1, 1] = -(w**2), -2.0 * z * w, 1.0
+            a[k + 1, k], a[k + 1, k + 1] = -(w**2), -2.0 * z * w
+            a[k + 1, sv] = cs
             c[k] = aj * (k1 - k2 * w**2)  # D_j = K_j2 + (K_j1 - K_j2 w^2 - 2 z w K_j2 s)/den
             c[k + 1] = -aj * 2.0 * z * w * k2
-            c[1] += aj * k2
+            c[sv] += aj * k2 * cs
         return a, self.gain * b, c  # the gain multiplier sits in the forward path
 
     def matrices(self) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -223,8 +261,9 @@ class PitchLoop:
     def open_loop_poles(self) -> tuple[ComplexArray, tuple[str, ...]]:
         """Open-loop poles with the block each comes from (for branch labels)."""
         p = self.params
-        poles = [-p.filter_break_rad_s, -p.servo_break_rad_s, 0.0, 0.0]
-        names = ["filter", "servo", "rigid", "rigid"]
+        (af, _, _), (a_s, _, _) = self._blocks
+        poles = [*np.linalg.eigvals(af), *np.linalg.eigvals(a_s), 0.0, 0.0]
+        names = ["filter"] * af.shape[0] + ["servo"] * a_s.shape[0] + ["rigid", "rigid"]
         for j in range(p.n_modes):
             w, z = p.omega_rad_s[j], p.damping_ratio[j]
             r = -z * w + 1j * w * np.sqrt(max(1.0 - z**2, 0.0))
@@ -291,7 +330,7 @@ class PitchLoop:
         """Natural frequency (rad/s) and damping ratio of the closed-loop rigid-body pair."""
         rigid = self.with_(error_coefficients=(0.0,) * self.params.n_modes)
         a, b, c = rigid._abc
-        keep = [0, 1, 2, 3]
+        keep = list(range(len(self.state_names) - 2 * self.params.n_modes))
         ev = np.linalg.eigvals((a - np.outer(b, c))[np.ix_(keep, keep)])
         osc = ev[ev.imag > 1e-9]
         if not osc.size:
