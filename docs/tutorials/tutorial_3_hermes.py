@@ -37,7 +37,7 @@ print(f"rigid inertia {sc.rigid_inertia_kg_m2:.4g} kg m^2")
 # with python-control's own Bode plot and connects with other systems.
 
 # %%
-omega = np.logspace(-1, 1.5, 800)
+omega = np.logspace(-1, 1.5, 4000)
 frd = sc.frequency_response(omega)
 control.bode_plot(frd, dB=True, display_margins=False)
 

@@ -239,7 +239,7 @@ def test_killed_mid_write_keeps_the_old_report(capsys, tmp_path, monkeypatch):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(rep, "render_vehicle", interrupted)
+    monkeypatch.setattr(rep, "render_vehicles", interrupted)
     assert main(["report", str(path), "--out", str(out)]) == 130
     assert (out / "v.html").read_text() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep", "v.toml"]
