@@ -191,3 +191,12 @@ def test_spacecraft_frequency_response_is_named_and_bode_plots(results):
     np.testing.assert_allclose(frd.complex.ravel(), sc.inertance(1j * w))
     control.bode_plot(frd)
     plt.close("all")
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_to_dict_is_json_ready(results, name):
+    import json
+
+    d = results[name].to_dict()
+    json.loads(json.dumps(d, allow_nan=True))  # plain numbers, lists and strings only
+    assert isinstance(d, dict) and d

@@ -94,6 +94,20 @@ class Displayable:
         more = f"<p>... {n - shown} more rows (to_frame() has them all)</p>" if n > shown else ""
         return f"<div>{head}<table>{''.join(rows)}</table>{more}</div>"
 
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready: the summary and the table's columns as lists (complex as ``[re, im]``).
+
+        Results with a richer ``to_dict`` of their own override this one.
+        """
+        out: dict[str, object] = {"summary": self._summary()}
+        for key, values in (self._table() or {}).items():
+            col = np.asarray(values)
+            if np.iscomplexobj(col):
+                out[key] = np.stack([col.real, col.imag], axis=-1).tolist()
+            else:
+                out[key] = col.tolist()
+        return out
+
     def to_frame(self) -> Any:
         """The result's table as a :class:`pandas.DataFrame`, one column per quantity.
 

@@ -92,3 +92,62 @@ def test_damper_study_against_fe_quadratic_eigenvalues(hermes):
         for z in st.roots[k]:
             assert np.min(np.abs(ev - z)) < 1e-7 * abs(z)
     assert st.best_damping_ratio > st.damping_ratio[1, 0]
+
+
+def test_users_own_electronics_against_the_truncated_pade_model(hermes):
+    """A second-order electronics (the lead-lag with an extra roll-off) given as a python-control
+    system: the exact loop's poles against python-control's 20-mode Pade model of the same loop."""
+    import control
+
+    d, acc = hermes
+    sc = d.spacecraft("A")
+    lead = control.tf(
+        [PARAMS.acea_gain * PARAMS.acea_tau_s, PARAMS.acea_gain],
+        [PARAMS.acea_tau_s, PARAMS.acea_ratio],
+    )
+    plant = ModifiedSpacecraft(sc, acc, FeedbackLaw())
+    same = AttitudeLoop(PARAMS, plant, controller=lead)
+    ref = AttitudeLoop(PARAMS, plant)
+    np.testing.assert_allclose(same.rigid_poles(), ref.rigid_poles(), rtol=1e-12)
+    w = np.linspace(0.01, 5.0, 30)
+    np.testing.assert_allclose(same.open_loop(1j * w), ref.open_loop(1j * w), rtol=1e-12)
+
+    rolloff = lead * control.tf([1.0], [0.2, 1.0])  # a 5 rad/s pole: three rigid poles -> four
+    loop = AttitudeLoop(PARAMS, plant, controller=rolloff)
+    lp = loop.poles(n_modes=5)
+    assert lp.certified and lp.rigid.size == 4
+    tp = loop.truncated_poles(sc.modes("unconstrained", n=20), 20)
+    for z in np.concatenate([lp.rigid, lp.flexible]):
+        assert np.min(np.abs(tp - z)) < 1e-9 * max(abs(z), 0.05)
+
+
+@pytest.mark.parametrize(
+    ("controller", "message"),
+    [
+        ("lead", "python-control system"),
+        ((1.0, 2.0), "python-control system"),
+    ],
+)
+def test_unusable_electronics_are_refused(hermes, controller, message):
+    from flexdyn.exceptions import InputError
+
+    d, acc = hermes
+    plant = ModifiedSpacecraft(d.spacecraft("A"), acc, FeedbackLaw())
+    with pytest.raises(InputError, match=message):
+        AttitudeLoop(PARAMS, plant, controller=controller)
+
+
+def test_improper_discrete_or_mimo_electronics_are_refused(hermes):
+    import control
+
+    from flexdyn.exceptions import InputError
+
+    d, acc = hermes
+    plant = ModifiedSpacecraft(d.spacecraft("A"), acc, FeedbackLaw())
+    for system, message in (
+        (control.tf([1.0, 0.0, 1.0], [1.0, 1.0]), "proper"),
+        (control.tf([1.0], [1.0, 0.5], 0.5), "discrete-time"),
+        (control.ss(-np.eye(2), np.eye(2), np.eye(2), 0), "SISO"),
+    ):
+        with pytest.raises(InputError, match=message):
+            AttitudeLoop(PARAMS, plant, controller=system)

@@ -17,11 +17,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flexdyn.control.blocks import proper_polynomials
 from flexdyn.control.feedback import ModifiedSpacecraft
 from flexdyn.control.frequency import Margins, frequency_grid, loop_margins
 from flexdyn.control.modification import track_modes
@@ -151,17 +153,54 @@ class AttitudeLoop:
     params : AttitudeParameters
     plant : ModifiedSpacecraft
         Spacecraft, accelerometer and inner feedback law (gain 0: no inner loop).
+    controller : control.TransferFunction or control.StateSpace, optional
+        The user's own attitude-control electronics ``E(s)`` (bits per sensor unit;
+        continuous, SISO, proper) in place of the report's lead-lag
+        ``K_E (tau s + 1)/(tau s + n)``; the sensor, modulator and wheel gains and the
+        sensor delay of ``params`` still apply. The poles stay exact: the loop's
+        characteristic function becomes ``den_E(s) s^2 G(s) + K_s K_p K_T num_E(s)
+        e^{-Delta s} P(s)``.
     """
 
     params: AttitudeParameters
     plant: ModifiedSpacecraft
+    controller: Any = None
+
+    def __post_init__(self) -> None:
+        if self.controller is not None:
+            self._ed  # noqa: B018 - refuse an unusable controller now, not at first use
+
+    @cached_property
+    def _ed(self) -> tuple[FloatArray, FloatArray]:
+        """Numerator and denominator coefficients of the electronics ``E(s)`` (highest power
+        first): the report's lead-lag ``K_E (tau s + 1) / (tau s + n)``, or the user's."""
+        p = self.params
+        if self.controller is None:
+            return (
+                np.array([p.acea_gain * p.acea_tau_s, p.acea_gain]),
+                np.array([p.acea_tau_s, p.acea_ratio]),
+            )
+        return proper_polynomials(self.controller, "controller")
+
+    def electronics(self, s: ArrayLike) -> ComplexArray:
+        """``E(s)``, bits per sensor unit: the attitude-control electronics."""
+        sv = np.asarray(s, dtype=complex)
+        num, den = self._ed
+        return np.asarray(np.polyval(num, sv) / np.polyval(den, sv))
+
+    @property
+    def _k(self) -> float:
+        """``K_s K_p K_T``: the loop gain outside the electronics."""
+        p = self.params
+        return p.sensor_gain * p.pwm_gain_v_per_bit * p.wheel_gain_nm_per_v
 
     # ---------------------------------------------------------------- transfer functions
     def open_loop(self, s: ArrayLike) -> ComplexArray:
         """``L(s) = N E K_p K_T / (s^2 I'_e(s))``, exact."""
         sv = np.asarray(s, dtype=complex)
+        torque = self._k * np.exp(-self.params.sensor_delay_s * sv) * self.electronics(sv)
         with np.errstate(divide="ignore", invalid="ignore"):
-            return np.asarray(self.params.controller(sv) / (sv**2 * self.plant.inertance(sv)))
+            return np.asarray(torque / (sv**2 * self.plant.inertance(sv)))
 
     def characteristic(self, s: ArrayLike, scale: str = "auto") -> ComplexArray:
         """``H(s) / s``: entire; its zeros are exactly the closed-loop poles.
@@ -173,20 +212,20 @@ class AttitudeLoop:
         p = self.params
         g = self.plant.characteristic(sv, scale)
         pf = self.plant.spacecraft.pole_function(sv, scale)
-        lead = p.acea_tau_s * sv + 1
-        h = (p.acea_tau_s * sv + p.acea_ratio) * sv**2 * g
-        h = h + p.torque_per_rad * lead * np.exp(-p.sensor_delay_s * sv) * pf
+        num, den = self._ed
+        h = np.polyval(den, sv) * sv**2 * g
+        h = h + self._k * np.polyval(num, sv) * np.exp(-p.sensor_delay_s * sv) * pf
         return np.asarray(h / sv)
 
     def rigid_characteristic(self, s: ArrayLike) -> ComplexArray:
         """The rigid spacecraft's: ``(tau s + n) I s^2 + K_s K_E K_p K_T (tau s + 1) e^{-Delta s}``
         (with the inner loop's static effect ``I -> I + x K(0)``)."""
         sv = np.asarray(s, dtype=complex)
-        p = self.params
+        num, den = self._ed
         i_eff = float(self.plant.inertance(np.array([1e-9j]))[0].real)
         return np.asarray(
-            (p.acea_tau_s * sv + p.acea_ratio) * i_eff * sv**2
-            + p.torque_per_rad * (p.acea_tau_s * sv + 1) * np.exp(-p.sensor_delay_s * sv)
+            np.polyval(den, sv) * i_eff * sv**2
+            + self._k * np.polyval(num, sv) * np.exp(-self.params.sensor_delay_s * sv)
         )
 
     # ---------------------------------------------------------------- poles
@@ -199,8 +238,11 @@ class AttitudeLoop:
         """
         p = self.params
         i_eff = float(self.plant.inertance(np.array([1e-9j]))[0].real)
-        k = p.torque_per_rad
-        cubic = np.roots([p.acea_tau_s * i_eff, p.acea_ratio * i_eff, k * p.acea_tau_s, k])
+        num, den = self._ed
+        k = self._k
+        # delay-free: den(s) I s^2 + k num(s), degree deg(den) + 2 (a cubic for the lead-lag)
+        poly = np.polyadd(np.polymul(den * i_eff, [1.0, 0.0, 0.0]), k * num)
+        cubic = np.roots(poly)
         size = float(np.abs(cubic).max())
         try:
             z = newton(self.rigid_characteristic, cubic, max_step=0.5 * size, h=1e-7)
@@ -208,8 +250,7 @@ class AttitudeLoop:
 
             def f(s: ComplexArray, delay: float) -> ComplexArray:
                 return np.asarray(
-                    (p.acea_tau_s * s + p.acea_ratio) * i_eff * s**2
-                    + k * (p.acea_tau_s * s + 1) * np.exp(-delay * s)
+                    np.polyval(den, s) * i_eff * s**2 + k * np.polyval(num, s) * np.exp(-delay * s)
                 )
 
             path = np.linspace(0.0, p.sensor_delay_s, 17)
@@ -288,11 +329,11 @@ class AttitudeLoop:
         sc = self.plant.spacecraft
         d = sc.truncated_attitude(unconstrained, n_modes)
         p = self.params
-        lead = control.tf([p.acea_tau_s, 1.0], [p.acea_tau_s, p.acea_ratio])
+        electronics = control.tf(*self._ed)
         num, den = (
             control.pade(p.sensor_delay_s, pade_order) if p.sensor_delay_s > 0 else ([1.0], [1.0])
         )
-        loop = control.series(control.tf(num, den) * lead * p.torque_per_rad, d)
+        loop = control.series(control.tf(num, den) * electronics * self._k, d)
         closed = control.feedback(control.ss(loop), 1)
         return np.asarray(closed.poles(), dtype=complex)
 

@@ -9,9 +9,60 @@ from numpy.typing import NDArray
 
 from flexdyn.exceptions import InputError
 
-__all__ = ["siso_matrices"]
+__all__ = ["proper_polynomials", "siso_matrices"]
 
 FloatArray = NDArray[np.float64]
+
+
+def _checked(system: Any, name: str) -> Any:
+    """The system, if it is a continuous SISO python-control system with finite coefficients."""
+    import control
+
+    if not isinstance(system, control.LTI):
+        raise InputError(f"{name} must be a python-control system, got {type(system).__name__}")
+    if (system.ninputs, system.noutputs) != (1, 1):
+        raise InputError(
+            f"{name} must be SISO; it has {system.ninputs} inputs and {system.noutputs} outputs"
+        )
+    if system.dt not in (0, None):
+        raise InputError(
+            f"{name} is discrete-time (dt = {system.dt}); the loop is continuous: give its "
+            "continuous equivalent (control.d2c) or model the sampling in the loop"
+        )
+    return system
+
+
+def proper_polynomials(system: Any, name: str) -> tuple[FloatArray, FloatArray]:
+    """Numerator and denominator coefficients (highest power first) of a continuous, SISO,
+    proper python-control system.
+
+    Raises
+    ------
+    InputError
+        Not an LTI system, not SISO, discrete-time, improper, or not finite.
+
+    Examples
+    --------
+    >>> import control
+    >>> num, den = proper_polynomials(control.tf([2.0, 1.0], [2.0, 4.0]), "controller")
+    >>> num.tolist(), den.tolist()
+    ([2.0, 1.0], [2.0, 4.0])
+    """
+    import control
+
+    tf = control.tf(_checked(system, name))
+    num = np.trim_zeros(np.asarray(tf.num[0][0], dtype=float), "f")
+    den = np.trim_zeros(np.asarray(tf.den[0][0], dtype=float), "f")
+    if not (np.all(np.isfinite(num)) and np.all(np.isfinite(den))) or den.size == 0:
+        raise InputError(f"{name} has non-finite or no coefficients")
+    if num.size == 0:
+        raise InputError(f"{name} is identically zero")
+    if num.size > den.size:
+        raise InputError(
+            f"{name} must be proper (numerator degree {num.size - 1} > denominator degree "
+            f"{den.size - 1})"
+        )
+    return num, den
 
 
 def siso_matrices(system: Any, name: str) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -44,18 +95,7 @@ def siso_matrices(system: Any, name: str) -> tuple[FloatArray, FloatArray, Float
     """
     import control
 
-    if not isinstance(system, control.LTI):
-        raise InputError(f"{name} must be a python-control system, got {type(system).__name__}")
-    if (system.ninputs, system.noutputs) != (1, 1):
-        raise InputError(
-            f"{name} must be SISO; it has {system.ninputs} inputs and {system.noutputs} outputs"
-        )
-    if system.dt not in (0, None):
-        raise InputError(
-            f"{name} is discrete-time (dt = {system.dt}); the pitch loop is continuous: give its "
-            "continuous equivalent (control.d2c) or model the sampling in the loop"
-        )
-    ss = control.ss(system)
+    ss = control.ss(_checked(system, name))
     a, b, c, d = (np.asarray(m, dtype=float) for m in (ss.A, ss.B, ss.C, ss.D))
     if a.shape[0] == 0:
         raise InputError(
