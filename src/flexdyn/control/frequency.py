@@ -141,7 +141,7 @@ class FrequencyResponse(Displayable):
         """Unwrapped phase of ``L``, degrees."""
         return np.asarray(np.rad2deg(np.unwrap(np.angle(self.response))))
 
-    def to_dict(self) -> dict[str, list[float]]:
+    def to_dict(self) -> dict[str, object]:
         """Bode/Nichols data as lists."""
         return {
             "omega_rad_s": self.omega_rad_s.tolist(),
