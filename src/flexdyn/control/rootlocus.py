@@ -201,27 +201,38 @@ def root_locus(
         g = np.unique(np.concatenate([g, [1.0]]))
     scale = max(1.0, float(np.max(np.abs(np.linalg.eigvals(am)))))
     eig = closed_loop_eigenvalues(am, bv, cv, g)
-    bad = _bad_intervals(eig[:-1], eig[1:], move_fraction, scale)
+    ratio = _move_ratio(eig[:-1], eig[1:], move_fraction, scale)
     for _ in range(60):
-        bad &= np.diff(g) > 1e-9 * g[-1]  # stop halving at this width
-        if not np.any(bad):
+        ratio[np.diff(g) <= 1e-9 * g[-1]] = 0.0  # stop splitting at this width
+        # an interval where a pair meets on the real axis (the number of real roots
+        # changes) holds a square-root branch point: the step and the separation both
+        # scale like sqrt(width), so splitting never settles it; resolved to 1e-4 of its
+        # gain, it is accepted (the two roots leaving it are interchangeable anyway)
+        n_real = np.sum(np.abs(eig.imag) <= 1e-10 * np.maximum(1.0, np.abs(eig)), axis=1)
+        ratio[(n_real[:-1] != n_real[1:]) & (np.diff(g) <= 1e-4 * g[1:])] = 0.0
+        bad = np.flatnonzero(ratio > 1.0)
+        if bad.size == 0:
             break
-        if g.size + bad.sum() > max_gains:
+        # split each bad interval into about 1.5x its excess pieces at once (2..32):
+        # a root's step shrinks with the interval, so one round usually settles it
+        pieces = np.clip(np.ceil(1.5 * ratio[bad]), 2, 32).astype(np.intp)
+        if g.size + int(np.sum(pieces - 1)) > max_gains:
             raise ConvergenceError(
                 f"root locus needs more than {max_gains} gains to track its branches; "
                 "raise max_gains or lower x_max"
             )
-        idx = np.flatnonzero(bad)
-        mids = 0.5 * (g[idx] + g[idx + 1])
+        at = np.repeat(bad, pieces - 1)
+        frac = np.concatenate([np.arange(1, m) / m for m in pieces])
+        mids = g[at] + frac * (g[at + 1] - g[at])
         em = closed_loop_eigenvalues(am, bv, cv, mids)
-        # each halved interval becomes two, judged once each; the others keep their verdict
-        left = _bad_intervals(eig[idx], em, move_fraction, scale)
-        right = _bad_intervals(em, eig[idx + 1], move_fraction, scale)
-        g = np.insert(g, idx + 1, mids)
-        eig = np.insert(eig, idx + 1, em, axis=0)
-        flags = np.insert(bad, idx + 1, right)
-        flags[idx + np.arange(idx.size)] = left
-        bad = flags
+        new_g = np.insert(g, at + 1, mids)
+        eig = np.insert(eig, at + 1, em, axis=0)
+        fresh_point = np.insert(np.zeros(g.size, dtype=bool), at + 1, True)
+        g = new_g
+        fresh = fresh_point[:-1] | fresh_point[1:]  # intervals touching a new gain
+        ratio = np.zeros(g.size - 1)
+        j = np.flatnonzero(fresh)
+        ratio[j] = _move_ratio(eig[j], eig[j + 1], move_fraction, scale)
     else:  # pragma: no cover - safety net
         raise ConvergenceError("root locus refinement did not settle")
     ordered = _track(eig)
@@ -238,40 +249,80 @@ def linear_sum_assignment(cost: NDArray[np.float64]) -> tuple[NDArray[np.intp], 
     return rows, cols
 
 
-def _track(eig: ComplexArray) -> ComplexArray:
-    """Order each row's roots to continue the previous row's (optimal assignment)."""
-    out = np.empty_like(eig)
-    out[0] = eig[0][np.lexsort((eig[0].imag, eig[0].real))]
-    for i in range(1, eig.shape[0]):  # sequential by nature: row i continues row i-1
-        cost = np.abs(out[i - 1][:, None] - eig[i][None, :])
-        _, cols = linear_sum_assignment(cost)
-        out[i] = eig[i][cols]
-    return out
+#: Rows of (rows, n, n) distance stacks handled at once (bounds the memory at ~64 MB).
+_CHUNK_ELEMENTS = 1 << 22
 
 
-def _bad_intervals(
-    e0: ComplexArray, e1: ComplexArray, fraction: float, scale: float
-) -> NDArray[np.bool_]:
-    """Intervals across which some root moves too far to be tracked safely.
+def _match(e0: ComplexArray, e1: ComplexArray) -> tuple[NDArray[np.intp], FloatArray]:
+    """For each row pair, the root of ``e1`` that continues each root of ``e0`` and the step.
 
-    A root may move at most ``fraction`` of its distance to the nearest other
-    root. Intervals that touch a multiple root (a branch point, where the roots
-    leaving it are interchangeable) are accepted.
+    Nearest neighbours, all rows at once; a row where they do not form a permutation
+    (two roots claiming one) is settled by the optimal assignment. Returns the column
+    indices ``(K, n)`` and the distances moved ``(K, n)``.
     """
-    out = np.zeros(e0.shape[0], dtype=bool)
-    n = e0.shape[1]
-    off = ~np.eye(n, dtype=bool)
-    floor, branch = 1e-9 * scale, 1e-6 * scale
-    for k in range(e0.shape[0]):  # one small assignment per interval, each judged once
-        cost = np.abs(e0[k][:, None] - e1[k][None, :])
-        rows, cols = linear_sum_assignment(cost)
-        step = cost[rows, cols]
-        sep0 = np.min(np.where(off, np.abs(e0[k][:, None] - e0[k][None, :]), np.inf), axis=1)
-        sep1 = np.min(np.where(off, np.abs(e1[k][:, None] - e1[k][None, :]), np.inf), axis=1)
-        if min(sep0.min(), sep1.min()) < branch:
-            continue
-        out[k] = bool(np.any(step > np.maximum(fraction * np.maximum(sep0, sep1[cols]), floor)))
+    k_rows, n = e0.shape
+    cols = np.empty((k_rows, n), dtype=np.intp)
+    step = np.empty((k_rows, n))
+    per = max(1, _CHUNK_ELEMENTS // max(1, n * n))
+    for lo in range(0, k_rows, per):
+        hi = min(k_rows, lo + per)
+        cost = np.abs(e0[lo:hi, :, None] - e1[lo:hi, None, :])
+        c = np.argmin(cost, axis=2)
+        clash = np.flatnonzero(np.any(np.sort(c, axis=1) != np.arange(n), axis=1))
+        for r in clash:  # rare: only where two roots are closer than their steps
+            c[r] = linear_sum_assignment(cost[r])[1]
+        cols[lo:hi] = c
+        step[lo:hi] = np.take_along_axis(cost, c[:, :, None], axis=2)[..., 0]
+    return cols, step
+
+
+def _separation(e: ComplexArray) -> FloatArray:
+    """Distance from each root to the nearest other root of its row, ``(K, n)``."""
+    k_rows, n = e.shape
+    out = np.empty((k_rows, n))
+    if n == 1:
+        out.fill(np.inf)
+        return out
+    per = max(1, _CHUNK_ELEMENTS // max(1, n * n))
+    diag = np.arange(n)
+    for lo in range(0, k_rows, per):
+        hi = min(k_rows, lo + per)
+        d = np.abs(e[lo:hi, :, None] - e[lo:hi, None, :])
+        d[:, diag, diag] = np.inf
+        out[lo:hi] = d.min(axis=2)
     return out
+
+
+def _track(eig: ComplexArray) -> ComplexArray:
+    """Order each row's roots to continue the previous row's (matching consecutive rows)."""
+    first = np.lexsort((eig[0].imag, eig[0].real))
+    cols, _ = _match(eig[:-1], eig[1:])  # raw row i -> raw row i+1, all rows at once
+    idx = np.empty(eig.shape, dtype=np.intp)
+    idx[0] = first
+    for i in range(1, eig.shape[0]):  # compose: sequential by nature, a gather per row
+        idx[i] = cols[i - 1][idx[i - 1]]
+    return np.take_along_axis(eig, idx, axis=1)
+
+
+def _move_ratio(
+    e0: ComplexArray, e1: ComplexArray, fraction: float, scale: float
+) -> FloatArray:
+    """For each interval, how many times too far its roots move to be tracked safely.
+
+    A root may move at most ``fraction`` of its distance to the nearest other root
+    (then its nearest neighbour across the interval is its continuation and the
+    matching is unambiguous); the ratio is the largest step over that allowance, and
+    an interval with a ratio above 1 is split. Intervals that touch a multiple root (a
+    branch point, where the roots leaving it are interchangeable) are accepted (0).
+    """
+    floor, branch = 1e-9 * scale, 1e-6 * scale
+    cols, step = _match(e0, e1)
+    sep0, sep1 = _separation(e0), _separation(e1)
+    sep1 = np.take_along_axis(sep1, cols, axis=1)
+    near_branch = np.minimum(sep0.min(axis=1), sep1.min(axis=1)) < branch
+    allowed = np.maximum(fraction * np.maximum(sep0, sep1), floor)
+    ratio = np.max(step / allowed, axis=1)
+    return np.asarray(np.where(near_branch, 0.0, ratio))
 
 
 def _labels(
@@ -297,32 +348,52 @@ def _crossings(
     ordered: ComplexArray,
     names: tuple[str, ...],
 ) -> tuple[BranchCrossing, ...]:
-    out = []
     re = ordered.real
-    for k in range(ordered.shape[1]):
-        s = np.sign(re[:, k])
-        idx = np.flatnonzero((s[:-1] * s[1:]) < 0)
-        for i in idx:
-            lo, hi = g[i], g[i + 1]
-            z_lo = ordered[i, k]
-            for _ in range(60):  # bisection, following the branch by nearest root
-                mid = 0.5 * (lo + hi)
-                z = closed_loop_eigenvalues(a, b, c, [mid])[0]
-                zm = z[np.argmin(np.abs(z - z_lo))]
-                if np.sign(zm.real) == np.sign(re[i, k]):
-                    lo, z_lo = mid, zm
-                else:
-                    hi = mid
-                if hi - lo <= 1e-12 * max(1.0, hi):
-                    break
-            out.append(
-                BranchCrossing(
-                    label=names[k],
-                    gain=float(0.5 * (lo + hi)),
-                    omega_rad_s=float(abs(z_lo.imag)),
-                    direction="unstable" if re[i + 1, k] > 0 else "stable",
-                    branch=k,
-                )
-            )
+    sg = np.sign(re)
+    rows, branches = np.nonzero(sg[:-1] * sg[1:] < 0)  # every (interval, branch) that crosses
+    if rows.size == 0:
+        return ()
+    # Illinois (regula falsi that halves a stale end) on Re z(x) of every crossing at
+    # once, following each branch by its nearest root: superlinear, and always bracketed
+    lo, hi = g[rows].copy(), g[rows + 1].copy()
+    f_lo, f_hi = re[rows, branches].copy(), re[rows + 1, branches].copy()
+    z_lo = ordered[rows, branches].copy()
+    z_last = z_lo.copy()
+    side_kept = np.zeros(rows.size, dtype=np.int8)  # +1: lo kept twice, -1: hi kept twice
+    live = np.ones(rows.size, dtype=bool)
+    for _ in range(100):
+        live &= hi - lo > 1e-12 * np.maximum(1.0, hi)
+        if not np.any(live):
+            break
+        w = np.flatnonzero(live)
+        xt = (lo[w] * f_hi[w] - hi[w] * f_lo[w]) / (f_hi[w] - f_lo[w])
+        bad = ~((xt > lo[w]) & (xt < hi[w]))
+        xt[bad] = 0.5 * (lo[w] + hi[w])[bad]
+        z = closed_loop_eigenvalues(a, b, c, xt)
+        zm = z[np.arange(w.size), np.argmin(np.abs(z - z_last[w, None]), axis=1)]
+        fm = zm.real
+        z_last[w] = zm
+        same = np.sign(fm) == np.sign(f_lo[w])
+        done = np.abs(fm) <= 4e-16 * np.abs(zm)  # on the axis to round-off
+        up, dn = w[same & ~done], w[~same & ~done]
+        lo[up], f_lo[up], z_lo[up] = xt[same & ~done], fm[same & ~done], zm[same & ~done]
+        f_hi[up[side_kept[up] == -1]] *= 0.5  # hi kept again: halve its value (Illinois)
+        side_kept[up] = -1
+        hi[dn], f_hi[dn] = xt[~same & ~done], fm[~same & ~done]
+        f_lo[dn[side_kept[dn] == 1]] *= 0.5
+        side_kept[dn] = 1
+        live[w[done]] = False
+        lo[w[done]] = hi[w[done]] = xt[done]
+        z_lo[w[done]] = zm[done]
+    out = [
+        BranchCrossing(
+            label=names[k],
+            gain=float(0.5 * (lo[t] + hi[t])),
+            omega_rad_s=float(abs(z_last[t].imag)),
+            direction="unstable" if re[i + 1, k] > 0 else "stable",
+            branch=int(k),
+        )
+        for t, (i, k) in enumerate(zip(rows, branches, strict=True))
+    ]
     out.sort(key=lambda cr: cr.gain)
     return tuple(out)
