@@ -399,3 +399,38 @@ def test_scaled_functions_are_consistent(full):
             arr.rotation_numerator(3.0, z, "none"),
             rtol=1e-11,
         )
+
+
+@pytest.mark.parametrize("case", ["A", "B", "C", "D", "E", "general"])
+@pytest.mark.parametrize("damped", [False, True])
+def test_axis_form_equals_the_general_closed_form(case, damped):
+    """The real-trigonometry form on s = j omega against the hyperbolic form off the fast path,
+    from omega = 0 to |lambda| ~ 1e5 (issue 14: one exact path, two evaluations)."""
+    from dataclasses import replace
+
+    from flexdyn.app.vehicle import embedded_path, load_vehicle
+
+    d = load_vehicle(embedded_path("hermes")).require_arrays()
+    try:
+        arr = d.spacecraft(case).appendages[0][0]
+    except Exception:
+        arr = replace(d.array, root_spring_nm_rad=30.0, root_damper_nms_rad=0.1).case(case)
+    if damped:
+        arr = replace(arr, tip_damper_nms_rad=0.2, tip_spring_nm_rad=arr.tip_spring_nm_rad or 2.0)
+    rng = np.random.default_rng(7)
+    w = np.concatenate([[0.0, 1e-9, 1e-3], rng.uniform(0, 60, 3000), np.geomspace(60, 1e5, 300)])
+    fast = arr.axis_inertance(w)
+    assert np.isrealobj(fast) == (
+        not damped
+        and arr.tip_damper_nms_rad == 0
+        and (arr.rigid_root or arr.root_damper_nms_rad == 0)
+    )
+    num, den = arr.numerator_denominator(1j * w)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slow = np.where(w == 0, arr.rigid_inertia_kg_m2, num / den)
+    rel = np.abs(fast - slow) / np.abs(slow)
+    low = w <= 60.0
+    assert np.median(rel[low]) < 1e-14 and np.percentile(rel[low], 99) < 1e-12
+    # far up, the phase a l omega is ~1e4-1e5 rad: both forms lose ~eps * phase to it
+    assert np.median(rel[~low]) < 1e-11
+    np.testing.assert_array_equal(arr.inertance(1j * w), np.asarray(fast, dtype=complex))

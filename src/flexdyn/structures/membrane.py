@@ -318,10 +318,105 @@ class MembraneArray:
         ndarray of complex, same shape; ``I_ae(0)`` = :attr:`rigid_inertia_kg_m2`.
         """
         sv = np.asarray(s, dtype=complex)
+        if sv.size and not np.any(sv.real):  # the frequency axis: real trigonometry suffices
+            return self._axis_inertance(sv.imag)
         num, den = self.numerator_denominator(sv)
         with np.errstate(divide="ignore", invalid="ignore"):
             out = num / den
         return np.asarray(np.where(sv == 0, self.rigid_inertia_kg_m2 + 0j, out))
+
+    def _axis_inertance(self, omega: FloatArray) -> ComplexArray:
+        """``I_ae(j omega)`` on the imaginary axis (complex dtype; see :meth:`axis_inertance`)."""
+        return np.asarray(self.axis_inertance(omega), dtype=complex)
+
+    #: Points per block of :meth:`axis_inertance` (its temporaries stay in the CPU cache).
+    _BLOCK = 8192
+
+    def axis_inertance(self, omega_rad_s: ArrayLike) -> NDArray[Any]:
+        """``I_ae(j omega)`` at real frequencies, by the closed form in real sin and cos.
+
+        With ``s = j omega``: ``lambda = j theta`` (``theta = a l omega``), ``S = j sin theta``,
+        ``C = cos theta``, ``q P = j Q`` (``Q = a P omega``); every piece of
+        :meth:`numerator_denominator` is then ``j`` times an expression in real
+        trigonometric functions, and ``j`` cancels:
+
+            I_ae = (w^2/12) [sigma w U / (a omega) + m_r N_B + m_t T] / D
+            D   = Q (eps z_t + z_r) cos + (z_r z_t - eps Q^2) sin
+            U   = 2 (g_r z_t + z_r g_t) sin^2(theta/2) + Q (g_r + eps g_t) sin
+            N_B = eps Q g_t + g_r (z_t sin + Q cos),   T = g_r Q + g_t (z_r sin + eps Q cos)
+
+        (``g = c j omega + k``, ``z = g - m omega^2``; a rigid root has ``eps = 0``,
+        ``g_r = z_r = 1``). Nothing overflows (``|sin|, |cos| <= 1``), and
+        ``1 - cos = 2 sin^2(theta/2)`` keeps the small-``omega`` digits.
+
+        Parameters
+        ----------
+        omega_rad_s : array_like, any shape
+            Frequencies, rad/s.
+
+        Returns
+        -------
+        ndarray, same shape, kg m^2
+            Real for an undamped array (the inertance is real on the axis), complex with
+            dampers.
+        """
+        w_all = np.asarray(omega_rad_s, dtype=float)
+        flat = w_all.ravel()
+        damped = bool(self.tip_damper_nms_rad) or (
+            not self.rigid_root and bool(self.root_damper_nms_rad)
+        )
+        out = np.empty(flat.shape, dtype=complex if damped else float)
+        with np.errstate(divide="ignore", invalid="ignore"):  # omega = 0: replaced below
+            for lo in range(0, flat.size, self._BLOCK):
+                w = flat[lo : lo + self._BLOCK]
+                out[lo : lo + w.size] = self._axis_block(w)
+        zero = flat == 0
+        if np.any(zero):
+            out[zero] = self.rigid_inertia_kg_m2
+        return out.reshape(w_all.shape)
+
+    def _axis_block(self, w: FloatArray) -> NDArray[Any]:
+        a, k = self.a_s_m, 12.0 / self.width_m**2
+        sh2 = np.sin((0.5 * a * self.length_m) * w)
+        ch2 = np.cos((0.5 * a * self.length_m) * w)
+        sin_t = sh2 * ch2
+        sin_t *= 2.0
+        vers = sh2 * sh2
+        vers *= 2.0  # 1 - cos theta
+        cos_t = 1.0 - vers
+        q = (a * self.tension_n) * w
+        w2 = w * w
+        mt = self.tip_mass_kg
+        g_t: Any = k * self.tip_spring_nm_rad
+        if self.tip_damper_nms_rad:
+            g_t = g_t + (1j * k * self.tip_damper_nms_rad) * w
+        z_t = g_t - mt * w2
+        inv_w = 1.0 / w  # w = 0 is replaced by the rigid inertia afterwards
+        blanket = self.area_density_kg_m2 * self.width_m / a
+        if self.rigid_root:
+            den = z_t * sin_t  # complex with a tip damper: start from the complex term
+            den += q * cos_t
+            num = (z_t + g_t) * vers
+            num *= inv_w
+            num += (a * self.tension_n) * sin_t  # Q sin / omega
+            num *= blanket
+            num += mt * (q + g_t * sin_t)
+        else:
+            g_r: Any = k * self.root_spring_nm_rad
+            if self.root_damper_nms_rad:
+                g_r = g_r + (1j * k * self.root_damper_nms_rad) * w
+            m_r = self.root_mass_kg
+            z_r = g_r - m_r * w2
+            den = q * (z_t + z_r) * cos_t + (z_r * z_t - q * q) * sin_t
+            num = (g_r * z_t + z_r * g_t) * vers * inv_w + (a * self.tension_n) * (
+                g_r + g_t
+            ) * sin_t
+            num *= blanket
+            num += m_r * (q * g_t + g_r * (z_t * sin_t + q * cos_t))
+            num += mt * (g_r * q + g_t * (z_r * sin_t + q * cos_t))
+        num *= self.norm
+        num /= den
+        return num
 
     def coefficients(self, s: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
         """``A_e(s), B_e(s)`` of ``theta + alpha = A_e sinh(a s y) + B_e cosh(a s y)`` per unit ``theta``,
