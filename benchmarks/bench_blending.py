@@ -1,9 +1,14 @@
-"""Processing functions for 10^6 random 3-gyro layouts: one batched call vs a per-layout loop.
+"""Processing functions for 10^6 random 3-gyro layouts against the two peers a user would pick.
 
-Both sides produce the weights (first row of the inverse of [1 | slopes]) for
-the same layouts in the same process. The batched side also screens every
-layout for singularity and computes the noise gain (the loop does neither);
-the exact 2-norm condition numbers, computed on demand, are timed separately.
+Peers, same layouts, same process, median of 5 alternating runs:
+
+- a per-layout loop of ``numpy.linalg.inv`` (what a MATLAB-style script does);
+- one batched ``numpy.linalg.inv`` on the ``(10^6, 3, 3)`` stack (the fairest peer: what a
+  NumPy user who knows broadcasting writes), weights = first rows.
+
+flexdyn's side also screens every layout for singularity and computes the noise gain
+(neither peer does); the exact 2-norm condition numbers, computed on demand, are timed
+separately.
 
     python benchmarks/bench_blending.py [--n 1000000]
 """
@@ -14,46 +19,50 @@ import argparse
 import time
 
 import numpy as np
+from _common import Row, alternate
 
-from flexdyn import slope_matrix
-from flexdyn.sensing.processing import gyro_processing
+from flexdyn import gyro_processing, slope_matrix
 
 
-def main(argv: list[str] | None = None) -> dict[str, float]:
+def main(argv: list[str] | None = None) -> list[Row]:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=1_000_000, help="number of layouts")
+    parser.add_argument("--runs", type=int, default=5)
     args = parser.parse_args(argv)
     rng = np.random.default_rng(2026)
     psi = rng.uniform(-0.2, 0.2, size=(args.n, 3, 2))
-    h = slope_matrix(psi)  # the loop gets its matrices for free
+    h = slope_matrix(psi)  # the peers get their matrices for free
 
-    runs = []
-    for _ in range(3):  # the first run also pays the first touch of fresh memory
-        t0 = time.perf_counter()
-        pf = gyro_processing(psi, on_singular="nan")
-        runs.append(time.perf_counter() - t0)
-    cold, batched = runs[0], min(runs)
-
+    med, last = alternate(
+        args.runs,
+        flexdyn=lambda: gyro_processing(psi, on_singular="nan"),
+        batched_inv=lambda: np.linalg.inv(h)[:, 0, :],
+    )
+    pf = last["flexdyn"]
+    n_loop = min(args.n, 200_000)  # the loop is timed on a fifth and scaled (it is linear)
     t0 = time.perf_counter()
-    loop_w = np.empty((args.n, 3))
-    for i in range(args.n):
+    loop_w = np.empty((n_loop, 3))
+    for i in range(n_loop):
         loop_w[i] = np.linalg.inv(h[i])[0]
-    loop = time.perf_counter() - t0
+    loop = (time.perf_counter() - t0) * args.n / n_loop
 
     t0 = time.perf_counter()
     cond = pf.condition_number
     t_cond = time.perf_counter() - t0
-    ok = ~np.isnan(pf.weights[:, 0])
-    err = float(np.max(np.abs(pf.weights[ok] - loop_w[ok]) / np.maximum(1, np.abs(loop_w[ok]))))
-    print(f"layouts: {args.n:,} (rejected as singular: {int((~ok).sum())})")
-    print(f"batched gyro_processing, best of 3:         {batched:8.3f} s (first run {cold:.3f} s)")
-    print(f"python loop of numpy.linalg.inv:            {loop:8.3f} s")
-    print(f"ratio loop/batched:                         {loop / batched:8.1f} x")
-    print(f"exact 2-norm condition numbers (lazy):      {t_cond:8.3f} s")
-    print(f"median condition number:                    {np.median(cond):8.3g}")
-    print(f"max relative difference of the weights:     {err:.2e}")
-    print(f"ratio loop/first batched run:               {loop / cold:8.1f} x")
-    return {"batched_s": batched, "loop_s": loop, "ratio": loop / batched}
+    ok = ~np.isnan(pf.weights[:n_loop, 0])
+    err = float(np.max(np.abs(pf.weights[:n_loop][ok] - loop_w[ok]) / np.maximum(1, np.abs(loop_w[ok]))))
+    err_b = float(np.nanmax(np.abs(pf.weights - last["batched_inv"])))
+    print(f"blending weights, {args.n:,} layouts (rejected as singular: {int(np.isnan(pf.weights[:, 0]).sum())}):")
+    rows = [
+        Row("blending, 10^6 layouts", "per-layout numpy.linalg.inv loop", med["flexdyn"], loop, 30.0,
+            f"loop timed on {n_loop:,} layouts and scaled; weights agree to {err:.1e}"),
+        Row("blending, 10^6 layouts", "batched numpy.linalg.inv", med["flexdyn"], med["batched_inv"], 3.0,
+            f"weights agree to {err_b:.1e}"),
+    ]
+    for r in rows:
+        print(r.line())
+    print(f"  exact 2-norm condition numbers (lazy): {t_cond:.3f} s; median {np.median(cond):.3g}")
+    return rows
 
 
 if __name__ == "__main__":

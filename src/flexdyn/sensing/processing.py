@@ -299,15 +299,52 @@ def gyro_processing(
         raise InputError("the slopes contain non-finite values")
     batch = s.shape[:-2]
     flat = s.reshape(-1, m * n)
-    comp = np.empty((m * n, flat.shape[0]))  # component-major: one contiguous row per slope
-    np.copyto(comp, flat.T)
-    out = np.empty(((n + 1) * m, flat.shape[0]))
+    total = flat.shape[0]
+    inv_flat = np.empty((total, n + 1, m))
+    norm2, inv_norm2, gain = np.empty(total), np.empty(total), np.empty(total)
+    # blocks of layouts: the temporaries of the cofactor formulas stay in the CPU cache and
+    # are reused, instead of a fresh 8 MB array per operation on a million layouts
+    for lo in range(0, total, _BLOCK):
+        hi = min(total, lo + _BLOCK)
+        comp = np.ascontiguousarray(flat[lo:hi].T)  # component-major: one row per slope
+        out = _cofactor_rows(comp, n)
+        inv_flat[lo:hi] = out.reshape(n + 1, m, -1).transpose(2, 0, 1)
+        # ||Psi||_F^2 = m + sum(slopes^2): the matrix itself is never built
+        with np.errstate(over="ignore", invalid="ignore"):  # near-singular: screened next
+            norm2[lo:hi] = m + np.einsum("ij,ij->j", comp, comp)
+            inv_norm2[lo:hi] = np.einsum("ij,ij->j", out, out)
+            gain[lo:hi] = np.einsum("ij,ij->j", out[:m], out[:m])
+    inv = inv_flat.reshape((*batch, n + 1, m))
+    return _finish(
+        None,
+        inv,
+        1,
+        None,
+        max_condition,
+        on_singular,
+        stations_m,
+        norm2.reshape(batch),
+        s,
+        inv_norm2.reshape(batch),
+        gain.reshape(batch),
+    )
+
+
+#: Layouts per block of the cofactor formulas (their temporaries fit in the CPU cache).
+_BLOCK = 1 << 14
+
+
+def _cofactor_rows(comp: FloatArray, n: int) -> FloatArray:
+    """Rows of the inverse of ``[1 | slopes]`` for ``n`` = 1 or 2 modes (theory §5.2),
+    component-major: ``comp`` is ``(m n, B)``, the result ``((n + 1) m, B)``."""
+    m = n + 1
+    out = np.empty(((n + 1) * m, comp.shape[1]))
     with np.errstate(divide="ignore", invalid="ignore"):
         if n == 1:
             a1, a2 = comp
             r = 1.0 / (a2 - a1)
             out[0], out[1], out[2], out[3] = a2, -a1, -1.0, 1.0
-        else:  # theory §5.2: P_i = cofactor / det, rows R_1, R_2 by differences
+        else:  # P_i = cofactor / det, rows R_1, R_2 by differences
             a1, b1, a2, b2, a3, b3 = comp
             np.subtract(a2 * b3, a3 * b2, out=out[0])
             np.subtract(a3 * b1, a1 * b3, out=out[1])
@@ -320,15 +357,7 @@ def gyro_processing(
             np.subtract(a1, a3, out=out[7])
             np.subtract(a2, a1, out=out[8])
         out *= r
-    inv = np.moveaxis(out.reshape(n + 1, m, -1), -1, 0).reshape((*batch, n + 1, m))
-    # ||Psi||_F^2 = m + sum(slopes^2): the matrix itself is never built
-    with np.errstate(over="ignore", invalid="ignore"):  # near-singular layouts: screened next
-        norm2 = (m + np.einsum("ij,ij->j", comp, comp)).reshape(batch)
-        inv_norm2 = np.einsum("ij,ij->j", out, out).reshape(batch)
-        gain = np.einsum("ij,ij->j", out[:m], out[:m]).reshape(batch)
-    return _finish(
-        None, inv, 1, None, max_condition, on_singular, stations_m, norm2, s, inv_norm2, gain
-    )
+    return out
 
 
 def noise_matrix(noise_cov: ArrayLike | None, m: int) -> FloatArray | None:
