@@ -1,43 +1,54 @@
 """Exact membrane-array responses and modes against python-control and cxroots, side by side.
 
-1. ``I_e(j omega)`` at 10^6 frequencies: the exact closed form (vectorised) versus
-   python-control evaluating a 20-mode truncated model (``StateSpace``, modal form)
-   at the same points.
+1. ``I_e(j omega)`` at 10^6 frequencies: the exact closed form versus the peer a user
+   would pick, python-control's 20-mode truncated model as a ``TransferFunction``
+   evaluated at the same points (median of 5 alternating runs; the ``StateSpace``
+   frequency response, much slower, is kept as information).
 2. The first 1,000 constrained and 1,000 unconstrained modes (bracketed, refined,
    certified by argument-principle counts, gains by contour integrals) versus
-   cxroots finding the first 20 constrained modes in a rectangle: time per root.
+   cxroots given the same function and its exact derivative, finding the first 20
+   constrained modes in a rectangle: time per root.
 
     python benchmarks/bench_membrane.py
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
 import math
 import time
+import warnings
 
+import control
 import numpy as np
+from _common import Row, alternate
 
-from flexdyn.app.vehicle import embedded_path, load_vehicle
+from flexdyn import load_vehicle
 
 
-def main() -> None:
-    sc = load_vehicle(embedded_path("hermes")).require_arrays().spacecraft("A")
+def main() -> list[Row]:
+    sc = load_vehicle("hermes").arrays.spacecraft("A")
     c20 = sc.modes("constrained", n=20)
     model = sc.truncated_inertance(c20, 20)
+    tf = control.tf(model)
     w = np.linspace(1e-3, 50.0, 1_000_000)
-    sc.inertance(1j * w[:10])
+    s = 1j * w
+    med, last = alternate(5, flexdyn=lambda: sc.inertance(s), tf=lambda: tf(s))
+    exact, approx = last["flexdyn"], np.ravel(last["tf"])
     t0 = time.perf_counter()
-    exact = sc.inertance(1j * w)
-    t_exact = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    approx = model(1j * w)
-    t_pc = time.perf_counter() - t0
-    print(f"frequency response at {w.size:,} points:")
-    print(f"  flexdyn exact closed form:           {t_exact:8.3f} s")
-    print(f"  python-control, 20-mode StateSpace:  {t_pc:8.3f} s")
-    print(f"  ratio python-control / flexdyn:      {t_pc / t_exact:8.1f} x")
-    rel = np.abs(np.ravel(approx) - exact) / np.abs(exact)
-    print(f"  (the truncated model's median relative error over 0-50 rad/s: {np.median(rel):.1e})")
+    model(s[:100_000])
+    t_ss = (time.perf_counter() - t0) * 10
+    rel = np.abs(approx - exact) / np.abs(exact)
+    print("exact inertance at 1,000,000 points of the j omega axis:")
+    rows = [
+        Row("inertance, 10^6 points", "python-control 20-mode TransferFunction", med["flexdyn"],
+            med["tf"], 5.0, f"the truncated model's median relative error {np.median(rel):.1e}"),
+        Row("inertance, 10^6 points", "python-control 20-mode StateSpace (info)", med["flexdyn"],
+            t_ss, None, "timed on 10^5 points and scaled"),
+    ]
+    for r in rows:
+        print(r.line())
 
     t0 = time.perf_counter()
     c = sc.modes("constrained", n=1000)
@@ -50,8 +61,8 @@ def main() -> None:
     try:
         import cxroots
     except ImportError:
-        print("cxroots not installed (pip install cxroots): comparison skipped")
-        return
+        print("cxroots not installed (pip install 'flexdyn[bench]'): comparison skipped")
+        return rows
     spacing = math.pi / sc.transit_time_s
     top = c.omega_rad_s[19] + 0.5 * spacing
     # asymmetric in Re s: every root lies on Re s = 0, and cxroots fails when one of its
@@ -61,7 +72,17 @@ def main() -> None:
         rect = cxroots.Rectangle([re_lo * spacing, re_hi * spacing], [0.5 * c.omega_rad_s[0], top])
         t0 = time.perf_counter()
         try:
-            found = rect.roots(lambda s: sc.pole_function(np.asarray(s, dtype=complex)))
+            # cxroots prints its subdivision retries and scipy's quadrature warnings: muted
+            with (
+                contextlib.redirect_stdout(io.StringIO()),
+                contextlib.redirect_stderr(io.StringIO()),
+                warnings.catch_warnings(),
+            ):
+                warnings.simplefilter("ignore")
+                found = rect.roots(
+                    lambda z: sc.pole_function(np.asarray(z, dtype=complex), "none"),
+                    lambda z: sc.pole_function_derivative(np.asarray(z, dtype=complex))[1],
+                )
         except RuntimeError as exc:
             print(f"cxroots failed on {rect}: {str(exc).splitlines()[0]}")
             continue
@@ -73,8 +94,13 @@ def main() -> None:
             f"cxroots, first 20 C-modes in a rectangle: {n_cx} roots in {t_cx:.2f} s = "
             f"{t_cx / max(n_cx, 1):.3f} s per root (max difference to flexdyn {match:.1e} rad/s)"
         )
-        print(f"time per root, cxroots / flexdyn: {(t_cx / max(n_cx, 1)) / (t_ours / 2000):.0f} x")
+        rows.append(
+            Row("modes, per root", "cxroots (function and exact derivative)", t_ours / 2000,
+                t_cx / max(n_cx, 1), None, f"{n_cx} roots found by cxroots")
+        )
+        print(rows[-1].line())
         break
+    return rows
 
 
 if __name__ == "__main__":

@@ -1,10 +1,12 @@
-"""Monte Carlo of slope errors and pitch-loop root loci, against per-item peers in one process.
+"""Monte Carlo of slope errors: one batched ``monte_carlo`` call against its peers.
 
-1. 10^6 random +-50 % slope-error sets: one batched ``monte_carlo`` call versus a Python
-   loop that inverts each assumed slope matrix with ``numpy.linalg.inv``.
-2. Root locus over 500 gains: ``PitchLoop.root_locus`` (eigenvalues, branch tracking,
-   adaptive refinement, crossing bisection) versus python-control's ``root_locus_map``
-   (eigenvalue sets only, no tracking) on the same state-space system and gains.
+10^6 random +-50 % slope-error sets, same samples, same outputs kept (the bound
+``max_j |dphi_pj|`` per sample), median of 5 alternating runs for the batched peer:
+
+- the fairest peer: batched ``numpy.linalg.inv`` of the ``(10^6, 3, 3)`` stack of assumed
+  slope matrices, then the display errors by ``einsum`` (what a NumPy user writes);
+- a per-sample Python loop of ``numpy.linalg.inv`` (information: the MATLAB-style script),
+  timed on a tenth of the samples and scaled.
 
     python benchmarks/bench_modal_errors.py [--samples 1000000]
 """
@@ -14,66 +16,52 @@ from __future__ import annotations
 import argparse
 import time
 
-import control
 import numpy as np
+from _common import Row, alternate
 
-from flexdyn import PitchLoop
-from flexdyn.app.vehicle import load_vehicle
-from flexdyn.sensing.error_bounds import monte_carlo
+from flexdyn import load_vehicle, monte_carlo
 
 
-def main(argv: list[str] | None = None) -> dict[str, float]:
+def main(argv: list[str] | None = None) -> list[Row]:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--samples", type=int, default=1_000_000)
-    parser.add_argument("--gains", type=int, default=500)
     args = parser.parse_args(argv)
-    v = load_vehicle()
+    v = load_vehicle("booster")
     psi = v.modes.slopes_at(np.asarray(v.stations_m))
     nose = v.modes.slopes_at(v.nose_station_m)
+    errors = monte_carlo(psi, nose, n_samples=args.samples, spread=0.5, seed=1,
+                         keep_samples=True).errors
+    assert errors is not None
 
-    runs = []
-    for _ in range(2):
-        t0 = time.perf_counter()
-        mc = monte_carlo(psi, nose, n_samples=args.samples, spread=0.5, seed=1, keep_samples=True)
-        runs.append(time.perf_counter() - t0)
-    batched = min(runs)
-    assert mc.errors is not None
+    def batched_numpy() -> np.ndarray:
+        h = np.concatenate([np.ones((args.samples, 3, 1)), psi * (1 + errors)], axis=2)
+        p_hat = np.linalg.inv(h)[:, 0, :]
+        return np.max(np.abs(np.einsum("ki,ij->kj", p_hat, psi) / nose), axis=1)
+
+    med, last = alternate(
+        5,
+        flexdyn=lambda: monte_carlo(psi, nose, n_samples=args.samples, spread=0.5, seed=1),
+        numpy=batched_numpy,
+    )
+    n_loop = max(1, args.samples // 10)
     t0 = time.perf_counter()
-    bound = np.empty(args.samples)
+    bound = np.empty(n_loop)
     ones = np.ones((3, 1))
-    for k in range(args.samples):
-        p_hat = np.linalg.inv(np.hstack([ones, psi * (1 + mc.errors[k])]))[0]
+    for k in range(n_loop):
+        p_hat = np.linalg.inv(np.hstack([ones, psi * (1 + errors[k])]))[0]
         bound[k] = np.max(np.abs((p_hat @ psi) / nose))
-    loop = time.perf_counter() - t0
-    diff = float(np.nanmax(np.abs(bound - mc.bound) / np.maximum(bound, 1e-300)))
-    print(f"Monte Carlo, {args.samples:,} samples (+-50 % uniform):")
-    print(f"  batched monte_carlo (best of 2):       {batched:8.3f} s")
-    print(f"  per-sample loop of numpy.linalg.inv:   {loop:8.3f} s")
-    print(f"  ratio:                                 {loop / batched:8.1f} x")
-    print(f"  max relative difference of the bound:  {diff:.1e}")
-
-    pl = PitchLoop(v.autopilot, (-0.00204, -0.00274))
-    gains = np.geomspace(1e-3, 50.0, args.gains)
-    sys = pl.open_loop()
-    t_ours, t_pc = [], []
-    for _ in range(3):
-        t0 = time.perf_counter()
-        rl = pl.root_locus(gains=gains)
-        t_ours.append(time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        pzd = control.root_locus_map(sys, gains=gains)
-        t_pc.append(time.perf_counter() - t0)
-    ours, pc = min(t_ours), min(t_pc)
-    print(f"Root locus, {args.gains} gains, 8 states:")
-    print(
-        f"  flexdyn PitchLoop.root_locus:          {ours * 1e3:8.1f} ms "
-        f"({rl.gains.size} gains after refinement, {len(rl.crossings)} crossings refined)"
-    )
-    print(
-        f"  python-control root_locus_map:         {pc * 1e3:8.1f} ms ({pzd.loci.shape[0]} gains)"
-    )
-    print(f"  ratio python-control / flexdyn:        {pc / ours:8.2f} x")
-    return {"mc_ratio": loop / batched, "rl_ratio": pc / ours}
+    loop = (time.perf_counter() - t0) * args.samples / n_loop
+    ours = last["flexdyn"].bound
+    diff = float(np.nanmax(np.abs(last["numpy"] - ours) / np.maximum(ours, 1e-300)))
+    rows = [
+        Row("Monte Carlo, 10^6 slope-error sets", "batched numpy.linalg.inv", med["flexdyn"],
+            med["numpy"], None, f"bounds agree to {diff:.1e}"),
+        Row("Monte Carlo, 10^6 slope-error sets", "per-sample numpy.linalg.inv loop (info)",
+            med["flexdyn"], loop, None, f"loop timed on {n_loop:,} samples and scaled"),
+    ]
+    for r in rows:
+        print(r.line())
+    return rows
 
 
 if __name__ == "__main__":

@@ -1,10 +1,17 @@
-"""One hour of simulated flight with 10 flexible modes: flexdyn's event-stepped simulation
-versus python-control.
+"""One hour of the PWM attitude loop with 10 flexible modes: flexdyn's event-stepped simulation
+against python-control, side by side (median of 5 alternating runs).
 
-* flexdyn ``simulate``: quantised pulse widths (every pulse edge an event), saturation, delays.
-* python-control ``input_output_response`` on the same sampled-data loop written as a
-  discrete-time ``nlsys`` (plant by ZOH with the pulse average, saturation in the update).
-* python-control ``forced_response`` on its linearisation (``sampled_loop``).
+Peers, in the order a python-control user would reach for them:
+
+1. ``input_output_response`` on the same sampled-data loop written as a discrete ``nlsys``
+   with the same sampling instants, quantised pulse widths, saturation and sensor delay
+   (:func:`flexdyn.sim.pwm_loop.pwm_loop_nlsys`, its plant propagated by ``expm``): the
+   histories must agree to round-off, and they are compared.
+2. ``input_output_response`` integrating the continuous plant by its ODE solver through
+   the same pulse-width torque history (every pulse edge a breakpoint; open-loop replay
+   of the hour, the whole hour).
+3. ``forced_response`` on the loop's linearisation (information: no quantisation,
+   saturation or pulse edges).
 
     python benchmarks/bench_simulation.py
 """
@@ -15,96 +22,92 @@ import time
 
 import control
 import numpy as np
+from _common import Row, alternate
 
-from flexdyn.app.vehicle import embedded_path, load_vehicle
-from flexdyn.control.attitude import AttitudeParameters
-from flexdyn.sim.attitude import ModalPlant, SimulationSettings, simulate
+from flexdyn import AttitudeParameters, ModalPlant, SimulationSettings, load_vehicle, simulate
+from flexdyn.sim.pwm_loop import pwm_loop_nlsys, thruster_input
 from flexdyn.sim.study import sampled_loop
 
 PARAMS = AttitudeParameters(57.2958, 0.25, 2.5, 105.0, 10.0, 0.05, 127.0, 0.0542327)
 
 
-def main() -> None:
-    d = load_vehicle(embedded_path("hermes")).require_arrays()
+def main() -> list[Row]:
+    d = load_vehicle("hermes").arrays
     plant = ModalPlant.from_spacecraft(d.spacecraft("C"), 10, accel_xy_m=d.accelerometer_xy_m)
     s = SimulationSettings(
         duration_s=3600.0, pulse_start_s=1.0, pulse_width_s=0.5, pulse_spacing_s=5.0
     )
-    t0 = time.perf_counter()
     res = simulate(plant, PARAMS, s)
-    t_ours = time.perf_counter() - t0
     n = res.t_s.size
-    print(f"flexdyn simulate, {s.duration_s:.0f} s, 10 modes, {n:,} samples: {t_ours:.2f} s")
+    sys_nl = pwm_loop_nlsys(plant, PARAMS, s)
+    thr = thruster_input(s, plant, n)
+    med, last = alternate(
+        5,
+        flexdyn=lambda: simulate(plant, PARAMS, s),
+        nlsys=lambda: control.input_output_response(sys_nl, T=res.t_s, U=thr),
+    )
+    out = last["nlsys"]
+    agree = float(np.max(np.abs(out.outputs[0] - res.theta_rad)) / np.abs(res.theta_rad).max())
+    print(f"one hour, 10 modes, {n:,} samples, PWM with {s.pwm_levels} levels, 4 thruster pulses:")
+    rows = [
+        Row(
+            "simulation, 1 h PWM loop",
+            "python-control discrete nlsys (same loop)",
+            med["flexdyn"],
+            med["nlsys"],
+            3.0,
+            f"attitude histories agree to {agree:.1e} of the peak",
+        ),
+    ]
+    print(rows[-1].line())
 
-    dt = s.sample_s
-    a, b, c, dd = plant.matrices()
-    pd = control.c2d(control.ss(a, b[:, None], c, dd[:, None]), dt, method="zoh")
-    phi, gam = np.asarray(pd.A), np.asarray(pd.B).ravel()
-    c2 = 2.0 / dt
-    den0 = PARAMS.acea_tau_s * c2 + PARAMS.acea_ratio
-    b0 = PARAMS.acea_gain * (PARAMS.acea_tau_s * c2 + 1) / den0
-    b1 = PARAMS.acea_gain * (1 - PARAMS.acea_tau_s * c2) / den0
-    a1 = (PARAMS.acea_ratio - PARAMS.acea_tau_s * c2) / den0
-    nx = phi.shape[0]
+    # the ODE route through the hour's torque history (the flexdyn run's own pulses)
+    a, b, c, _ = plant.matrices()
     kt = PARAMS.wheel_gain_nm_per_v * PARAMS.pwm_gain_v_per_bit
-
-    def update(t, x, u, params):
-        xp, th_prev, e_prev, y_prev = x[:nx], x[nx], x[nx + 1], x[nx + 2]
-        err = -PARAMS.sensor_gain * th_prev
-        y = b0 * err + b1 * e_prev - a1 * y_prev
-        cmd = np.clip(y, -PARAMS.pwm_max_bits, PARAMS.pwm_max_bits)
-        xn = phi @ xp + gam * (kt * cmd + u[0])
-        return np.concatenate([xn, [c[0] @ xp, err, y]])
-
-    def output(t, x, u, params):
-        return np.array([c[0] @ x[:nx]])
-
-    sys_nl = control.nlsys(update, output, states=nx + 3, inputs=1, outputs=1, dt=dt)
-    thr = np.zeros(n)
-    for i in range(s.n_pulses):
-        k0 = round((s.pulse_start_s + i * s.pulse_spacing_s) / dt)
-        thr[k0 : k0 + 2] = s.thruster_torque_nm
+    dt = s.sample_s
+    width = np.minimum(np.abs(res.torque_nm) / (kt * PARAMS.pwm_max_bits), 1.0) * dt
+    on = np.sign(res.torque_nm) * kt * PARAMS.pwm_max_bits
+    k = np.arange(n)
+    edges = np.ravel(np.column_stack([k * dt, k * dt + width]))
+    torques = np.ravel(np.column_stack([on, np.zeros(n)])) + np.repeat(thr, 2)
+    tt = np.unique(np.concatenate([edges, np.maximum(edges - 1e-7, 0.0), [s.duration_s - dt]]))
+    idx = np.clip(np.searchsorted(edges, tt, side="right") - 1, 0, torques.size - 1)
+    plant_ss = control.ss(a, b[:, None], c[:1], 0.0)
     t0 = time.perf_counter()
-    out = control.input_output_response(sys_nl, T=res.t_s, U=thr)
-    t_io = time.perf_counter() - t0
+    ode = control.input_output_response(plant_ss, T=tt, U=torques[idx])
+    t_ode = time.perf_counter() - t0
+    back = np.interp(res.t_s, tt, np.ravel(ode.outputs))
+    first = res.t_s <= 100.0  # open loop, the rigid mode integrates any difference: 100 s
+    ode_err = float(np.max(np.abs(back - res.theta_rad)[first]) / np.abs(res.theta_rad).max())
+    rows.append(
+        Row(
+            "simulation, 1 h PWM loop",
+            "python-control ODE through the pulse edges",
+            med["flexdyn"],
+            t_ode,
+            100.0,
+            f"open-loop replay, default solver tolerances; over the first 100 s the "
+            f"attitude is within {ode_err:.1e} of the peak",
+        )
+    )
+    print(rows[-1].line())
+
     lin = sampled_loop(plant, PARAMS, s)
     t0 = time.perf_counter()
-    fr = control.forced_response(lin, T=res.t_s, U=thr)
+    control.forced_response(lin, T=res.t_s, U=thr)
     t_fr = time.perf_counter() - t0
-    diff = np.max(np.abs(out.outputs - res.theta_rad)) / np.abs(res.theta_rad).max()
-    print(
-        f"python-control input_output_response (discrete nlsys): {t_io:.2f} s "
-        f"-> ratio {t_io / t_ours:.1f} x (histories agree to {diff:.1e} of the peak: PWM pulses vs average)"
+    rows.append(
+        Row(
+            "simulation, 1 h PWM loop",
+            "python-control forced_response, linearised (info)",
+            med["flexdyn"],
+            t_fr,
+            None,
+            "no quantisation, saturation or pulse edges",
+        )
     )
-    print(
-        f"python-control forced_response on the linear loop:    {t_fr:.2f} s "
-        f"-> ratio {t_fr / t_ours:.2f} x (linear only: no quantisation, saturation or pulse edges)"
-    )
-    del fr
-    # the ODE route: python-control integrating the continuous plant through the same
-    # pulse-width torque history (every pulse edge a breakpoint), i.e. open-loop replay
-    edges, torques = [0.0], []
-    for k in range(n):
-        w = min(abs(res.torque_nm[k]) / (kt * PARAMS.pwm_max_bits), 1.0) * dt
-        on = np.sign(res.torque_nm[k]) * kt * PARAMS.pwm_max_bits
-        edges += [k * dt + w, (k + 1) * dt]
-        torques += [on, 0.0]
-    te = np.array(edges)
-    tv = np.array(torques)
-    horizon = 900.0  # the first 15 minutes only: the ODE route is slow
-    tt = np.unique(np.concatenate([te, np.maximum(te - 1e-7, 0.0)]))
-    tt = tt[tt <= horizon]
-    k = np.clip(np.searchsorted(te, tt, side="right") - 1, 0, tv.size - 1)
-    uu = tv[k]
-    t0 = time.perf_counter()
-    control.input_output_response(control.ss(a, b[:, None], c[:1], 0.0), T=tt, U=uu)
-    t_ode = time.perf_counter() - t0
-    frac = tt[-1] / 3600.0
-    print(
-        f"python-control input_output_response, continuous plant by ODE solver through the pulses: "
-        f"{t_ode:.2f} s for {tt[-1]:.0f} s simulated -> about {t_ode / frac:.2f} s per hour, "
-        f"ratio {t_ode / frac / t_ours:.0f} x"
-    )
+    print(rows[-1].line())
+    return rows
 
 
 if __name__ == "__main__":

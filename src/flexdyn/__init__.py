@@ -114,7 +114,7 @@ _WHERE = {
     "Margins": "flexdyn.control.frequency",
     "MembraneArray": "flexdyn.structures.membrane",
     "ModalModel": "flexdyn.structures.modal",
-    "ModalPlant": "flexdyn.sim.attitude",
+    "ModalPlant": "flexdyn.sim.plant",
     "ModalSchedule": "flexdyn.sensing.schedule",
     "ModeSet": "flexdyn.structures.modes",
     "ModifiedSpacecraft": "flexdyn.control.feedback",
@@ -228,7 +228,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         slope_matrix,
     )
     from flexdyn.sensing.schedule import ModalSchedule
-    from flexdyn.sim.attitude import ModalPlant, SimulationResult, SimulationSettings, simulate
+    from flexdyn.sim.attitude import SimulationResult, SimulationSettings, simulate
     from flexdyn.sim.extraction import ExtractionComparison, compare_extraction
     from flexdyn.sim.identify import identify_modes
     from flexdyn.sim.limit_cycle import (
@@ -237,6 +237,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         detect_limit_cycle,
         predict_limit_cycles,
     )
+    from flexdyn.sim.plant import ModalPlant
     from flexdyn.sim.study import Experiment, run_experiment
     from flexdyn.structures.beam import Beam, LumpedMass, Spring
     from flexdyn.structures.beam_modes import BeamModes

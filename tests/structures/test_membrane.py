@@ -434,3 +434,18 @@ def test_axis_form_equals_the_general_closed_form(case, damped):
     # far up, the phase a l omega is ~1e4-1e5 rad: both forms lose ~eps * phase to it
     assert np.median(rel[~low]) < 1e-11
     np.testing.assert_array_equal(arr.inertance(1j * w), np.asarray(fast, dtype=complex))
+
+
+@pytest.mark.parametrize("case", ["A", "C", "D", "E"])
+def test_denominator_derivative_is_exact(case):
+    """dDelta/ds against a five-point stencil (error ~h^4) and the value against the scaled form."""
+    from flexdyn.app.vehicle import embedded_path, load_vehicle
+
+    sc = load_vehicle(embedded_path("hermes")).require_arrays().spacecraft(case)
+    s = np.array([0.3 + 1.1j, -0.2 + 4.0j, 0.05 + 9.3j, 1.0 + 0.5j, 2.0j])
+    f, df = sc.pole_function_derivative(s)
+    np.testing.assert_allclose(f, sc.pole_function(s, "none"), rtol=1e-13)
+    h = 1e-3
+    g = lambda z: sc.pole_function(z, "none")  # noqa: E731
+    stencil = (-g(s + 2 * h) + 8 * g(s + h) - 8 * g(s - h) + g(s - 2 * h)) / (12 * h)
+    np.testing.assert_allclose(df, stencil, rtol=1e-9)

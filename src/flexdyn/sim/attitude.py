@@ -24,181 +24,21 @@ import io
 import itertools
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
-from functools import lru_cache
+from dataclasses import dataclass, field
 from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.linalg import expm
 
 from flexdyn.control.attitude import AttitudeParameters
 from flexdyn.control.filters import Butterworth, DiscreteFilter
 from flexdyn.display import Displayable
 from flexdyn.exceptions import ConvergenceError, InputError
-from flexdyn.structures.membrane import MembraneArray
-from flexdyn.structures.spacecraft import Spacecraft
+from flexdyn.sim.plant import ModalPlant
 
-__all__ = ["ModalPlant", "SimulationResult", "SimulationSettings", "simulate"]
+__all__ = ["ModalPlant", "SimulationResult", "SimulationSettings", "acea_coefficients", "simulate"]
 
 FloatArray = NDArray[np.float64]
-
-
-@dataclass(frozen=True, eq=False)
-class ModalPlant:
-    """The truncated modal model the simulation integrates (SI).
-
-    Attributes
-    ----------
-    inertia_kg_m2 : float
-        Rigid inertia ``I``.
-    omega_rad_s, gain_k, gain_d, damping_ratio : ndarray, shape (N,)
-        U-mode frequencies, attitude gains ``k_n``, tip-acceleration gains ``d_n``, modal damping.
-    accel_x_m : float
-        Chordwise position of the accelerometer (``A = -x (theta + alpha)''``).
-    gain_d_rate : ndarray, shape (N,), optional
-        The damped part of the acceleration expansion (zero without damping): the
-        accelerometer's ``R(y, s)/I_e(s) = (1/I) [1 + sum (d_n s^2 + e_n s)/D_n(s)]``,
-        ``D_n = s^2 + 2 zeta_n w_n s + w_n^2``, whose ``d_n, e_n`` come from the complex
-        residue at the damped root (see :meth:`from_spacecraft`).
-    attitude_gains : ndarray, shape (2, N), optional
-        ``(a_n, b_n)`` of the attitude expansion
-        ``theta/T = 1/(I s^2) + sum (a_n s + b_n)/(I D_n)`` from the complex residues of
-        ``1/I_e`` (``a_n = 0``, ``b_n = k_n`` without damping, the default).
-    omitted_error : float
-        Largest relative error of the truncated ``theta/T`` against the exact one up to
-        ``omitted_band_rad_s`` (points within 2 % of a resonance excluded).
-    omitted_band_rad_s : float
-    """
-
-    inertia_kg_m2: float
-    omega_rad_s: FloatArray
-    gain_k: FloatArray
-    gain_d: FloatArray
-    damping_ratio: FloatArray
-    accel_x_m: float
-    omitted_error: float = float("nan")
-    omitted_band_rad_s: float = float("nan")
-    gain_d_rate: FloatArray | None = None
-    attitude_gains: FloatArray | None = None
-
-    @classmethod
-    def from_spacecraft(
-        cls,
-        sc: Spacecraft,
-        n_modes: int,
-        *,
-        accel_xy_m: tuple[float, float],
-        damping_ratio: float | None = None,
-        band_rad_s: float | None = None,
-    ) -> ModalPlant:
-        """The first ``n_modes`` U-modes of an exact spacecraft model (gains by residues)."""
-        if n_modes < 1:
-            raise InputError("the simulation needs at least one flexible mode")
-        u = sc.modes("unconstrained", n=n_modes + 1)
-        arr = sc.appendages[0][0]
-        if not isinstance(arr, MembraneArray):
-            raise InputError("the simulation needs a membrane array")
-        i_tot = sc.rigid_inertia_kg_m2
-        x, y = accel_xy_m
-        w = u.omega_rad_s[:n_modes]
-        k = u.gains[:n_modes]
-        zeta = (
-            u.damping_ratio[:n_modes]
-            if damping_ratio is None
-            else np.full(n_modes, float(damping_ratio))
-        )
-        # the accelerometer sees R(y, s)/I_e(s), meromorphic with poles at the damped U-modes
-        # p_n; its expansion (R/I_e - 1/I)/s = sum c_n/(s - p_n) + conj, with the complex
-        # c_n = I R(y, p_n) Res(1/I_e, p_n)/p_n, gives per mode (d s^2 + e s)/D_n with
-        # d = 2 Re c_n, e = -2 Re(c_n conj p_n). R is taken at the damped root: a C-mode
-        # lies close to each U-mode, so R(y, j w_n) (the undamped value) would be far off.
-        p = u.roots[:n_modes]
-        c_n = i_tot * arr.absolute_rotation(y, p) * sc.residues("unconstrained", p) / p
-        gain_d = np.asarray(2 * c_n.real, dtype=float)
-        gain_e = np.asarray(-2 * (c_n * np.conj(p)).real, dtype=float)
-        # attitude: (1/I_e - 1/I)/s^2 = sum rho_n/(s - p_n) + conj, rho_n = Res(1/I_e)/p_n^2
-        rho = sc.residues("unconstrained", p) / p**2
-        att = np.vstack([i_tot * 2 * rho.real, -i_tot * 2 * (rho * np.conj(p)).real])
-        if sc.undamped:  # exactly real: d_n = k_n R(y, j w_n), e_n = 0; a_n = 0, b_n = k_n
-            gain_d = np.asarray(k * arr.absolute_rotation(y, 1j * w).real, dtype=float)
-            gain_e = np.zeros(n_modes)
-            att = np.vstack([np.zeros(n_modes), k])
-        band = float(
-            band_rad_s if band_rad_s is not None else 0.5 * (w[-1] + u.omega_rad_s[n_modes])
-        )
-        plant = cls(
-            i_tot,
-            w,
-            k,
-            gain_d,
-            np.asarray(zeta, dtype=float),
-            float(x),
-            gain_d_rate=gain_e,
-            attitude_gains=np.asarray(att, dtype=float),
-        )
-        grid = np.linspace(1e-3, band, 4000)
-        res = np.concatenate([u.omega_rad_s, sc.modes("constrained", n=n_modes + 1).omega_rad_s])
-        far = np.all(np.abs(grid[:, None] / res[None, :] - 1) > 0.02, axis=1)
-        sj = np.asarray(1j * grid[far], dtype=np.complex128)
-        err = float(np.max(np.abs(plant.attitude(sj) / sc.attitude(sj) - 1)))
-        return replace(plant, omitted_error=err, omitted_band_rad_s=band)
-
-    @property
-    def n_modes(self) -> int:
-        """Number of flexible modes."""
-        return int(self.omega_rad_s.size)
-
-    def attitude(self, s: NDArray[np.complex128]) -> NDArray[np.complex128]:
-        """Truncated ``theta/T``."""
-        w, z = self.omega_rad_s, self.damping_ratio
-        a, b = self._attitude_gains()
-        den = s[None] ** 2 + 2 * z[:, None] * w[:, None] * s[None] + w[:, None] ** 2
-        modal = np.sum((a[:, None] * s[None] + b[:, None]) / den, axis=0)
-        return np.asarray((1 / s**2 + modal) / self.inertia_kg_m2)
-
-    def _attitude_gains(self) -> tuple[FloatArray, FloatArray]:
-        if self.attitude_gains is None:
-            return np.zeros(self.n_modes), self.gain_k
-        return self.attitude_gains[0], self.attitude_gains[1]
-
-    def acceleration(self, s: NDArray[np.complex128]) -> NDArray[np.complex128]:
-        """Truncated accelerometer response ``A/T = -x R(y, s)/I_e(s)``, (m/s^2)/(N m)."""
-        w, z = self.omega_rad_s, self.damping_ratio
-        e = self._rate_gains()
-        den = s[None] ** 2 + 2 * z[:, None] * w[:, None] * s[None] + w[:, None] ** 2
-        modal = np.sum((self.gain_d[:, None] * s[None] ** 2 + e[:, None] * s[None]) / den, axis=0)
-        return np.asarray(-self.accel_x_m * (1 + modal) / self.inertia_kg_m2)
-
-    def _rate_gains(self) -> FloatArray:
-        return np.zeros(self.n_modes) if self.gain_d_rate is None else self.gain_d_rate
-
-    def matrices(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-        """``A, B`` (torque input) and output rows ``C`` for ``[theta, A_tip]`` with feed-through ``D``."""
-        n = 2 + 2 * self.n_modes
-        a = np.zeros((n, n))
-        b = np.zeros(n)
-        c = np.zeros((2, n))
-        i = self.inertia_kg_m2
-        a[0, 1] = 1.0
-        b[1] = 1.0 / i
-        c[0, 0] = 1.0
-        for j in range(self.n_modes):  # block-diagonal modal form, one 2x2 block per mode
-            r = 2 + 2 * j
-            w, z = self.omega_rad_s[j], self.damping_ratio[j]
-            a[r, r + 1] = 1.0
-            a[r + 1, r] = -(w**2)
-            a[r + 1, r + 1] = -2 * z * w
-            b[r + 1] = self.gain_k[j] / i
-            a_j, b_j = (g[j] for g in self._attitude_gains())
-            c[0, r] = b_j / self.gain_k[j]
-            c[0, r + 1] = a_j / self.gain_k[j]
-            # (d s^2 + e s)/D = d - ((2 zeta w d - e) s + d w^2)/D, and Q_j/T = (k_j/I)/D
-            dj, ej, kj = self.gain_d[j], self._rate_gains()[j], self.gain_k[j]
-            c[1, r] = self.accel_x_m * dj * w**2 / kj
-            c[1, r + 1] = self.accel_x_m * (2 * z * w * dj - ej) / kj
-        d = np.array([0.0, -self.accel_x_m * (1 + self.gain_d.sum()) / i])
-        return a, b, c, d
 
 
 @dataclass(frozen=True)
@@ -390,7 +230,7 @@ class SimulationResult(Displayable):
         return table
 
 
-def _acea(params: AttitudeParameters, dt: float) -> tuple[float, float, float]:
+def acea_coefficients(params: AttitudeParameters, dt: float) -> tuple[float, float, float]:
     """Bilinear ``E(z) = (b0 + b1 z^-1)/(1 + a1 z^-1)`` of ``K_E (tau s + 1)/(tau s + n)``."""
     c = 2.0 / dt
     tau, n, ke = params.acea_tau_s, params.acea_ratio, params.acea_gain
@@ -423,22 +263,41 @@ def simulate(
     if not (dt > 0 and settings.duration_s > dt):
         raise InputError("need sample_s > 0 and duration_s longer than one sample")
     n_samples = round(settings.duration_s / dt)
-    a, b, c, d = plant.matrices()
+    a, _, c, d = plant.matrices()
     nx = a.shape[0]
-    aug = np.zeros((nx + 1, nx + 1))
-    aug[:nx, :nx] = a
-    aug[:nx, nx] = b
+    cache: dict[float, tuple[FloatArray, FloatArray]] = {}
 
-    @lru_cache(maxsize=4096)
-    def step(h_rounded: float) -> tuple[FloatArray, FloatArray]:
-        e = expm(aug * h_rounded)
-        return e[:nx, :nx], e[:nx, nx]
+    def propagator(h: float) -> tuple[FloatArray, FloatArray]:
+        key = round(h, 12)  # one propagator per distinct piece length (quantised widths)
+        pg = cache.get(key)
+        if pg is None:
+            pg = cache[key] = plant.propagator(key)
+        return pg
 
     def advance(x: FloatArray, torque: float, h: float) -> FloatArray:
         if h <= 0:
             return x
-        phi, gam = step(round(h, 12))
+        phi, gam = propagator(h)
         return phi @ x + gam * torque
+
+    # a whole sample of a pulse of width w then rest, fused into one step:
+    # x+ = Phi(dt) x + Phi(dt - w) Gamma(w) T_on + Gamma(dt - w) T_off
+    phi_dt = propagator(dt)[0]
+    fused: dict[float, tuple[FloatArray, FloatArray]] = {}
+
+    def sample_step(x: FloatArray, w: float, t_on: float, t_off: float) -> FloatArray:
+        key = round(w, 12)
+        g = fused.get(key)
+        if g is None:
+            p_rest, g_rest = propagator(dt - key) if key < dt else (np.eye(nx), np.zeros(nx))
+            g_on = propagator(key)[1] if key > 0 else np.zeros(nx)
+            g = fused[key] = (p_rest @ g_on, g_rest)
+        out = phi_dt @ x
+        if t_on:
+            out += g[0] * t_on
+        if t_off:
+            out += g[1] * t_off
+        return out
 
     # thruster schedule
     spacing = settings.pulse_spacing_s or (2 * math.pi / float(plant.omega_rad_s[0]))
@@ -468,12 +327,11 @@ def simulate(
             out.append((u1 - u0, settings.thruster_torque_nm if on else 0.0))
         return out
 
-    b0, b1, a1 = _acea(params, dt)
+    b0, b1, a1 = acea_coefficients(params, dt)
     filt: DiscreteFilter = Butterworth.from_time_constant(
         settings.filter_order, settings.filter_tau_s
     ).discrete(dt, settings.filter_method)  # type: ignore[arg-type]
     sos = filt.sos
-    zf = np.zeros((sos.shape[0], 2))
     n_delay_t = round(settings.ground_delay_s / dt)
     if abs(n_delay_t * dt - settings.ground_delay_s) > 1e-9:
         raise InputError(
@@ -486,83 +344,107 @@ def simulate(
 
     x = np.zeros(nx)
     x[0] = settings.initial_attitude_rad
-    hist_theta = np.zeros(n_samples)
-    hist_acc = np.zeros(n_samples)
     hist_u = np.zeros(n_samples)
     hist_tq = np.zeros(n_samples)
     hist_h = np.zeros(n_samples)
-    hist_q = np.zeros((n_samples, plant.n_modes))
     sat = np.zeros(n_samples, dtype=bool)
-    acc_buffer = np.zeros(n_delay_t + 1)
-    theta_buffer = np.zeros(sens_whole + 2)
+    # the controller runs on Python floats (a sample is a few dozen scalar operations; numpy
+    # calls on one-element values cost more than the arithmetic): ring buffers for the
+    # delays, the Butterworth's biquads unrolled, the noise drawn in one call (the same
+    # stream as one draw per sample)
+    noise = settings.sensor_noise_rad * rng.standard_normal(n_samples)
+    sections = [tuple(float(v) for v in row) for row in sos]
+    zst = [[0.0, 0.0] for _ in sections]
+    acc_ring = [0.0] * (n_delay_t + 1)
+    theta_ring = [0.0] * (sens_whole + 2)
+    n_acc, n_th = len(acc_ring), len(theta_ring)
+    c_theta, c_acc, d_acc = c[0], c[1], float(d[1])
+    gain_s, kbar, g_milli = params.sensor_gain, settings.ground_gain_bits_per_mg, settings.g_milli_m_s2
+    u_max = params.pwm_max_bits
+    kt_avg = params.wheel_gain_nm_per_v * params.pwm_gain_v_per_bit
+    tq_on = params.wheel_gain_nm_per_v * volt_max
+    levels, min_pulse = settings.pwm_levels, settings.min_pulse_s
+    tq_max, h_max = settings.wheel_torque_max_nm, settings.wheel_momentum_max_nms
     e_prev = 0.0
     y_prev = 0.0
     torque_prev = 0.0
     h_wheel = 0.0
+    hist_x = np.zeros((n_samples, nx))
+    hist_tp = np.zeros(n_samples)  # the torque of the last piece before each reading
+    need_acc = kbar != 0
     for k in range(n_samples):  # the controller is sequential by nature: one sample at a time
         t = k * dt
-        if not np.all(np.abs(x) < 1e100):  # an explosively unstable loop: say so, do not overflow
+        theta = float(c_theta @ x)
+        if not abs(theta) < 1e100 or (k % 64 == 0 and not np.all(np.abs(x) < 1e100)):
+            # an explosively unstable loop: say so, do not overflow
             raise ConvergenceError(
                 f"the simulated loop diverged at t = {t:g} s (states beyond 1e100): its linear "
                 "part is violently unstable; lower the inner-loop gain or change the delay"
             )
-        y_out = c @ x
-        theta = float(y_out[0])
-        acc = float(y_out[1] + d[1] * torque_prev)  # sampled just before the new torque
-        hist_theta[k], hist_acc[k] = theta, acc
-        hist_q[k] = x[2::2]
-        theta_buffer[1:] = theta_buffer[:-1]
-        theta_buffer[0] = theta
-        delayed = (1 - sens_frac) * theta_buffer[sens_whole] + sens_frac * theta_buffer[
-            sens_whole + 1
+        hist_x[k] = x
+        hist_tp[k] = torque_prev
+        # the accelerometer, sampled just before the new torque (only in the loop when fed back)
+        acc = float(c_acc @ x) + d_acc * torque_prev if need_acc else 0.0
+        pos = k % n_th  # theta_ring[(k - j) % n_th] is theta j samples ago
+        theta_ring[pos] = theta
+        delayed = (1 - sens_frac) * theta_ring[(k - sens_whole) % n_th] + sens_frac * theta_ring[
+            (k - sens_whole - 1) % n_th
         ]
-        meas = params.sensor_gain * (delayed + settings.sensor_noise_rad * rng.standard_normal())
-        err = -meas
+        err = -gain_s * (delayed + noise[k])
         y = b0 * err + b1 * e_prev - a1 * y_prev
         e_prev, y_prev = err, y
-        acc_f, zf = _sosfilt_step(sos, zf, acc / settings.g_milli_m_s2)
-        acc_buffer[1:] = acc_buffer[:-1]
-        acc_buffer[0] = acc_f
-        u = y + settings.ground_gain_bits_per_mg * acc_buffer[n_delay_t]
+        v = acc / g_milli
+        for zi, (s0, s1, s2, _, r1, r2) in zip(zst, sections, strict=True):
+            out = s0 * v + zi[0]
+            zi[0] = s1 * v - r1 * out + zi[1]
+            zi[1] = s2 * v - r2 * out
+            v = out
+        acc_ring[k % n_acc] = v
+        u = y + kbar * acc_ring[(k - n_delay_t) % n_acc]
         hist_u[k] = u
-        saturated = abs(u) > params.pwm_max_bits
-        u_sat = min(max(u, -params.pwm_max_bits), params.pwm_max_bits)
+        saturated = abs(u) > u_max
+        u_sat = min(max(u, -u_max), u_max)
         # modulator -> wheel torque pieces over this sample
         if settings.pwm_average:
-            pieces = [(dt, params.wheel_gain_nm_per_v * params.pwm_gain_v_per_bit * u_sat)]
+            pieces: tuple[tuple[float, float], ...] = ((dt, kt_avg * u_sat),)
         else:
-            width = abs(u_sat) / params.pwm_max_bits * dt
-            if settings.pwm_levels:
-                width = round(width / dt * settings.pwm_levels) * dt / settings.pwm_levels
-            if width < settings.min_pulse_s:
+            width = abs(u_sat) / u_max * dt
+            if levels:
+                width = round(width / dt * levels) * dt / levels
+            if width < min_pulse:
                 width = 0.0
-            tq = math.copysign(params.wheel_gain_nm_per_v * volt_max, u_sat)
-            pieces = [(width, tq), (dt - width, 0.0)]
+            pieces = ((width, math.copysign(tq_on, u_sat)), (dt - width, 0.0))
         tq_sum = 0.0
-        for h_piece, wheel_tq in pieces:
+        quiet = t >= excitation_end  # the usual case: no thruster in this sample
+        applied = [0.0, 0.0]
+        for i_piece, (h_piece, wheel_raw) in enumerate(pieces):
             if h_piece <= 0:
                 continue
-            wheel_tq = float(
-                np.clip(wheel_tq, -settings.wheel_torque_max_nm, settings.wheel_torque_max_nm)
-            )
-            if abs(wheel_tq) < abs(float(np.clip(wheel_tq, -np.inf, np.inf))) - 1e-15:
+            wheel_tq = min(max(wheel_raw, -tq_max), tq_max)
+            if abs(wheel_tq) < abs(wheel_raw) - 1e-15:
                 saturated = True
-            if abs(h_wheel - wheel_tq * h_piece) > settings.wheel_momentum_max_nms:
+            if abs(h_wheel - wheel_tq * h_piece) > h_max:
                 wheel_tq, saturated = 0.0, True  # wheel at its speed limit
             h_wheel -= wheel_tq * h_piece
             tq_sum += wheel_tq * h_piece
-            t_local = t
-            for h_sub, thr in thruster(
-                t_local, t_local + h_piece
-            ):  # thruster edges inside the piece
-                x = advance(x, wheel_tq + thr, h_sub)
-                torque_prev = wheel_tq + thr
+            applied[i_piece] = wheel_tq
+            if quiet:
+                torque_prev = wheel_tq
+            else:
+                for h_sub, thr in thruster(t, t + h_piece):  # thruster edges inside the piece
+                    x = advance(x, wheel_tq + thr, h_sub)
+                    torque_prev = wheel_tq + thr
             t += h_piece
+        if quiet:  # the whole sample in one step: pulse, then rest
+            x = sample_step(x, pieces[0][0], applied[0], applied[1])
         hist_tq[k] = tq_sum / dt
         hist_h[k] = h_wheel
         sat[k] = saturated
         if progress is not None and k % 500 == 0:
             progress(k, n_samples)
+    hist_theta = hist_x @ c_theta
+    hist_acc = hist_x @ c_acc + d_acc * hist_tp
+    hist_q = np.ascontiguousarray(hist_x[:, 2::2])
     return SimulationResult(
         t_s=np.asarray(dt * np.arange(n_samples), dtype=float),
         theta_rad=hist_theta,
@@ -576,16 +458,3 @@ def simulate(
         excitation_end_s=excitation_end,
         plant=plant,
     )
-
-
-def _sosfilt_step(sos: FloatArray, zi: FloatArray, x: float) -> tuple[float, FloatArray]:
-    """One sample through cascaded biquads (transposed direct form II), state ``(n_sections, 2)``."""
-    z = zi.copy()
-    y = x
-    for i in range(sos.shape[0]):  # a handful of sections
-        b0, b1, b2, _, a1, a2 = sos[i]
-        out = b0 * y + z[i, 0]
-        z[i, 0] = b1 * y - a1 * out + z[i, 1]
-        z[i, 1] = b2 * y - a2 * out
-        y = out
-    return y, z

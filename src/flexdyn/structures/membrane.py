@@ -305,6 +305,38 @@ class MembraneArray:
         num = self.norm * (blanket + m_r * pc["n_b"] + self.tip_mass_kg * pc["tip"])
         return num, pc["delta"]
 
+    def denominator_derivative(self, s: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
+        """``Delta(s)`` and ``dDelta/ds``, unscaled (``F = 1``), in closed form.
+
+        ``Delta = -(qP (eps z_t + z_r) C + (eps (qP)^2 + z_r z_t) S)`` with ``q = a s``,
+        ``C, S = cosh, sinh(a l s)``: every factor is a polynomial in ``s`` or a hyperbolic
+        function of it, so the derivative is exact (no difference quotient). For
+        ``|Re a l s|`` beyond a few hundred the unscaled values overflow: it is meant for
+        contours near the imaginary axis (e.g. a root finder given ``f`` and ``f'``).
+        """
+        sv = np.asarray(s, dtype=complex)
+        a, p, lgt = self.a_s_m, self.tension_n, self.length_m
+        k = 12.0 / self.width_m**2
+        lam = a * lgt * sv
+        sh, ch = np.sinh(lam), np.cosh(lam)
+        mt, kt, ct = self.tip_mass_kg, k * self.tip_spring_nm_rad, k * self.tip_damper_nms_rad
+        z_t, dz_t = mt * sv**2 + ct * sv + kt, 2 * mt * sv + ct
+        if self.rigid_root:
+            eps, z_r, dz_r = 0.0, np.ones_like(sv), np.zeros_like(sv)
+        else:
+            mr, kr, cr = (
+                self.root_mass_kg,
+                k * self.root_spring_nm_rad,
+                k * self.root_damper_nms_rad,
+            )
+            eps, z_r, dz_r = 1.0, mr * sv**2 + cr * sv + kr, 2 * mr * sv + cr
+        qp, dqp = a * p * sv, a * p
+        u, du = qp * (eps * z_t + z_r), dqp * (eps * z_t + z_r) + qp * (eps * dz_t + dz_r)
+        v, dv = eps * qp**2 + z_r * z_t, 2 * eps * qp * dqp + dz_r * z_t + z_r * dz_t
+        delta = -(u * ch + v * sh)
+        d_delta = -(du * ch + u * a * lgt * sh + dv * sh + v * a * lgt * ch)
+        return np.asarray(delta), np.asarray(d_delta)
+
     def inertance(self, s: ArrayLike) -> ComplexArray:
         """Driving-point dynamic inertia ``I_ae(s) = T / (s^2 theta)`` of one array, kg m^2.
 

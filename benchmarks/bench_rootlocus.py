@@ -1,0 +1,121 @@
+"""Root loci of the pitch loop against python-control, in time and in accuracy.
+
+Peer: python-control's ``root_locus_map`` on the same ``StateSpace`` and the same 500
+gains (what a python-control user calls; it returns the root sets only, no branch
+tracking, no crossings). flexdyn's ``PitchLoop.root_locus`` also tracks every branch,
+refines the grid where a branch moves fast and locates each imaginary-axis crossing.
+Median of 5 alternating runs.
+
+1. The booster's loop: 8 states (two bending modes).
+2. The same loop with 40 bending modes: 84 states. Here the roots are also checked at
+   10 gains against a 60-digit reference (mpmath: secant iteration on the loop's
+   characteristic function written as products of its blocks, started from each double
+   root), flexdyn's and python-control's (whose roots come from a degree-84 polynomial).
+
+    python benchmarks/bench_rootlocus.py
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import control
+import numpy as np
+from _common import Row, alternate
+
+from flexdyn import PitchLoop, PitchLoopParameters, load_vehicle
+from flexdyn.control.rootlocus import closed_loop_eigenvalues
+
+
+def forty_modes(p: PitchLoopParameters) -> tuple[PitchLoopParameters, tuple[float, ...]]:
+    """The booster's loop with 40 bending modes (frequencies 5 to 276 rad/s, 0.5 % damped)."""
+    j = np.arange(1, 41)
+    params = replace(
+        p,
+        omega_rad_s=tuple(5.039 + 6.95 * (j - 1)),
+        damping_ratio=(0.005,) * 40,
+        force_coefficients=tuple(26.355 / j),
+        inertia_coefficients=tuple(0.044 / j),
+    )
+    return params, tuple(((-1.0) ** j) * 0.0025 / j)
+
+
+def reference_roots(params: PitchLoopParameters, a: tuple[float, ...], x: float,
+                    start: np.ndarray) -> np.ndarray:
+    """The closed-loop roots at gain ``x`` to 60 digits (mpmath), one from each start."""
+    import mpmath
+
+    mpmath.mp.dps = 60
+    mp = mpmath.mpf
+    w, z = [mp(v) for v in params.omega_rad_s], [mp(v) for v in params.damping_ratio]
+    k1, k2 = [mp(v) for v in params.force_coefficients], [mp(v) for v in params.inertia_coefficients]
+    wf, ws = mp(params.filter_break_rad_s), mp(params.servo_break_rad_s)
+
+    def parts(s: object) -> tuple[object, object]:
+        q = [s**2 + 2 * zj * wj * s + wj**2 for wj, zj in zip(w, z, strict=True)]
+        prod = mpmath.fprod(q)
+        bend = mpmath.fsum(mp(a[k]) * (k1[k] + k2[k] * s**2) * prod / q[k] for k in range(len(q)))
+        den = (s + wf) * (s + ws) * s**2 * prod
+        num = mp(params.attitude_gain) * (1 + mp(params.rate_ratio_s) * s) * wf * ws * (
+            mp(params.control_effectiveness) * prod + s**2 * bend
+        )
+        return den, mp(x) * num
+
+    out = []
+    for z0 in start:
+        d0, n0 = parts(mpmath.mpc(z0))
+        scale = abs(d0) + abs(n0)
+        root = mpmath.findroot(lambda s, scale=scale: sum(parts(s)) / scale, mpmath.mpc(z0),
+                               solver="secant", tol=1e-80, verify=False, maxsteps=60)
+        out.append(complex(root))
+    return np.array(out)
+
+
+def main() -> list[Row]:
+    booster = load_vehicle("booster").autopilot
+    gains = np.geomspace(1e-3, 50.0, 500)
+    rows = []
+    for label, params, a in (
+        ("root locus, 500 gains, 8 states", booster, (-0.00204, -0.00274)),
+        ("root locus, 500 gains, 84 states", *forty_modes(booster)),
+    ):
+        loop = PitchLoop(params, a)
+        sys = loop.open_loop()
+        med, last = alternate(
+            5,
+            flexdyn=lambda loop=loop: loop.root_locus(gains=gains),
+            pc=lambda sys=sys: control.root_locus_map(sys, gains=gains),
+        )
+        rl, pz = last["flexdyn"], last["pc"]
+        note = f"{rl.gains.size} gains after refinement, {len(rl.crossings)} crossings refined"
+        goal = 20.0 if params.n_modes == 2 else 5.0
+        rows.append(Row(label, "python-control root_locus_map", med["flexdyn"], med["pc"], goal, note))
+        print(rows[-1].line())
+        if params.n_modes == 2:
+            continue
+        try:
+            import mpmath  # noqa: F401
+        except ImportError:
+            print("  mpmath not installed (pip install 'flexdyn[bench]'): accuracy check skipped")
+            continue
+        am, bv, cv = loop.matrices()
+        worst_f = worst_pc = 0.0
+        spurious = []
+        for i in np.linspace(0, gains.size - 1, 10).astype(int):
+            ours = closed_loop_eigenvalues(am, bv, cv, [gains[i]])[0]
+            ref = reference_roots(params, a, float(gains[i]), ours)
+            worst_f = max(worst_f, float(np.max(np.abs(ours - ref) / np.abs(ref))))
+            theirs = np.asarray(pz.loci[i])
+            nearest = ref[np.argmin(np.abs(theirs[:, None] - ref[None, :]), axis=1)]
+            worst_pc = max(worst_pc, float(np.max(np.abs(theirs - nearest) / np.abs(nearest))))
+            spurious.append(int(np.sum(theirs.real > 1e-9)) - int(np.sum(ref.real > 1e-9)))
+        print(
+            f"  accuracy at 10 gains against a 60-digit reference: flexdyn's roots within "
+            f"{worst_f:.1e} (relative), python-control's within {worst_pc:.0%}; python-control "
+            f"shows {min(spurious)}-{max(spurious)} spurious unstable roots"
+        )
+    return rows
+
+
+if __name__ == "__main__":
+    main()
