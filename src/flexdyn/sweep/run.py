@@ -223,33 +223,41 @@ def run_sweep(
     if stop_after is not None:
         todo = todo[:stop_after]
     try:
-        import pyarrow  # noqa: F401
+        import pyarrow.parquet  # noqa: F401  (before the workers start: they inherit it)
 
         parquet = True
     except ImportError:
         parquet = False
     computed = []
 
-    def finish(result: dict[str, Any]) -> None:
-        _write_chunk(out, study, result, parquet)
-        computed.append(result["chunk"])
+    def finish(chunk: int) -> None:
+        computed.append(chunk)
         if progress is not None:
             progress(len(computed) + len(done), study.n_chunks)
 
     if scheduler is not None:
         for res in _dask_results(study, todo, scheduler):
-            finish(res)
+            _write_chunk(out, study, res, parquet)
+            finish(res["chunk"])
     elif workers <= 1:
         for k in todo:
-            finish(evaluate_chunk(study, k))
+            finish(_evaluate_and_write(study, k, out, parquet))
     else:
+        # each worker writes its own chunks (atomically, by rename): no result crosses
+        # back to this process and the writes run in parallel with the evaluations
         with ProcessPoolExecutor(
             max_workers=workers, initializer=_die_with_parent, initargs=(os.getpid(),)
         ) as pool:
-            futures = [pool.submit(evaluate_chunk, study, k) for k in todo]
+            futures = [pool.submit(_evaluate_and_write, study, k, out, parquet) for k in todo]
             for fut in as_completed(futures):
                 finish(fut.result())
     return SweepResult(out, study.n_chunks, tuple(sorted(computed)), tuple(sorted(done)))
+
+
+def _evaluate_and_write(study: Study, k: int, out: Path, parquet: bool) -> int:
+    """Evaluate chunk ``k`` and write its file; returns ``k``."""
+    _write_chunk(out, study, evaluate_chunk(study, k), parquet)
+    return k
 
 
 def _die_with_parent(parent: int) -> None:
