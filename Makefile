@@ -62,8 +62,14 @@ test: lint typecheck pytest docs
 fuzz: $(VENV)/.installed-test
 	$(VENV)/bin/pytest -m fuzz tests/app/test_properties.py
 
-bench: $(VENV)/.installed-test
-	for f in benchmarks/bench_*.py; do $(PY) $$f || exit 1; done
+$(VENV)/.installed-bench: $(VENV)/.installed-test
+	$(PY) -m pip install --quiet -e '.[test,distributed,bench]'
+	touch $@
+
+# Side-by-side timings against the fairest peers (cxroots and mpmath from the bench extra):
+# every job's ratio with its goal beside it, in one table at the end. Not part of `make test`.
+bench: $(VENV)/.installed-bench
+	$(PY) benchmarks/run_all.py
 
 clean:
 	rm -rf $(VENV) $(OUT) .pytest_cache .mypy_cache .ruff_cache docs/_build docs/api docs/auto_tutorials docs/_generated

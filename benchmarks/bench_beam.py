@@ -1,9 +1,13 @@
-"""First 10 modes of 2,000- and 20,000-element beams versus dense scipy.linalg.eigh; placement search.
+"""Ten modes of a free-free beam: accuracy per second; then the sensor-placement search.
 
-Dense matrices of the 20,000-element beam (40,002 DOFs, two 12.8 GB arrays) do not
-fit on a 24 GiB machine; at that mesh the first mode's round-off in double
-precision is about 1, which flexdyn detects and refuses. The placement search
-scores all 3-station combinations of a 200-station grid (1,313,400 layouts).
+1. Accuracy per second. The exact free-free roots ``cos(bL) cosh(bL) = 1`` are the
+   reference. flexdyn's hierarchical elements (8 elements of order 14, deflated
+   flexibility) against scipy's ``eigsh`` in shift-invert mode (the peer a user would
+   pick) on the cubic-element matrices of ever finer meshes, the same matrices flexdyn's
+   own cubic path solves: the cubic element's round-off grows like ``N^4`` (its best
+   mesh stops near 1e-5 on ten modes), so the goal is that flexdyn reaches 1e-10 faster
+   than any cubic mesh reaches 1e-6.
+2. The placement search scores all 3-station combinations of a 200-station grid.
 
     python benchmarks/bench_beam.py
 """
@@ -13,49 +17,67 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from scipy.linalg import eigh
+from _common import Row
 
 from flexdyn.app.vehicle import load_vehicle
-from flexdyn.exceptions import ConvergenceError
 from flexdyn.sensing.placement import place_sensors
 from flexdyn.structures.beam import Beam
 
+#: roots of cos(bL) cosh(bL) = 1 (free-free), first ten
+FREE = np.array([4.730040744862704, 7.853204624095838, 10.995607838001671, 14.137165491257464,
+                 17.278759657399480, 20.420352245626059, 23.561944902040455, 26.703537555508188,
+                 29.845130209103253, 32.986722862692822])
 
-def main() -> None:
-    for n_el, ei in ((2000, 4e11), (20000, 4e11)):
-        # 20,000 elements: beta_1 h = 4.73/20000 for any uniform free-free beam, so the
-        # round-off of mode 1 is ~1 in double precision and flexdyn refuses (timed anyway)
-        b = Beam.uniform(length_m=100.0, n_elements=n_el, mass_per_length=2000.0, ei=ei)
-        b.matrices  # assembly timed separately  # noqa: B018
-        t0 = time.perf_counter()
-        try:
-            md = b.modes(10)
-        except ConvergenceError as exc:
-            print(
-                f"{n_el:6d} elements, EI {ei:.0e}: refused after {time.perf_counter() - t0:.3f} s: {exc}"
-            )
-            continue
-        ours = time.perf_counter() - t0
-        line = f"{n_el:6d} elements, EI {ei:.0e}: flexdyn sparse {ours:7.3f} s"
-        dofs = 2 * (n_el + 1)
-        if dofs * dofs * 8 * 2 < 8e9:
-            k, m = (a.toarray() for a in b.matrices)
+
+def main() -> list[Row]:
+    length, m, ei = 100.0, 2000.0, 4e11
+    exact = (FREE / length) ** 2 * np.sqrt(ei / m)
+    # the cheapest hierarchical model that reaches 1e-10 on all ten modes
+    choice = None
+    for n_el, order in ((4, 12), (5, 12), (4, 14), (6, 12), (8, 14)):
+        beam = Beam.uniform(length_m=length, n_elements=n_el, mass_per_length=m, ei=ei)
+        beam.modes(10, order=order)  # warm (imports, reference element)
+        runs = []
+        for _ in range(7):
             t0 = time.perf_counter()
-            w2 = eigh(k, m, subset_by_index=[0, 11], eigvals_only=True)
-            dense = time.perf_counter() - t0
-            # exact free-free roots of cos(bL) cosh(bL) = 1 for the first 5 modes
-            bl = np.array([4.730040745, 7.853204624, 10.995607838, 14.137165491, 17.278759657])
-            exact = (bl / 100.0) ** 2 * np.sqrt(ei / 2000.0)
-            e_ours = np.max(np.abs(md.omega_rad_s[:5] / exact - 1))
-            e_dense = np.max(np.abs(np.sqrt(np.abs(w2[2:7])) / exact - 1))
-            line += (
-                f", dense eigh {dense:7.3f} s, ratio {dense / ours:6.1f} x; error vs exact "
-                f"(5 modes): flexdyn {e_ours:.1e}, dense {e_dense:.1e}"
-            )
-        else:
-            line += f", dense eigh: does not fit in memory ({2 * dofs * dofs * 8 / 1e9:.1f} GB)"
-        line += f"; round-off estimate of mode 1 {md.roundoff_estimate[0]:.1e}"
-        print(line)
+            md = beam.modes(10, order=order)
+            runs.append(time.perf_counter() - t0)
+        t_run = float(np.median(runs))
+        err = float(np.max(np.abs(md.omega_rad_s / exact - 1)))
+        print(f"  hierarchical, {n_el} elements of order {order} ({md.vectors.shape[0]} DOFs): "
+              f"{t_run * 1e3:.2f} ms, ten modes within {err:.1e} of the exact roots")
+        if err <= 1e-10 and (choice is None or t_run < choice[0]):
+            choice = (t_run, err, n_el, order)
+    assert choice is not None
+    t_p, e_p = choice[0], choice[1]
+    from scipy.sparse.linalg import eigsh
+
+    best = (np.inf, np.inf, 0)
+    first_1e6 = None
+    for n_el in (100, 200, 400, 1000, 2000, 5000, 10000):
+        cubic = Beam.uniform(length_m=length, n_elements=n_el, mass_per_length=m, ei=ei)
+        k, mm = cubic.matrices
+        t0 = time.perf_counter()
+        w2 = eigsh(k, k=12, M=mm, sigma=-1.0, which="LM", return_eigenvectors=False)
+        t_e = time.perf_counter() - t0
+        w = np.sqrt(np.sort(np.abs(w2))[2:12])
+        err = float(np.max(np.abs(w / exact - 1)))
+        print(f"  cubic, {n_el:6d} elements: eigsh {t_e * 1e3:8.1f} ms, ten modes within {err:.1e}")
+        if err < best[0]:
+            best = (err, t_e, n_el)
+        if first_1e6 is None and err <= 1e-6:
+            first_1e6 = (t_e, n_el)
+    if first_1e6 is None:
+        note = (f"no cubic mesh reaches 1e-6 (best {best[0]:.1e} with {best[2]} elements in "
+                f"{best[1] * 1e3:.0f} ms; ratio against that mesh); flexdyn {e_p:.0e}")
+        peer_t = best[1]
+    else:
+        note = (f"flexdyn {e_p:.0e} with {choice[2]} elements of order {choice[3]}; the cubic "
+                f"element first reaches 1e-6 with {first_1e6[1]} elements")
+        peer_t = first_1e6[0]
+    rows = [Row("beam, 10 free-free modes, accuracy per second",
+                "scipy eigsh on the cubic matrices", t_p, peer_t, 1.0, note)]
+    print(rows[-1].line())
     v = load_vehicle()
     grid = np.linspace(v.modes.span_m[0], v.modes.span_m[1], 200)
     t0 = time.perf_counter()
@@ -71,6 +93,7 @@ def main() -> None:
     print(
         f"placement, condition-number criterion: {t:.2f} s; best {np.round(r.stations_m[0], 2).tolist()} m"
     )
+    return rows
 
 
 if __name__ == "__main__":

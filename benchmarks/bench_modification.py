@@ -9,17 +9,22 @@ holds the same five roots, timed on 10 of the gains: seconds per gain.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import math
 import time
+import warnings
 
 import numpy as np
+from _common import Row
 
 from flexdyn.app.vehicle import embedded_path, load_vehicle
 from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
 from flexdyn.control.modification import track_modes
 
 
-def main() -> None:
+def main() -> list[Row]:
+    rows: list[Row] = []
     d = load_vehicle(embedded_path("hermes")).require_arrays()
     sc = d.spacecraft("A")
     acc = Accelerometer(*d.accelerometer_xy_m)
@@ -41,15 +46,14 @@ def main() -> None:
         tr_f = track_modes(nodelay, g, n_modes=5)
         dt = time.perf_counter() - t0
         kinds = sorted(set(tr_f.status.ravel().tolist()))
-        print(
-            f"through flutter/divergence, 50 gains {lo:.1f}..{hi:.1f} kg m: {dt:.2f} s "
-            f"(goal < 1 s); root kinds met: {', '.join(kinds)}"
-        )
+        rows.append(Row(f"tracking through flutter, 50 gains {lo:.0f}..{hi:.0f} kg m",
+                        "a 1 s budget", dt, 1.0, 1.0, f"root kinds met: {', '.join(kinds)}"))
+        print(rows[-1].line())
     try:
         import cxroots
     except ImportError:
-        print("cxroots not installed (pip install cxroots): comparison skipped")
-        return
+        print("cxroots not installed (pip install 'flexdyn[bench]'): comparison skipped")
+        return rows
     spacing = math.pi / sc.transit_time_s
     picks = np.linspace(0, gains.size - 1, 10).astype(int)
     times, diffs = [], []
@@ -62,9 +66,15 @@ def main() -> None:
         rect = cxroots.Rectangle([re_lo, re_hi], [lo, hi])
         t0 = time.perf_counter()
         try:
-            found = rect.roots(
-                lambda s, law=law: law.characteristic(np.asarray(s, dtype=complex), "none")
-            )
+            with (
+                contextlib.redirect_stdout(io.StringIO()),
+                contextlib.redirect_stderr(io.StringIO()),
+                warnings.catch_warnings(),
+            ):
+                warnings.simplefilter("ignore")
+                found = rect.roots(
+                    lambda s, law=law: law.characteristic(np.asarray(s, dtype=complex), "none")
+                )
         except RuntimeError as exc:
             print(f"  gain {gains[k]:8.2f}: cxroots failed ({str(exc).splitlines()[0]})")
             continue
@@ -76,10 +86,11 @@ def main() -> None:
             f"(max distance to tracked {diffs[-1]:.1e})"
         )
     if times:
-        print(
-            f"cxroots: {np.mean(times):.2f} s per gain; ratio cxroots / flexdyn per gain: "
-            f"{np.mean(times) / per_gain:.0f} x"
-        )
+        rows.append(Row("delayed roots (5), per gain", "cxroots afresh at each gain (f only)",
+                        per_gain, float(np.mean(times)), None,
+                        "the modified characteristic has no closed-form derivative to give it"))
+        print(rows[-1].line())
+    return rows
 
 
 if __name__ == "__main__":

@@ -22,7 +22,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -271,6 +271,12 @@ class Beam:
 
         k = sp.coo_matrix((ke.ravel(), (rows, cols)), shape=(n, n)).tolil()
         m = sp.coo_matrix((me.ravel(), (rows, cols)), shape=(n, n)).tolil()
+        self.add_attachments(k, m)
+        return k.tocsc(), m.tocsc()
+
+    def add_attachments(self, k: Any, m: Any) -> None:
+        """Add the lumped masses and springs to ``k`` and ``m`` in place (nodal DOFs
+        ``[w_0, theta_0, ...]`` first; dense arrays or LIL matrices)."""
         for lm in self.lumped:
             i = self.node_index(lm.x_m)
             m[2 * i, 2 * i] += lm.mass_kg
@@ -288,7 +294,6 @@ class Beam:
                     k[b, b] += kk
                     k[a, b] -= kk
                     k[b, a] -= kk
-        return k.tocsc(), m.tocsc()
 
     @cached_property
     def total_mass_kg(self) -> float:
@@ -324,6 +329,7 @@ class Beam:
         n_modes: int = 5,
         *,
         fixed: Sequence[tuple[Literal["w", "theta"], float]] = (),
+        order: int = 3,
     ) -> BeamModes:
         """The lowest elastic modes (rigid modes identified and separated).
 
@@ -334,6 +340,12 @@ class Beam:
         fixed : sequence of ("w" | "theta", station)
             Constrained DOFs (e.g. ``[("w", 0), ("w", L)]`` simply supported);
             none for the free-free vehicle.
+        order : int
+            Polynomial order of the elements: 3 is the cubic-Hermite (or Timoshenko)
+            element; above 3, hierarchical elements
+            (:mod:`flexdyn.structures.beam_hierarchical`) whose error falls
+            exponentially with the order and whose round-off does not grow with it: a
+            few long elements of order 10-16 give ten modes to ~1e-13.
 
         Returns
         -------
@@ -341,6 +353,10 @@ class Beam:
         """
         if n_modes < 1:
             raise InputError("n_modes must be at least 1")
+        if order != 3:
+            from flexdyn.structures.beam_hierarchical import hierarchical_modes
+
+            return hierarchical_modes(self, n_modes, fixed=fixed, order=order)
         k, m = self.matrices
         n = k.shape[0]
         keep = np.ones(n, dtype=bool)
@@ -350,7 +366,7 @@ class Beam:
             keep[2 * self.node_index(x) + (0 if kind == "w" else 1)] = False
         kf, mf = k[keep][:, keep], m[keep][:, keep]
         n_free = int(keep.sum())
-        admissible = self._rigid_basis(keep)
+        admissible = self.rigid_basis(keep)
         n_rigid = len(admissible)
         if n_free <= 400:  # small: dense, all modes; rigid ones recognised by shape below
             from scipy.linalg import eigh
@@ -360,8 +376,8 @@ class Beam:
             w2, vec = self._lanczos(
                 kf, mf, keep, admissible, min(n_modes + 2, n_free - n_rigid - 1)
             )
-        order = np.argsort(w2)
-        w2, vec = w2[order], vec[:, order]
+        ranked = np.argsort(w2)
+        w2, vec = w2[ranked], vec[:, ranked]
         if admissible and n_free <= 400:
             basis = np.stack(admissible, axis=1)
             g = basis.T @ (mf @ basis)
@@ -401,7 +417,7 @@ class Beam:
             )
         return result
 
-    def _rigid_basis(self, keep: NDArray[np.bool_]) -> list[FloatArray]:
+    def rigid_basis(self, keep: NDArray[np.bool_]) -> list[FloatArray]:
         """Rigid motions (restricted to the free DOFs) that the constraints and springs allow.
 
         A rigid motion ``a_T t + a_R r`` stores no strain energy in the elements
@@ -425,6 +441,34 @@ class Beam:
             rank = int(np.sum(sv > 1e-10 * max(1.0, sv.max())))
             null = vt[rank:].T
         return [(null[:, q] @ rig)[keep] for q in range(null.shape[1])]
+
+    def support_dofs(self, keep: NDArray[np.bool_], rigid: Sequence[FloatArray]) -> list[int]:
+        """Free-DOF indices of a statically determinate support for the admissible rigid modes.
+
+        The deflated flexibility ``P K_s^-1 P^T`` is exact when the rigid modes restricted to
+        the support DOFs form an invertible matrix (the support then carries no reaction
+        for a load that does no work on them), springs at those DOFs included. Candidates:
+        the end deflections, the end rotations, then every nodal DOF; each is taken when
+        it raises the rank of the rigid modes restricted to the support.
+        """
+        if not rigid:
+            return []
+        free_index = np.cumsum(keep) - 1
+        last = 2 * (self.nodes_m.size - 1)
+        order = [0, last, 1, last + 1, *range(2 * self.nodes_m.size)]
+        basis = np.stack(rigid, axis=1)  # (n_free, n_rigid)
+        scale = float(np.max(np.abs(basis)))
+        chosen: list[int] = []
+        for d in order:
+            if not keep[d] or int(free_index[d]) in chosen:
+                continue
+            trial = [*chosen, int(free_index[d])]
+            sv = np.linalg.svd(basis[trial], compute_uv=False)
+            if sv.size and sv[-1] > 1e-8 * scale and len(trial) == np.sum(sv > 1e-8 * scale):
+                chosen = trial
+            if len(chosen) == len(rigid):
+                return chosen
+        raise InputError("cannot choose a statically determinate support for the rigid modes")
 
     def _lanczos(
         self,
@@ -451,11 +495,7 @@ class Beam:
                 return w2, vec
             except Exception as exc:
                 raise ConvergenceError(f"beam eigen-solution did not converge ({exc})") from exc
-        free_index = np.cumsum(keep) - 1
-        support = [2 * 0, 2 * (self.nodes_m.size - 1)][: len(rigid)]
-        sup = [int(free_index[d]) for d in support if keep[d]]
-        if len(sup) != len(rigid):
-            raise InputError("cannot choose a statically determinate support for the rigid modes")
+        sup = self.support_dofs(keep, rigid)
         live = np.setdiff1d(np.arange(n_free), sup)
         lu = splu(kf[live][:, live].tocsc())
         basis = np.stack(rigid, axis=1)

@@ -6,9 +6,9 @@ the local nose-up rotation ``sigma = -theta``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -56,6 +56,8 @@ class BeamModes:
     vectors: FloatArray
     n_rigid: int
     keep: NDArray[np.bool_]
+    order: int = 3
+    mass: FloatArray | None = field(default=None, repr=False)
 
     @cached_property
     def roundoff_estimate(self) -> FloatArray:
@@ -72,10 +74,15 @@ class BeamModes:
         """Frequencies, Hz."""
         return np.asarray(self.omega_rad_s / (2 * np.pi))
 
+    @property
+    def mass_matrix(self) -> Any:
+        """The mass matrix the modes were computed with (sparse cubic, or dense hierarchical)."""
+        return self.beam.matrices[1] if self.mass is None else self.mass
+
     @cached_property
     def generalized_mass_kg(self) -> FloatArray:
         """``phi^T M phi`` (1 for the computed normalisation)."""
-        m = self.beam.matrices[1]
+        m = self.mass_matrix
         return np.asarray(np.einsum("ij,ij->j", self.vectors, m @ self.vectors))
 
     @property
@@ -95,7 +102,18 @@ class BeamModes:
         nw, nt = shape_functions(xi, L, b._phi[e])
         dof = 2 * e[..., None] + np.arange(4)
         v = self.vectors[dof]  # (..., 4, n_modes)
-        return np.einsum("...k,...km->...m", nw, v), np.einsum("...k,...km->...m", nt, v)
+        w = np.einsum("...k,...km->...m", nw, v)
+        t = np.einsum("...k,...km->...m", nt, v)
+        if self.order > 3:  # the element's bubbles (hierarchical elements)
+            from flexdyn.structures.beam_hierarchical import bubble_shapes
+
+            nb = self.order - 3
+            bw, bt = bubble_shapes(xi, L, self.order)
+            bdof = 2 * b.nodes_m.size + nb * e[..., None] + np.arange(nb)
+            vb = self.vectors[bdof]
+            w = w + np.einsum("...k,...km->...m", bw, vb)
+            t = t + np.einsum("...k,...km->...m", bt, vb)
+        return w, t
 
     def deflection(self, x_m: ArrayLike) -> FloatArray:
         """Mode deflections at any stations (element shape functions), shape ``(..., n_modes)``."""
@@ -114,8 +132,11 @@ class BeamModes:
         it all); for a constrained beam the effective masses of all its modes sum
         to the unconstrained mass.
         """
-        m = self.beam.matrices[1]
-        r = self.beam.rigid_vectors()[0] * self.keep
+        m = self.mass_matrix
+        r = np.zeros(self.vectors.shape[0])
+        nodal = self.beam.rigid_vectors()[0]
+        r[: nodal.size] = nodal
+        r *= self.keep
         l_j = self.vectors.T @ (m @ r)
         mj = self.generalized_mass_kg
         return np.asarray(l_j / mj), np.asarray(l_j**2 / mj)
