@@ -105,6 +105,7 @@ OPTIONS = [
     (["autopilot", "--json"], "--x-max", "x-max"),
     (["autopilot", "--json", "--x-max", "5"], "--slope-errors", "psi"),
     (["modes", "--json"], "--n", "--n"),
+    (["modes", "--json", "--n", "3"], "--order", "order"),
     (["place", "--json", "--top", "2"], "--allowed", "allowed"),
     (["place", "--json", "--top", "2"], "--box", "box"),
     (["place", "--json"], "--top", "top"),

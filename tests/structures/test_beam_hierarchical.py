@@ -153,3 +153,14 @@ def test_bounce_on_a_grounded_spring():
     for omega, roundoff in found[:2]:  # the cubic element to within its own round-off
         assert abs(omega / exact_p - 1) <= roundoff
     assert exact_p == pytest.approx(np.sqrt(4 * k / (MASS * L)), rel=3e-4)
+
+
+def test_the_sparse_lanczos_path_agrees_with_the_dense_one():
+    """Beyond 600 unknowns the lowest modes come from shift-invert Lanczos on the same
+    deflated flexibility: the same ten modes, to the exact roots."""
+    many = Beam.uniform(length_m=L, n_elements=80, mass_per_length=MASS, ei=EI)
+    md = many.modes(10, order=10)
+    assert md.vectors.shape[0] > 600
+    # eighty short elements: round-off ~eps/(beta h)^4 = 2e-11 for mode 1
+    np.testing.assert_allclose(md.omega_rad_s, _omega(FREE), rtol=1e-10)
+    np.testing.assert_allclose(md.vectors.T @ (md.mass_matrix @ md.vectors), np.eye(10), atol=1e-10)

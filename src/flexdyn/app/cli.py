@@ -145,6 +145,12 @@ def build_parser() -> argparse.ArgumentParser:
         "(default: the embedded Saturn-class beam)",
     )
     p.add_argument("--n", type=count(1, 2000), default=5, help="number of elastic modes")
+    p.add_argument(
+        "--order",
+        type=count(3, 40),
+        default=None,
+        help="element order: 3 cubic (default: the vehicle file's), above 3 hierarchical",
+    )
     _common(p, plot=True)
     p.set_defaults(run="commands:_cmd_modes")
 

@@ -319,9 +319,14 @@ def _cmd_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     if args.n < 1:
         raise InputError("--n must be at least 1")
     b = v.beam
-    md = b.modes(args.n)
+    order = args.order if args.order is not None else (v.beam_modes.order if v.beam_modes else 3)
+    if order > 3 and b.kga is not None:
+        raise InputError(f"--order {order}: this beam has shear stiffness; only order 3 has it")
+    md = b.modes(args.n, order=order)
     clamped = b.modes(
-        min(args.n, 2 * b.nodes_m.size - 3), fixed=[("w", b.nodes_m[0]), ("theta", b.nodes_m[0])]
+        min(args.n, md.vectors.shape[0] - 3),
+        fixed=[("w", b.nodes_m[0]), ("theta", b.nodes_m[0])],
+        order=order,
     )
     gamma, eff = clamped.participation()
     norm, ref = v.beam_normalization or ("mass", None)
@@ -333,6 +338,7 @@ def _cmd_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     d = {
         "vehicle": v.name,
         "n_elements": b.n_elements,
+        "element_order": order,
         "total_mass_kg": b.total_mass_kg,
         "cg_m": b.cg_m,
         "rigid_modes": md.n_rigid,
@@ -354,7 +360,7 @@ def _cmd_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 
         _save_plot(plot_mode_shapes(v.require_modes(), title=v.title), args.plot)
     lines = [
-        f"{v.title}: {b.n_elements} elements, mass {b.total_mass_kg:,.0f} kg, cg at {b.cg_m:.2f} m, "
+        f"{v.title}: {b.n_elements} elements of order {order}, mass {b.total_mass_kg:,.0f} kg, cg at {b.cg_m:.2f} m, "
         f"{md.n_rigid} rigid modes removed; shapes normalised to {d['normalization']}",
         " mode   rad/s      Hz    gen. mass (kg)   clamped Hz   eff. mass clamped (kg)",
     ]

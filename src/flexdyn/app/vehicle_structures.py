@@ -50,11 +50,25 @@ class _StructureReaders:
         rho_i = self.qtys(
             t, s, "rotary_inertia", "[mass]*[length]", default=None, n=n, nonnegative=True
         )
-        n_el = self.get(t, s, "n_elements", 200)
+        order = self.get(t, s, "order", 3)
+        if not isinstance(order, int) or isinstance(order, bool) or not 3 <= order <= 40:
+            raise InputError(f"{self.where(s, 'order')} = {order!r}: must be a whole number 3..40")
+        if order > 3 and kga is not None:
+            raise InputError(
+                f"{self.where(s, 'order')} = {order}: hierarchical elements have no shear "
+                "flexibility; remove shear_stiffness or use order 3 (Timoshenko elements)"
+            )
+        # hierarchical elements are long: one per interval of the stations by default
+        n_el = self.get(t, s, "n_elements", 200 if order == 3 else max(1, n - 1))
         n_modes = self.get(t, s, "n_modes", 3)
         for key, val in (("n_elements", n_el), ("n_modes", n_modes)):
             if not isinstance(val, int) or isinstance(val, bool) or val < 1:
                 raise InputError(f"{self.where(s, key)} = {val!r}: must be a whole number >= 1")
+        if order > 3 and n_el * (order - 3) > 4000:
+            raise InputError(
+                f"{self.where(s, 'n_elements')} = {n_el} with order {order}: more than 4,000 "
+                "interior unknowns; hierarchical elements need few (a handful per mode)"
+            )
         lumped = []
         items = self.get(t, s, "lumped", [])
         if not isinstance(items, list):
@@ -92,7 +106,7 @@ class _StructureReaders:
                 n_elements=n_el,
                 lumped=lumped,
             )
-            modes = beam.modes(n_modes)
+            modes = beam.modes(n_modes, order=order)
             model = modes.to_modal_model(
                 normalization="station" if norm == "station" else "mass",
                 reference_station_m=ref,

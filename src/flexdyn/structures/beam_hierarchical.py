@@ -39,14 +39,28 @@ from flexdyn.exceptions import ConvergenceError, InputError
 from flexdyn.structures.beam_modes import BeamModes
 
 if TYPE_CHECKING:
+    import scipy.sparse as sp
+
     from flexdyn.structures.beam import Beam
 
-__all__ = ["MAX_ORDER", "bubble_shapes", "hierarchical_matrices", "hierarchical_modes"]
+__all__ = [
+    "MAX_ORDER",
+    "MAX_UNKNOWNS",
+    "bubble_shapes",
+    "hierarchical_matrices",
+    "hierarchical_modes",
+]
 
 FloatArray = NDArray[np.float64]
 
 #: Highest polynomial order of an element (its bubbles are Legendre-based: well conditioned).
 MAX_ORDER = 40
+
+#: Largest model the hierarchical solve takes.
+MAX_UNKNOWNS = 20000
+
+#: Up to this size every mode is found densely; beyond, the lowest by shift-invert Lanczos.
+DENSE_UNKNOWNS = 600
 
 
 @lru_cache(maxsize=64)
@@ -141,28 +155,36 @@ def _element_matrices(
     return k, mt + mr
 
 
-def hierarchical_matrices(beam: Beam, order: int) -> tuple[FloatArray, FloatArray]:
-    """Dense ``(K, M)`` of ``beam`` with elements of polynomial ``order``.
+def hierarchical_matrices(beam: Beam, order: int) -> tuple[sp.csc_matrix, sp.csc_matrix]:
+    """Sparse ``(K, M)`` of ``beam`` with elements of polynomial ``order``.
 
     DOFs: the nodal ``[w_0, theta_0, w_1, ...]`` first (as in :attr:`Beam.matrices`), then
     the ``order - 3`` bubbles of each element in turn; lumped masses and springs act on
     the nodal DOFs.
     """
+    import scipy.sparse as sp
+
     _check_order(beam, order)
     length = np.diff(beam.nodes_m)
     rho_i = np.zeros_like(length) if beam.rotary_inertia is None else beam.rotary_inertia
-    ke, me = _element_matrices(length, beam.mass_per_length, beam.ei, rho_i, order)
     ne, nb = beam.n_elements, order - 3
     nn = 2 * (ne + 1)
     n = nn + ne * nb
-    k = np.zeros((n, n))
-    m = np.zeros((n, n))
-    for e in range(ne):  # one element at a time: a handful of long elements
-        idx = np.r_[2 * e : 2 * e + 4, nn + e * nb : nn + (e + 1) * nb]
-        k[np.ix_(idx, idx)] += ke[e]
-        m[np.ix_(idx, idx)] += me[e]
+    if n > MAX_UNKNOWNS:
+        raise InputError(
+            f"order {order} with {ne} elements makes {n:,} unknowns, more than the "
+            f"hierarchical solve takes ({MAX_UNKNOWNS:,}): use fewer, longer elements "
+            "(a handful per mode of interest)"
+        )
+    ke, me = _element_matrices(length, beam.mass_per_length, beam.ei, rho_i, order)
+    e = np.arange(ne)[:, None]
+    dofs = np.concatenate([2 * e + np.arange(4), nn + nb * e + np.arange(nb)], axis=1)
+    rows = np.broadcast_to(dofs[:, :, None], ke.shape).ravel()
+    cols = np.broadcast_to(dofs[:, None, :], ke.shape).ravel()
+    k = sp.coo_matrix((ke.ravel(), (rows, cols)), shape=(n, n)).tolil()
+    m = sp.coo_matrix((me.ravel(), (rows, cols)), shape=(n, n)).tolil()
     beam.add_attachments(k, m)
-    return k, m
+    return k.tocsc(), m.tocsc()
 
 
 def _check_order(beam: Beam, order: int) -> None:
@@ -191,44 +213,31 @@ def hierarchical_modes(
         if kind not in ("w", "theta"):
             raise InputError(f"fixed DOF kind must be 'w' or 'theta', got {kind!r}")
         keep[2 * beam.node_index(x) + (0 if kind == "w" else 1)] = False
-    kf, mf = k[np.ix_(keep, keep)], m[np.ix_(keep, keep)]
+    kf, mf = k[keep][:, keep], m[keep][:, keep]
     nodal_keep = keep[:nn]
     rigid = [np.concatenate([r, np.zeros(n - nn)])[keep] for r in _padded_rigid(beam, nodal_keep)]
     n_free = int(keep.sum())
-    sup = beam.support_dofs(keep, rigid)  # nodal DOFs come first: the same free indices
-    live = np.setdiff1d(np.arange(n_free), sup)
-    ks = kf[np.ix_(live, live)]
-    d = np.sqrt(np.diag(ks))
-    if not np.all(d > 0):
-        raise InputError("a DOF has no stiffness: the supports leave a mechanism")
-    from scipy.linalg import LinAlgError, cho_factor, cho_solve, eigh
-
-    try:
-        factor = cho_factor(ks / d[:, None] / d[None, :])
-    except LinAlgError as exc:
-        raise ConvergenceError(
-            "the stiffness on the support is singular: the constraints leave a mechanism"
-        ) from exc
-    flex = np.zeros((n_free, n_free))
-    flex[np.ix_(live, live)] = cho_solve(factor, np.diag(1.0 / d)) / d[:, None]
-    if rigid:
-        basis = np.stack(rigid, axis=1)
-        mr = mf @ basis
-        proj = np.eye(n_free) - basis @ np.linalg.solve(basis.T @ mr, mr.T)
-        flex = proj @ flex @ proj.T
-    # A M x = mu x with mu = 1/omega^2, symmetrised through the Cholesky factor of M
-    lm = np.linalg.cholesky(mf)
-    s = lm.T @ flex @ lm
-    mu, y = eigh(0.5 * (s + s.T))
-    order_idx = np.argsort(mu)[::-1]
-    mu, y = mu[order_idx], y[:, order_idx]
     n_el = n_free - len(rigid)  # the deflated flexibility's rank
     if n_el < n_modes:
         raise InputError(
             f"the model has only {n_el} elastic modes; ask for fewer or raise the order"
         )
-    mu, y = mu[:n_modes], y[:, :n_modes]
-    vec = np.linalg.solve(lm.T, y)  # x = L^-T y: M-orthonormal
+    sup = beam.support_dofs(keep, rigid)  # nodal DOFs come first: the same free indices
+    live = np.setdiff1d(np.arange(n_free), sup)
+    ks = kf[live][:, live]
+    d = np.sqrt(ks.diagonal())
+    if not np.all(d > 0):
+        raise InputError("a DOF has no stiffness: the supports leave a mechanism")
+    scaled = ks.multiply(1.0 / d[:, None]).multiply(1.0 / d[None, :])
+    basis = np.stack(rigid, axis=1) if rigid else np.zeros((n_free, 0))
+    mr = mf @ basis
+    g = basis.T @ mr
+    if n_free <= DENSE_UNKNOWNS:
+        vec, mu = _dense_flexibility(scaled.toarray(), d, live, basis, mr, g, mf.toarray())
+    else:
+        vec, mu = _lanczos_flexibility(scaled.tocsc(), d, live, basis, mr, g, kf, mf, n_modes)
+    mu, vec = mu[:n_modes], vec[:, :n_modes]
+    vec = vec / np.sqrt(np.einsum("ij,ij->j", vec, mf @ vec))  # unit generalised mass
     full = np.zeros((n, n_modes))
     full[keep] = vec
     return BeamModes(
@@ -240,6 +249,73 @@ def hierarchical_modes(
         order=order,
         mass=m,
     )
+
+
+def _dense_flexibility(
+    scaled: FloatArray,
+    d: FloatArray,
+    live: NDArray[np.intp],
+    basis: FloatArray,
+    mr: FloatArray,
+    g: FloatArray,
+    mf: FloatArray,
+) -> tuple[FloatArray, FloatArray]:
+    """Every mode of the deflated flexibility, dense: ``(vectors, mu)``, ``mu = 1/omega^2``
+    descending."""
+    from scipy.linalg import LinAlgError, cho_factor, cho_solve, eigh
+
+    n_free = mf.shape[0]
+    try:
+        factor = cho_factor(scaled)
+    except LinAlgError as exc:
+        raise ConvergenceError(
+            "the stiffness on the support is singular: the constraints leave a mechanism"
+        ) from exc
+    flex = np.zeros((n_free, n_free))
+    flex[np.ix_(live, live)] = cho_solve(factor, np.diag(1.0 / d)) / d[:, None]
+    if basis.shape[1]:
+        proj = np.eye(n_free) - basis @ np.linalg.solve(g, mr.T)
+        flex = proj @ flex @ proj.T
+    # A M x = mu x with mu = 1/omega^2, symmetrised through the Cholesky factor of M
+    lm = np.linalg.cholesky(mf)
+    s = lm.T @ flex @ lm
+    mu, y = eigh(0.5 * (s + s.T))
+    ranked = np.argsort(mu)[::-1]
+    return np.linalg.solve(lm.T, y[:, ranked]), mu[ranked]
+
+
+def _lanczos_flexibility(
+    scaled: sp.csc_matrix,
+    d: FloatArray,
+    live: NDArray[np.intp],
+    basis: FloatArray,
+    mr: FloatArray,
+    g: FloatArray,
+    kf: sp.csc_matrix,
+    mf: sp.csc_matrix,
+    n_modes: int,
+) -> tuple[FloatArray, FloatArray]:
+    """The lowest modes by shift-invert Lanczos with the deflated flexibility as operator."""
+    from scipy.sparse.linalg import LinearOperator, eigsh, splu
+
+    n_free = kf.shape[0]
+    lu = splu(scaled)
+    g_inv = np.linalg.inv(g) if basis.shape[1] else np.zeros((0, 0))
+
+    def apply(b: FloatArray) -> FloatArray:
+        b = np.asarray(b, dtype=float).ravel()
+        pt = b - mr @ (g_inv @ (basis.T @ b))  # P^T b
+        y = np.zeros(n_free)
+        y[live] = lu.solve(pt[live] / d) / d
+        return y - basis @ (g_inv @ (mr.T @ y))  # P y
+
+    op = LinearOperator((n_free, n_free), matvec=apply, dtype=float)
+    try:
+        w2, vec = eigsh(kf, k=n_modes, M=mf, sigma=0.0, OPinv=op, which="LM", tol=1e-14)
+    except Exception as exc:
+        raise ConvergenceError(f"beam eigen-solution did not converge ({exc})") from exc
+    ranked = np.argsort(w2)
+    return vec[:, ranked], 1.0 / w2[ranked]
 
 
 def _padded_rigid(beam: Beam, nodal_keep: NDArray[np.bool_]) -> list[FloatArray]:
