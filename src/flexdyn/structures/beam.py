@@ -343,7 +343,7 @@ class Beam:
         order : int
             Polynomial order of the elements: 3 is the cubic-Hermite (or Timoshenko)
             element; above 3, hierarchical elements
-            (:mod:`flexdyn.structures.beam_hierarchical`) whose error falls
+            (``flexdyn.structures.beam_hierarchical``) whose error falls
             exponentially with the order and whose round-off does not grow with it: a
             few long elements of order 10-16 give ten modes to ~1e-13.
 
