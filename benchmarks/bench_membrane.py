@@ -79,9 +79,11 @@ def main() -> list[Row]:
                 warnings.catch_warnings(),
             ):
                 warnings.simplefilter("ignore")
+                # one appendage entry (the two arrays): prod Delta_i = Delta, and Delta' exact
+                arr = sc.appendages[0][0]
                 found = rect.roots(
-                    lambda z: sc.pole_function(np.asarray(z, dtype=complex), "none"),
-                    lambda z: sc.pole_function_derivative(np.asarray(z, dtype=complex))[1],
+                    lambda z: arr.denominator_derivative(np.asarray(z, dtype=complex))[0],
+                    lambda z: arr.denominator_derivative(np.asarray(z, dtype=complex))[1],
                 )
         except RuntimeError as exc:
             print(f"cxroots failed on {rect}: {str(exc).splitlines()[0]}")

@@ -2,7 +2,7 @@
 
 Five modified unconstrained modes of the Hermes model (case A, delay 1 s) over
 201 gains by certified continuation, against cxroots searching a rectangle that
-holds the same five roots, timed on 10 of the gains: seconds per gain.
+holds the same five roots, timed on 3 of the gains (about 45 s each): seconds per gain.
 
     python benchmarks/bench_modification.py
 """
@@ -55,7 +55,7 @@ def main() -> list[Row]:
         print("cxroots not installed (pip install 'flexdyn[bench]'): comparison skipped")
         return rows
     spacing = math.pi / sc.transit_time_s
-    picks = np.linspace(0, gains.size - 1, 10).astype(int)
+    picks = np.linspace(0, gains.size - 1, 3).astype(int)  # cxroots takes ~45 s per gain
     times, diffs = [], []
     for k in picks:
         law = ms.with_law(FeedbackLaw.delayed(float(gains[k]), 1.0))

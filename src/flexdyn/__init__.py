@@ -74,7 +74,7 @@ _WHERE = {
     "BeamModes": "flexdyn.structures.beam_modes",
     "bending_branches": "flexdyn.control.bending_stability",
     "BendingBranch": "flexdyn.control.bending_stability",
-    "BiasResult": "flexdyn.sensing.error_bounds",
+    "BiasResult": "flexdyn.sensing.slope_bias",
     "Blender": "flexdyn.sensing.blending",
     "BranchCrossing": "flexdyn.control.rootlocus",
     "Butterworth": "flexdyn.control.filters",
@@ -146,7 +146,7 @@ _WHERE = {
     "SimulationResult": "flexdyn.sim.attitude",
     "SimulationSettings": "flexdyn.sim.attitude",
     "SingularLayoutError": "flexdyn.exceptions",
-    "slope_bias": "flexdyn.sensing.error_bounds",
+    "slope_bias": "flexdyn.sensing.slope_bias",
     "slope_groups": "flexdyn.sensing.modal_errors",
     "slope_matrix": "flexdyn.sensing.processing",
     "SlopeGroup": "flexdyn.sensing.modal_errors",
@@ -200,14 +200,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         SingularLayoutError,
     )
     from flexdyn.sensing.blending import Blender
-    from flexdyn.sensing.error_bounds import (
-        BiasResult,
-        MonteCarloResult,
-        WorstCase,
-        monte_carlo,
-        slope_bias,
-        worst_case,
-    )
+    from flexdyn.sensing.error_bounds import MonteCarloResult, WorstCase, monte_carlo, worst_case
     from flexdyn.sensing.modal_errors import (
         REPORT_GROUPS,
         ErrorCoefficients,
@@ -228,6 +221,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         slope_matrix,
     )
     from flexdyn.sensing.schedule import ModalSchedule
+    from flexdyn.sensing.slope_bias import BiasResult, slope_bias
     from flexdyn.sim.attitude import SimulationResult, SimulationSettings, simulate
     from flexdyn.sim.extraction import ExtractionComparison, compare_extraction
     from flexdyn.sim.identify import identify_modes

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from flexdyn import InputError
-from flexdyn.sensing.error_bounds import monte_carlo, slope_bias, worst_case
+from flexdyn.sensing.error_bounds import monte_carlo, worst_case
 from flexdyn.sensing.modal_errors import (
     SlopeGroup,
     equivalent_level,
@@ -18,6 +18,7 @@ from flexdyn.sensing.modal_errors import (
     parse_slope_errors,
     slope_groups,
 )
+from flexdyn.sensing.slope_bias import slope_bias
 
 
 @pytest.fixture(scope="module")

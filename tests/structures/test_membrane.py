@@ -441,11 +441,14 @@ def test_denominator_derivative_is_exact(case):
     """dDelta/ds against a five-point stencil (error ~h^4) and the value against the scaled form."""
     from flexdyn.app.vehicle import embedded_path, load_vehicle
 
-    sc = load_vehicle(embedded_path("hermes")).require_arrays().spacecraft(case)
+    arr = load_vehicle(embedded_path("hermes")).require_arrays().spacecraft(case).appendages[0][0]
     s = np.array([0.3 + 1.1j, -0.2 + 4.0j, 0.05 + 9.3j, 1.0 + 0.5j, 2.0j])
-    f, df = sc.pole_function_derivative(s)
-    np.testing.assert_allclose(f, sc.pole_function(s, "none"), rtol=1e-13)
+    f, df = arr.denominator_derivative(s)
+    np.testing.assert_allclose(f, arr.numerator_denominator(s, "none")[1], rtol=1e-13)
     h = 1e-3
-    g = lambda z: sc.pole_function(z, "none")  # noqa: E731
+
+    def g(z):
+        return arr.numerator_denominator(z, "none")[1]
+
     stencil = (-g(s + 2 * h) + 8 * g(s + h) - 8 * g(s - h) + g(s - 2 * h)) / (12 * h)
     np.testing.assert_allclose(df, stencil, rtol=1e-9)

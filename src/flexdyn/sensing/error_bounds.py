@@ -10,9 +10,8 @@
   are at vertices too. When every vertex determinant has the same sign the
   maximum is at a vertex and vertex enumeration is exact; otherwise the box
   contains a singular layout and the bound is infinite.
-* :func:`slope_bias` -- biases of the nominal slopes that keep every ``a_j >= 0``
-  for all true slopes within an error box (the report's structural-feedback
-  remark, §12), or the statement that none was found within the searched range.
+(:func:`~flexdyn.sensing.slope_bias.slope_bias`, the biased slopes that keep every
+``a_j >= 0``, is in :mod:`flexdyn.sensing.slope_bias`.)
 """
 
 from __future__ import annotations
@@ -24,21 +23,12 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import differential_evolution
 
 from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 from flexdyn.sensing.modal_errors import error_coefficients
-from flexdyn.sensing.processing import gyro_processing
 
-__all__ = [
-    "BiasResult",
-    "MonteCarloResult",
-    "WorstCase",
-    "monte_carlo",
-    "slope_bias",
-    "worst_case",
-]
+__all__ = ["MonteCarloResult", "WorstCase", "monte_carlo", "worst_case"]
 
 FloatArray = NDArray[np.float64]
 Sampler = Callable[[np.random.Generator, tuple[int, ...]], FloatArray]
@@ -474,150 +464,4 @@ def _vertex_search(
         certified=False,
         min_abs_det_ratio=abs(det / det0),
         vertex_max=best[0],
-    )
-
-
-@dataclass(frozen=True, eq=False)
-class BiasResult:
-    """Deliberate slope biases that keep every stability coefficient non-negative.
-
-    Attributes
-    ----------
-    feasible : bool
-        True when every ``a_j >= margin`` for all true slopes in the error box.
-    bias : ndarray, shape (n_sensors, n_modes)
-        Fractional biases applied to the nominal slopes to compute the gains.
-    a_nominal : ndarray, shape (n_modes,)
-        ``a_j`` if the nominal slopes are the truth.
-    a_worst : ndarray, shape (n_modes,)
-        The smallest ``a_j`` over the error box (exact: ``a`` is linear in the true slopes).
-    display_cost : ndarray, shape (n_modes,)
-        ``|a_j / psi_Nj|`` at nominal truth: the display error paid for the bias.
-    message : str
-        The verdict in words.
-    """
-
-    feasible: bool
-    bias: FloatArray
-    a_nominal: FloatArray
-    a_worst: FloatArray
-    display_cost: FloatArray
-    message: str
-
-    def to_dict(self) -> dict[str, object]:
-        """JSON-ready result."""
-        return {
-            "feasible": self.feasible,
-            "bias": self.bias.tolist(),
-            "a_nominal": self.a_nominal.tolist(),
-            "a_worst": self.a_worst.tolist(),
-            "display_cost": self.display_cost.tolist(),
-            "message": self.message,
-        }
-
-
-def _worst_a(
-    psi: FloatArray, bias: FloatArray, uncertainty: float
-) -> tuple[FloatArray, FloatArray]:
-    """Nominal and worst ``a_j`` (over true slopes ``psi (1 + e)``, ``|e| <= u``); batched in bias."""
-    p_hat = gyro_processing(psi * (1.0 + bias), on_singular="nan").weights  # (..., m)
-    terms = p_hat[..., :, None] * psi  # (..., m, n): a_j = sum_i (1 + e_ij) terms_ij
-    nominal = terms.sum(axis=-2)
-    return nominal, nominal - uncertainty * np.abs(terms).sum(axis=-2)
-
-
-def slope_bias(
-    slopes: ArrayLike,
-    nose_slopes: ArrayLike,
-    *,
-    uncertainty: float = 0.1,
-    max_bias: float = 0.5,
-    margin: float = 0.0,
-    seed: int = 0,
-) -> BiasResult:
-    """Biases of the nominal slopes that keep every ``a_j >= margin`` over an error box.
-
-    The gains are computed from ``psi (1 + b)``; the structure's true slopes
-    are anywhere in ``psi (1 + e)`` with ``|e_ij| <= uncertainty``. Since
-    ``a_j`` is linear in the true slopes, its minimum over the box is exact:
-    ``sum_i P_hat_i psi_ij - u sum_i |P_hat_i psi_ij|``. Differential evolution
-    over ``|b_ij| <= max_bias`` first maximises the smallest such minimum (is
-    there any bias that works?), then finds the feasible bias with the least
-    display cost ``max_j |a_j / psi_Nj|``.
-
-    Parameters
-    ----------
-    slopes : array_like, shape (n_sensors, n_modes)
-        Nominal slopes.
-    nose_slopes : array_like, shape (n_modes,)
-    uncertainty : float
-        Half-width of the fractional error box of the true slopes.
-    max_bias : float
-        Largest fractional bias searched.
-    margin : float
-        Required lower bound on every ``a_j``.
-    seed : int
-        Seed of the optimiser.
-
-    Returns
-    -------
-    BiasResult
-        ``feasible`` False with a message when no bias in the searched range works.
-    """
-    psi = np.asarray(slopes, dtype=float)
-    nose = np.asarray(nose_slopes, dtype=float)
-    if not 0 <= uncertainty < 1 or not 0 < max_bias < 1:
-        raise InputError("need 0 <= uncertainty < 1 and 0 < max_bias < 1")
-    shape = psi.shape
-
-    nose_abs = np.abs(nose)
-
-    def evaluate(b_flat: FloatArray) -> tuple[FloatArray, FloatArray]:
-        b = np.asarray(b_flat).T.reshape(-1, *shape)
-        nominal, worst = _worst_a(psi, b, uncertainty)
-        low = np.nan_to_num(np.min(worst, axis=-1), nan=-1.0)
-        cost = np.nan_to_num(np.max(np.abs(nominal) / nose_abs, axis=-1), nan=1e3)
-        return low, cost
-
-    def most_robust(b_flat: FloatArray) -> FloatArray:  # stage 1: maximise the worst a_j
-        return -1e3 * evaluate(b_flat)[0]
-
-    def cheapest(b_flat: FloatArray) -> FloatArray:  # stage 2: least display cost, a_j >= margin
-        low, cost = evaluate(b_flat)
-        return np.asarray(cost + 1e4 * np.maximum(margin - low, 0.0))
-
-    de = {
-        "seed": seed,
-        "vectorized": True,
-        "polish": False,
-        "tol": 1e-10,
-        "maxiter": 400,
-        "popsize": 30,
-        "updating": "deferred",
-    }
-    bounds = [(-max_bias, max_bias)] * psi.size
-    stage1 = differential_evolution(most_robust, bounds=bounds, **de)
-    bias = np.asarray(stage1.x)
-    if -stage1.fun / 1e3 >= margin:
-        stage2 = differential_evolution(cheapest, bounds=bounds, x0=bias, **de)
-        if evaluate(stage2.x[:, None])[0][0] >= margin:
-            bias = np.asarray(stage2.x)
-    bias = bias.reshape(shape)
-    nominal, worst = _worst_a(psi, bias, uncertainty)
-    ok = bool(np.all(worst >= margin))
-    cost = np.abs(nominal / nose)
-    if ok:
-        msg = (
-            f"biases within ±{100 * max_bias:g} % keep every a_j >= {margin:g} for all "
-            f"true slopes within ±{100 * uncertainty:g} %: worst a = {np.round(worst, 6).tolist()}, "
-            f"display cost {np.round(cost, 4).tolist()}"
-        )
-    else:
-        msg = (
-            f"no bias within ±{100 * max_bias:g} % found that keeps every a_j >= {margin:g} "
-            f"for ±{100 * uncertainty:g} % slope errors (best worst-case a = "
-            f"{np.round(worst, 6).tolist()}); reduce the uncertainty or move the sensors"
-        )
-    return BiasResult(
-        feasible=ok, bias=bias, a_nominal=nominal, a_worst=worst, display_cost=cost, message=msg
     )

@@ -481,12 +481,12 @@ class Beam:
         """Lowest elastic modes by Lanczos on the rigid-deflated flexibility.
 
         With rigid modes, ``K`` is factored on a statically determinate support
-        (``w`` at the ends) and the iteration operator is ``P K_s^-1 P^T`` with
+        (:meth:`support_dofs`) and the iteration operator is ``P K_s^-1 P^T`` with
         ``P = I - R (R^T M R)^-1 R^T M``: it annihilates rigid motion exactly and
         its dominant eigenvalues ``1/lambda`` are the low elastic modes, free of
         the round-off that a shift near the rigid modes picks up on fine meshes.
         """
-        from scipy.sparse.linalg import LinearOperator, eigsh, splu
+        from scipy.sparse.linalg import eigsh
 
         n_free = kf.shape[0]
         if not rigid:
@@ -497,24 +497,14 @@ class Beam:
                 raise ConvergenceError(f"beam eigen-solution did not converge ({exc})") from exc
         sup = self.support_dofs(keep, rigid)
         live = np.setdiff1d(np.arange(n_free), sup)
-        lu = splu(kf[live][:, live].tocsc())
-        basis = np.stack(rigid, axis=1)
+        ks = kf[live][:, live].tocsc()  # unscaled: the cubic element's round-off is in its
+        basis = np.stack(rigid, axis=1)  # assembled entries, which no scaling recovers
         mr = mf @ basis
-        g_inv = np.linalg.inv(basis.T @ mr)
+        from flexdyn.structures.beam_hierarchical import deflated_lanczos
 
-        def apply(b: FloatArray) -> FloatArray:
-            b = np.asarray(b, dtype=float).ravel()
-            pt = b - mr @ (g_inv @ (basis.T @ b))  # P^T b
-            y = np.zeros(n_free)
-            y[live] = lu.solve(pt[live])
-            return y - basis @ (g_inv @ (mr.T @ y))  # P y
-
-        op = LinearOperator((n_free, n_free), matvec=apply, dtype=float)
-        try:
-            w2, vec = eigsh(kf, k=n_want, M=mf, sigma=0.0, OPinv=op, which="LM", tol=1e-13)
-        except Exception as exc:
-            raise ConvergenceError(f"beam eigen-solution did not converge ({exc})") from exc
-        return w2, vec
+        ones = np.ones(live.size)
+        vec, mu = deflated_lanczos(ks, ones, live, basis, mr, basis.T @ mr, kf, mf, n_want)
+        return 1.0 / mu, vec
 
 
 def _merge_close(groups: Sequence[ArrayLike], tol: float) -> FloatArray:

@@ -47,6 +47,7 @@ __all__ = [
     "MAX_ORDER",
     "MAX_UNKNOWNS",
     "bubble_shapes",
+    "deflated_lanczos",
     "hierarchical_matrices",
     "hierarchical_modes",
 ]
@@ -235,7 +236,7 @@ def hierarchical_modes(
     if n_free <= DENSE_UNKNOWNS:
         vec, mu = _dense_flexibility(scaled.toarray(), d, live, basis, mr, g, mf.toarray())
     else:
-        vec, mu = _lanczos_flexibility(scaled.tocsc(), d, live, basis, mr, g, kf, mf, n_modes)
+        vec, mu = deflated_lanczos(scaled.tocsc(), d, live, basis, mr, g, kf, mf, n_modes)
     mu, vec = mu[:n_modes], vec[:, :n_modes]
     vec = vec / np.sqrt(np.einsum("ij,ij->j", vec, mf @ vec))  # unit generalised mass
     full = np.zeros((n, n_modes))
@@ -284,7 +285,7 @@ def _dense_flexibility(
     return np.linalg.solve(lm.T, y[:, ranked]), mu[ranked]
 
 
-def _lanczos_flexibility(
+def deflated_lanczos(
     scaled: sp.csc_matrix,
     d: FloatArray,
     live: NDArray[np.intp],
@@ -295,7 +296,14 @@ def _lanczos_flexibility(
     mf: sp.csc_matrix,
     n_modes: int,
 ) -> tuple[FloatArray, FloatArray]:
-    """The lowest modes by shift-invert Lanczos with the deflated flexibility as operator."""
+    """The lowest ``n_modes`` by shift-invert Lanczos with the deflated flexibility as operator.
+
+    ``P K_s^-1 P^T`` (``K_s`` the stiffness on the support, given scaled by ``d`` on both
+    sides, ``P = I - R (R^T M R)^-1 R^T M``) annihilates the rigid motions exactly; its
+    dominant eigenvalues ``1/omega^2`` are the low elastic modes. Returns
+    ``(vectors, 1/omega^2)``, ascending in frequency. Shared by the cubic and the
+    hierarchical elements.
+    """
     from scipy.sparse.linalg import LinearOperator, eigsh, splu
 
     n_free = kf.shape[0]

@@ -163,16 +163,6 @@ class Spacecraft:
             out = out * a.numerator_denominator(sv, scale)[1]
         return out
 
-    def pole_function_derivative(self, s: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
-        """``prod_i Delta_i(s)`` unscaled and its exact derivative (product rule over the
-        membrane arrays' :meth:`~flexdyn.structures.membrane.MembraneArray.denominator_derivative`)."""
-        sv = np.asarray(s, dtype=complex)
-        f, df = np.ones_like(sv), np.zeros_like(sv)
-        for index, _ in enumerate(self.appendages):
-            d, dd = self._array(index).denominator_derivative(sv)
-            f, df = f * d, df * d + f * dd
-        return f, df
-
     def zero_function(self, s: ArrayLike, scale: Any = "auto") -> ComplexArray:
         """``I_e(s) prod_i Delta_i(s)``, entire: its zeros are the unconstrained modes (and ``s = 0``)."""
         sv = np.asarray(s, dtype=complex)
