@@ -65,6 +65,8 @@ def main() -> list[Row]:
         return rows
     spacing = math.pi / sc.transit_time_s
     top = c.omega_rad_s[19] + 0.5 * spacing
+    # one appendage entry (the two arrays): prod Delta_i = Delta, and Delta' in closed form
+    array = sc.appendages[0][0]
     # asymmetric in Re s: every root lies on Re s = 0, and cxroots fails when one of its
     # subdivision lines passes through a root
     # and inside |Re a l s| < 1, where the mode function is evaluated unscaled (analytic)
@@ -79,11 +81,9 @@ def main() -> list[Row]:
                 warnings.catch_warnings(),
             ):
                 warnings.simplefilter("ignore")
-                # one appendage entry (the two arrays): prod Delta_i = Delta, and Delta' exact
-                arr = sc.appendages[0][0]
                 found = rect.roots(
-                    lambda z: arr.denominator_derivative(np.asarray(z, dtype=complex))[0],
-                    lambda z: arr.denominator_derivative(np.asarray(z, dtype=complex))[1],
+                    lambda z: array.denominator_derivative(np.asarray(z, dtype=complex))[0],
+                    lambda z: array.denominator_derivative(np.asarray(z, dtype=complex))[1],
                 )
         except RuntimeError as exc:
             print(f"cxroots failed on {rect}: {str(exc).splitlines()[0]}")
