@@ -10,6 +10,7 @@
   are at vertices too. When every vertex determinant has the same sign the
   maximum is at a vertex and vertex enumeration is exact; otherwise the box
   contains a singular layout and the bound is infinite.
+
 (:func:`~flexdyn.sensing.slope_bias.slope_bias`, the biased slopes that keep every
 ``a_j >= 0``, is in :mod:`flexdyn.sensing.slope_bias`.)
 """
