@@ -1,4 +1,4 @@
-"""Beyond the report's same-sign cases: random, worst-case and deliberately biased slope errors.
+"""Beyond the report's same-sign cases: random and worst-case slope errors.
 
 * :func:`monte_carlo` -- independent random fractional errors on every slope,
   evaluated in batched chunks (a million samples is one call).
