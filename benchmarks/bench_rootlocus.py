@@ -7,8 +7,9 @@ refines the grid where a branch moves fast and locates each imaginary-axis cross
 Median of 5 alternating runs.
 
 1. The booster's loop: 8 states (two bending modes).
-2. The same loop with 40 bending modes: 84 states. Here the roots are also checked at
-   10 gains against a 60-digit reference (mpmath: secant iteration on the loop's
+2. The same loop with 40 bending modes: 84 states (flexdyn continues the roots on the
+   closed-form ``1 + x L(s)`` instead of one eigen-solve per gain). Here the locus's own
+   roots are also checked at 10 gains against a 60-digit reference (mpmath: secant iteration on the loop's
    characteristic function written as products of its blocks, started from each double
    root), flexdyn's and python-control's (whose roots come from a degree-84 polynomial).
 
@@ -24,7 +25,6 @@ import numpy as np
 from _common import Row, alternate
 
 from flexdyn import PitchLoop, PitchLoopParameters, load_vehicle
-from flexdyn.control.rootlocus import closed_loop_eigenvalues
 
 
 def forty_modes(p: PitchLoopParameters) -> tuple[PitchLoopParameters, tuple[float, ...]]:
@@ -98,11 +98,10 @@ def main() -> list[Row]:
         except ImportError:
             print("  mpmath not installed (pip install 'flexdyn[bench]'): accuracy check skipped")
             continue
-        am, bv, cv = loop.matrices()
         worst_f = worst_pc = 0.0
         spurious = []
         for i in np.linspace(0, gains.size - 1, 10).astype(int):
-            ours = closed_loop_eigenvalues(am, bv, cv, [gains[i]])[0]
+            ours = rl.roots[int(np.argmin(np.abs(rl.gains - gains[i])))]  # the locus's own roots
             ref = reference_roots(params, a, float(gains[i]), ours)
             worst_f = max(worst_f, float(np.max(np.abs(ours - ref) / np.abs(ref))))
             theirs = np.asarray(pz.loci[i])

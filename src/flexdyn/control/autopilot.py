@@ -293,10 +293,74 @@ class PitchLoop:
 
     # ---------------------------------------------------------------- root locus
     def root_locus(self, *, x_max: float = 50.0, gains: ArrayLike | None = None) -> RootLocus:
-        """Closed-loop roots versus the gain multiplier (the loop's own ``gain`` is the unit)."""
+        """Closed-loop roots versus the gain multiplier (the loop's own ``gain`` is the unit).
+
+        With many bending modes (and the report's first-order filter and servo) the roots
+        are continued from gain to gain on ``1 + x L(s)`` in closed form, each gain's set
+        checked, instead of one eigen-solve per gain (see
+        ``flexdyn.control.rootlocus_continuation``).
+        """
         a, b, c = self._abc
         poles, names = self.open_loop_poles()
-        return root_locus(a, b, c, gains=gains, x_max=x_max, labels=names, label_poles=poles)
+        fast = (
+            self.filter is None
+            and self.servo is None
+            and self.params.n_modes >= 10
+            and all(v != 0 for v in self.error_coefficients)
+        )
+        return root_locus(
+            a,
+            b,
+            c,
+            gains=gains,
+            x_max=x_max,
+            labels=names,
+            label_poles=poles,
+            loop=self.loop_and_derivative if fast else None,
+        )
+
+    def loop_and_derivative(self, s: ArrayLike) -> tuple[ComplexArray, ComplexArray]:
+        """``L(s)`` (with the loop's ``gain``) and ``dL/ds`` in closed form, for the report's
+        first-order filter and servo.
+
+        ``L = x K_theta (1 + K_R s) h(s) Q(s)`` with ``h = w_F w_S / ((s + w_F)(s + w_S))`` and
+        ``Q = K_p1/s^2 + sum_j a_j D_j(s)``, the bending terms in partial fractions
+        ``D_j = K_j2 + r_j/(s - p_j) + conj(r_j)/(s - conj p_j)`` over the exact poles, so a
+        root next to a lightly damped pole keeps its digits and a point costs ``O(modes)``.
+        """
+        if self.filter is not None or self.servo is not None:
+            raise InputError("the closed-form loop is for the report's first-order blocks")
+        p = self.params
+        poles, residues, direct = self._bending_fractions
+        sv = np.asarray(s, dtype=complex)
+        wf, ws = p.filter_break_rad_s, p.servo_break_rad_s
+        h = wf * ws / ((sv + wf) * (sv + ws))
+        dh = -h * (1.0 / (sv + wf) + 1.0 / (sv + ws))
+        ctrl = p.attitude_gain * (1.0 + p.rate_ratio_s * sv)
+        dctrl = p.attitude_gain * p.rate_ratio_s
+        inv = 1.0 / (sv[..., None] - poles)
+        bend = direct + inv @ residues
+        dbend = -(inv * inv) @ residues
+        qv = p.control_effectiveness / (sv * sv) + bend
+        dqv = -2.0 * p.control_effectiveness / (sv * sv * sv) + dbend
+        lv = self.gain * ctrl * h * qv
+        dl = self.gain * (dctrl * h * qv + ctrl * dh * qv + ctrl * h * dqv)
+        return np.asarray(lv), np.asarray(dl)
+
+    @cached_property
+    def _bending_fractions(self) -> tuple[ComplexArray, ComplexArray, float]:
+        """Poles ``p_j, conj p_j``, residues ``a_j r_j`` and the direct term ``sum a_j K_j2``."""
+        p = self.params
+        w, z = np.asarray(p.omega_rad_s), np.asarray(p.damping_ratio)
+        pole = -z * w + 1j * w * np.sqrt(np.maximum(1.0 - z * z, 0.0))
+        k1, k2 = np.asarray(p.force_coefficients), np.asarray(p.inertia_coefficients)
+        aj = np.asarray(self.error_coefficients)
+        res = aj * (k1 + k2 * pole * pole) / (pole - np.conj(pole))
+        return (
+            np.concatenate([pole, np.conj(pole)]),
+            np.concatenate([res, np.conj(res)]),
+            float(np.sum(aj * k2)),
+        )
 
     def bending_damping_estimate(self) -> FloatArray:
         """First-order real parts of the bending roots (theory §11.4), rad/s, per mode.

@@ -10,7 +10,7 @@ between consecutive root sets) and cannot swap.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -157,6 +157,7 @@ def root_locus(
     label_poles: ArrayLike | None = None,
     move_fraction: float = 0.3,
     max_gains: int = 20000,
+    loop: Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None = None,
 ) -> RootLocus:
     """Closed-loop roots of ``A - x B C`` tracked by continuity in the gain ``x``.
 
@@ -183,6 +184,10 @@ def root_locus(
         its distance to the nearest other root; intervals are halved until so.
     max_gains : int
         Upper bound on the refined grid; exceeding it raises ConvergenceError.
+    loop : callable, optional
+        ``L(s) = C (sI - A)^-1 B`` and ``dL/ds`` in closed form: the roots at the initial
+        gains are then continued by Newton's method (every gain's set checked, eigenvalues
+        where a check fails) instead of one eigen-solve per gain.
 
     Returns
     -------
@@ -200,7 +205,12 @@ def root_locus(
     if g[-1] >= 1.0:
         g = np.unique(np.concatenate([g, [1.0]]))
     scale = max(1.0, float(np.max(np.abs(np.linalg.eigvals(am)))))
-    eig = closed_loop_eigenvalues(am, bv, cv, g)
+    if loop is not None:
+        from flexdyn.control.rootlocus_continuation import continued_eigenvalues
+
+        eig, _ = continued_eigenvalues(am, bv, cv, g, loop)
+    else:
+        eig = closed_loop_eigenvalues(am, bv, cv, g)
     ratio = _move_ratio(eig[:-1], eig[1:], move_fraction, scale)
     for _ in range(60):
         ratio[np.diff(g) <= 1e-9 * g[-1]] = 0.0  # stop splitting at this width
