@@ -10,9 +10,12 @@ every row in one table.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import statistics
 import time
-from collections.abc import Callable
+import warnings
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -61,3 +64,16 @@ def alternate(
             last[name] = fn()
             times[name].append(time.perf_counter() - t0)
     return {k: statistics.median(v) for k, v in times.items()}, last
+
+
+@contextlib.contextmanager
+def muted() -> Iterator[None]:
+    """Silence a peer's own printing and warnings (cxroots reports its subdivision retries,
+    scipy's quadrature its subdivision limits) while it is timed."""
+    with (
+        contextlib.redirect_stdout(io.StringIO()),
+        contextlib.redirect_stderr(io.StringIO()),
+        warnings.catch_warnings(),
+    ):
+        warnings.simplefilter("ignore")
+        yield

@@ -14,15 +14,12 @@
 
 from __future__ import annotations
 
-import contextlib
-import io
 import math
 import time
-import warnings
 
 import control
 import numpy as np
-from _common import Row, alternate
+from _common import Row, alternate, muted
 
 from flexdyn import load_vehicle
 
@@ -75,12 +72,7 @@ def main() -> list[Row]:
         t0 = time.perf_counter()
         try:
             # cxroots prints its subdivision retries and scipy's quadrature warnings: muted
-            with (
-                contextlib.redirect_stdout(io.StringIO()),
-                contextlib.redirect_stderr(io.StringIO()),
-                warnings.catch_warnings(),
-            ):
-                warnings.simplefilter("ignore")
+            with muted():
                 found = rect.roots(
                     lambda z: array.denominator_derivative(np.asarray(z, dtype=complex))[0],
                     lambda z: array.denominator_derivative(np.asarray(z, dtype=complex))[1],

@@ -9,14 +9,11 @@ holds the same five roots, timed on 3 of the gains (about 45 s each): seconds pe
 
 from __future__ import annotations
 
-import contextlib
-import io
 import math
 import time
-import warnings
 
 import numpy as np
-from _common import Row
+from _common import Row, muted
 
 from flexdyn.app.vehicle import embedded_path, load_vehicle
 from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
@@ -66,12 +63,7 @@ def main() -> list[Row]:
         rect = cxroots.Rectangle([re_lo, re_hi], [lo, hi])
         t0 = time.perf_counter()
         try:
-            with (
-                contextlib.redirect_stdout(io.StringIO()),
-                contextlib.redirect_stderr(io.StringIO()),
-                warnings.catch_warnings(),
-            ):
-                warnings.simplefilter("ignore")
+            with muted():
                 found = rect.roots(
                     lambda s, law=law: law.characteristic(np.asarray(s, dtype=complex), "none")
                 )
