@@ -26,7 +26,7 @@ from flexdyn.app.sections import SECTIONS
 from flexdyn.app.vehicle import EMBEDDED_VEHICLES, Vehicle, embedded_path, load_vehicle
 from flexdyn.exceptions import InputError
 
-__all__ = ["render_vehicle", "render_vehicles", "write_report"]
+__all__ = ["render_vehicles", "write_report"]
 
 CSS = """
 body { font-family: system-ui, sans-serif; max-width: 1180px; margin: 2em auto; color: #222;
@@ -89,13 +89,6 @@ def _assemble(v: Vehicle, sections: Sequence[tuple[str, dict[str, Any]]]) -> str
     return _page(v.title, "\n".join(parts))
 
 
-def render_vehicle(v: Vehicle, *, progress: bool = False) -> tuple[str, list[dict[str, Any]]]:
-    """The HTML page of one vehicle and the status of each of its sections."""
-    names = [n for n in v.analyses if n in SECTIONS]
-    done = [_section(v, n) for n in track(names, description=f"{v.name}", enabled=progress)]
-    return _assemble(v, done), [status for _, status in done]
-
-
 #: Rough relative cost of each analysis, to start the longest first when run in parallel.
 _COST = {"attitude": 5.0, "modification": 2.0, "modal_errors": 2.0, "sweeps": 1.0, "blending": 1.0}
 
@@ -103,8 +96,8 @@ _COST = {"attitude": 5.0, "modification": 2.0, "modal_errors": 2.0, "sweeps": 1.
 def render_vehicles(
     vehicles: Sequence[Vehicle], *, workers: int = 1, progress: bool = False
 ) -> list[tuple[str, list[dict[str, Any]]]]:
-    """The pages of ``vehicles`` (see :func:`render_vehicle`), their analyses spread over
-    ``workers`` processes (longest first); 1 worker: in this process."""
+    """The HTML page of each vehicle and the status of each of its sections, the analyses
+    spread over ``workers`` processes (longest first); 1 worker: in this process."""
     units = [(i, n) for i, v in enumerate(vehicles) for n in v.analyses if n in SECTIONS]
     results: dict[tuple[int, str], tuple[str, dict[str, Any]]] = {}
     if workers <= 1 or len(units) <= 1:

@@ -129,9 +129,8 @@ class PitchLoop:
         if not np.isfinite(self.gain) or self.gain < 0:
             raise InputError(f"gain must be a finite number >= 0, got {self.gain}")
         object.__setattr__(self, "error_coefficients", a)
-        for block in ("filter", "servo"):  # refuse an unusable block now, not at first use
-            if getattr(self, block) is not None:
-                siso_matrices(getattr(self, block), block)
+        if self.filter is not None or self.servo is not None:
+            self._blocks  # noqa: B018 - refuse an unusable block now, not at first use
 
     def with_(
         self, *, error_coefficients: Sequence[float] | None = None, gain: float | None = None
@@ -260,13 +259,10 @@ class PitchLoop:
 
     def open_loop_poles(self) -> tuple[ComplexArray, tuple[str, ...]]:
         """Open-loop poles with the block each comes from (for branch labels)."""
-        p = self.params
         (af, _, _), (a_s, _, _) = self._blocks
         poles = [*np.linalg.eigvals(af), *np.linalg.eigvals(a_s), 0.0, 0.0]
         names = ["filter"] * af.shape[0] + ["servo"] * a_s.shape[0] + ["rigid", "rigid"]
-        for j in range(p.n_modes):
-            w, z = p.omega_rad_s[j], p.damping_ratio[j]
-            r = -z * w + 1j * w * np.sqrt(max(1.0 - z**2, 0.0))
+        for j, r in enumerate(self._bending_poles):
             poles += [r, np.conj(r)]
             names += [f"bending {j + 1}"] * 2
         return np.asarray(poles, dtype=complex), tuple(names)
@@ -348,11 +344,16 @@ class PitchLoop:
         return np.asarray(lv), np.asarray(dl)
 
     @cached_property
+    def _bending_poles(self) -> ComplexArray:
+        """Upper-half-plane poles ``-zeta w + j w sqrt(1 - zeta^2)`` of the bending modes."""
+        w, z = np.asarray(self.params.omega_rad_s), np.asarray(self.params.damping_ratio)
+        return np.asarray(-z * w + 1j * w * np.sqrt(np.maximum(1.0 - z * z, 0.0)))
+
+    @cached_property
     def _bending_fractions(self) -> tuple[ComplexArray, ComplexArray, float]:
         """Poles ``p_j, conj p_j``, residues ``a_j r_j`` and the direct term ``sum a_j K_j2``."""
         p = self.params
-        w, z = np.asarray(p.omega_rad_s), np.asarray(p.damping_ratio)
-        pole = -z * w + 1j * w * np.sqrt(np.maximum(1.0 - z * z, 0.0))
+        pole = self._bending_poles
         k1, k2 = np.asarray(p.force_coefficients), np.asarray(p.inertia_coefficients)
         aj = np.asarray(self.error_coefficients)
         res = aj * (k1 + k2 * pole * pole) / (pole - np.conj(pole))

@@ -9,22 +9,37 @@ from numpy.typing import NDArray
 
 from flexdyn.exceptions import InputError
 
-__all__ = ["proper_polynomials", "siso_matrices"]
+__all__ = ["check_siso", "proper_polynomials", "siso_matrices"]
 
 FloatArray = NDArray[np.float64]
 
 
-def _checked(system: Any, name: str) -> Any:
-    """The system, if it is a continuous SISO python-control system with finite coefficients."""
+def check_siso(system: Any, name: str, *, continuous: bool = True) -> Any:
+    """``system`` itself, if it is a SISO python-control system (continuous unless allowed).
+
+    Raises
+    ------
+    InputError
+        Not an LTI system, not SISO, discrete-time where a continuous one is needed, or
+        discrete with an unspecified sample time.
+    """
     import control
 
     if not isinstance(system, control.LTI):
-        raise InputError(f"{name} must be a python-control system, got {type(system).__name__}")
+        raise InputError(
+            f"{name} must be a python-control system (python-control LTI: TransferFunction "
+            f"or StateSpace), got {type(system).__name__}"
+        )
     if (system.ninputs, system.noutputs) != (1, 1):
         raise InputError(
-            f"{name} must be SISO; it has {system.ninputs} inputs and {system.noutputs} outputs"
+            f"{name} must be SISO; it has {system.ninputs} inputs and {system.noutputs} "
+            "outputs: pick one channel, e.g. sys[0, 0]"
         )
-    if system.dt not in (0, None):
+    if system.dt is True:
+        raise InputError(
+            f"{name} is discrete with an unspecified sample time (dt=True): give dt in s"
+        )
+    if continuous and system.dt not in (0, None):
         raise InputError(
             f"{name} is discrete-time (dt = {system.dt}); the loop is continuous: give its "
             "continuous equivalent (control.d2c) or model the sampling in the loop"
@@ -50,7 +65,7 @@ def proper_polynomials(system: Any, name: str) -> tuple[FloatArray, FloatArray]:
     """
     import control
 
-    tf = control.tf(_checked(system, name))
+    tf = control.tf(check_siso(system, name))
     num = np.trim_zeros(np.asarray(tf.num[0][0], dtype=float), "f")
     den = np.trim_zeros(np.asarray(tf.den[0][0], dtype=float), "f")
     if not (np.all(np.isfinite(num)) and np.all(np.isfinite(den))) or den.size == 0:
@@ -95,7 +110,7 @@ def siso_matrices(system: Any, name: str) -> tuple[FloatArray, FloatArray, Float
     """
     import control
 
-    ss = control.ss(_checked(system, name))
+    ss = control.ss(check_siso(system, name))
     a, b, c, d = (np.asarray(m, dtype=float) for m in (ss.A, ss.B, ss.C, ss.D))
     if a.shape[0] == 0:
         raise InputError(

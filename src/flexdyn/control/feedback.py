@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flexdyn.control.blocks import check_siso
 from flexdyn.exceptions import InputError
 from flexdyn.numerics.roots import numerical_derivative
 from flexdyn.structures.membrane import MembraneArray
@@ -110,21 +111,7 @@ class FeedbackLaw:
         >>> complex(law(1e-9j)).real
         2.0
         """
-        ninputs, noutputs = getattr(system, "ninputs", None), getattr(system, "noutputs", None)
-        if ninputs is None or noutputs is None or not callable(system):
-            raise InputError(
-                f"feedback system must be a python-control LTI system, got {type(system).__name__}"
-            )
-        if (ninputs, noutputs) != (1, 1):
-            raise InputError(
-                f"feedback system must be SISO (one input, one output); this one has "
-                f"{ninputs} inputs and {noutputs} outputs: pick one channel, e.g. sys[0, 0]"
-            )
-        dt = getattr(system, "dt", 0)
-        if dt is True:
-            raise InputError(
-                "discrete feedback system has an unspecified sample time (dt=True): give dt in s"
-            )
+        check_siso(system, "feedback system", continuous=False)
         return cls(float(gain_kg_m), float(delay_s), lti=system, hold=bool(hold))
 
     @classmethod

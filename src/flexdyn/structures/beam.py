@@ -359,11 +359,7 @@ class Beam:
             return hierarchical_modes(self, n_modes, fixed=fixed, order=order)
         k, m = self.matrices
         n = k.shape[0]
-        keep = np.ones(n, dtype=bool)
-        for kind, x in fixed:
-            if kind not in ("w", "theta"):
-                raise InputError(f"fixed DOF kind must be 'w' or 'theta', got {kind!r}")
-            keep[2 * self.node_index(x) + (0 if kind == "w" else 1)] = False
+        keep = self.free_dofs(fixed, n)
         kf, mf = k[keep][:, keep], m[keep][:, keep]
         n_free = int(keep.sum())
         admissible = self.rigid_basis(keep)
@@ -441,6 +437,18 @@ class Beam:
             rank = int(np.sum(sv > 1e-10 * max(1.0, sv.max())))
             null = vt[rank:].T
         return [(null[:, q] @ rig)[keep] for q in range(null.shape[1])]
+
+    def free_dofs(
+        self, fixed: Sequence[tuple[Literal["w", "theta"], float]], n_dof: int
+    ) -> NDArray[np.bool_]:
+        """Mask of the unconstrained DOFs among ``n_dof`` (the nodal ``[w_0, theta_0, ...]``
+        first), given the ``fixed`` ("w" | "theta", station) pairs."""
+        keep = np.ones(n_dof, dtype=bool)
+        for kind, x in fixed:
+            if kind not in ("w", "theta"):
+                raise InputError(f"fixed DOF kind must be 'w' or 'theta', got {kind!r}")
+            keep[2 * self.node_index(x) + (0 if kind == "w" else 1)] = False
+        return keep
 
     def support_dofs(self, keep: NDArray[np.bool_], rigid: Sequence[FloatArray]) -> list[int]:
         """Free-DOF indices of a statically determinate support for the admissible rigid modes.

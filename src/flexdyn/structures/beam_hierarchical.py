@@ -209,11 +209,7 @@ def hierarchical_modes(
     k, m = hierarchical_matrices(beam, order)
     n = k.shape[0]
     nn = 2 * beam.nodes_m.size
-    keep = np.ones(n, dtype=bool)
-    for kind, x in fixed:
-        if kind not in ("w", "theta"):
-            raise InputError(f"fixed DOF kind must be 'w' or 'theta', got {kind!r}")
-        keep[2 * beam.node_index(x) + (0 if kind == "w" else 1)] = False
+    keep = beam.free_dofs(fixed, n)
     kf, mf = k[keep][:, keep], m[keep][:, keep]
     nodal_keep = keep[:nn]
     rigid = [np.concatenate([r, np.zeros(n - nn)])[keep] for r in _padded_rigid(beam, nodal_keep)]
