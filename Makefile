@@ -17,7 +17,7 @@ $(VENV)/.installed: $(PY) pyproject.toml
 	touch $@
 
 $(VENV)/.installed-test: $(PY) pyproject.toml
-	$(PY) -m pip install --quiet -e '.[test,distributed]'
+	$(PY) -m pip install --quiet -e '.[test,distributed,nastran]'
 	touch $@ $(VENV)/.installed
 
 # The main job: the HTML report of every analysis on the embedded reference vehicles.
@@ -60,10 +60,10 @@ test: lint typecheck pytest docs
 # Long property runs (Hypothesis): every reader and option with 1,000 examples each
 # (FLEXDYN_FUZZ_EXAMPLES to change); not part of `make test`.
 fuzz: $(VENV)/.installed-test
-	$(VENV)/bin/pytest -m fuzz tests/app/test_properties.py
+	$(VENV)/bin/pytest -m fuzz tests/app/test_properties.py tests/app/test_properties_nastran.py
 
 $(VENV)/.installed-bench: $(VENV)/.installed-test
-	$(PY) -m pip install --quiet -e '.[test,distributed,bench]'
+	$(PY) -m pip install --quiet -e '.[test,distributed,nastran,bench]'
 	touch $@
 
 # Side-by-side timings against the fairest peers (cxroots and mpmath from the bench extra):

@@ -17,7 +17,8 @@ Quick start::
 Structures
     ``ModalModel``, ``Beam``, ``LumpedMass``, ``Spring``, ``BeamModes``, ``CASES``,
     ``MembraneArray``, ``Appendage``, ``Spacecraft``, ``SpacecraftDescription``,
-    ``ModeSet``
+    ``ModeSet``, ``NastranRun``, ``NastranImport``, ``ImportedMode``,
+    ``UNIT_SYSTEMS``, ``read_nastran``, ``import_nastran``, ``list_nastran_modes``
 Sensing
     ``Blender``, ``ProcessingFunctions``, ``accelerometer_matrix``,
     ``gyro_processing``, ``processing_functions``, ``slope_matrix``,
@@ -117,6 +118,13 @@ _WHERE = {
     "ModalPlant": "flexdyn.sim.plant",
     "ModalSchedule": "flexdyn.sensing.schedule",
     "ModeSet": "flexdyn.structures.modes",
+    "ImportedMode": "flexdyn.structures.nastran",
+    "NastranImport": "flexdyn.structures.nastran",
+    "NastranRun": "flexdyn.structures.nastran_run",
+    "UNIT_SYSTEMS": "flexdyn.structures.nastran_run",
+    "import_nastran": "flexdyn.structures.nastran",
+    "list_nastran_modes": "flexdyn.structures.nastran",
+    "read_nastran": "flexdyn.structures.nastran",
     "ModifiedSpacecraft": "flexdyn.control.feedback",
     "monte_carlo": "flexdyn.sensing.error_bounds",
     "MonteCarloResult": "flexdyn.sensing.error_bounds",
@@ -239,6 +247,14 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
     from flexdyn.structures.membrane import CASES, MembraneArray
     from flexdyn.structures.modal import ModalModel
     from flexdyn.structures.modes import ModeSet
+    from flexdyn.structures.nastran import (
+        ImportedMode,
+        NastranImport,
+        import_nastran,
+        list_nastran_modes,
+        read_nastran,
+    )
+    from flexdyn.structures.nastran_run import UNIT_SYSTEMS, NastranRun
     from flexdyn.structures.spacecraft import Appendage, Spacecraft
     from flexdyn.sweep.evaluators import PitchLoopEvaluator
     from flexdyn.sweep.run import SweepResult, load_results, run_sweep
@@ -264,6 +280,7 @@ __all__ = [
     "CASES",
     "EMBEDDED_VEHICLES",
     "REPORT_GROUPS",
+    "UNIT_SYSTEMS",
     "Accelerometer",
     "Appendage",
     "AttitudeLoop",
@@ -289,6 +306,7 @@ __all__ = [
     "FlexdynError",
     "FrequencyResponse",
     "GroupedTable",
+    "ImportedMode",
     "InputError",
     "LimitCycle",
     "LoopPoles",
@@ -301,6 +319,8 @@ __all__ = [
     "ModeSet",
     "ModifiedSpacecraft",
     "MonteCarloResult",
+    "NastranImport",
+    "NastranRun",
     "OneModeComparison",
     "Parameter",
     "PitchLoop",
@@ -338,7 +358,9 @@ __all__ = [
     "grouped_table",
     "gyro_processing",
     "identify_modes",
+    "import_nastran",
     "independent_groups",
+    "list_nastran_modes",
     "load_results",
     "load_study",
     "load_vehicle",
@@ -349,6 +371,7 @@ __all__ = [
     "place_sensors",
     "predict_limit_cycles",
     "processing_functions",
+    "read_nastran",
     "rhp_count",
     "root_locus",
     "run_experiment",

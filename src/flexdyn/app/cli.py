@@ -155,6 +155,60 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run="commands:_cmd_modes")
 
     p = sub.add_parser(
+        "import-modes",
+        help="modes of a Nastran SOL 103 run (OP2 or F06) as the package's mode table",
+        epilog="example: flexdyn import-modes run.op2 --grids 1:11 --plane xz --units in-lbf-s "
+        "--out modes.csv",
+    )
+    p.add_argument("source", metavar="RUN", help="the run's .op2 (PARAM,POST,-1) or .f06")
+    p.add_argument(
+        "--grids", nargs="+", metavar="G", help="grids along the axis (ids or FIRST:LAST ranges)"
+    )
+    p.add_argument(
+        "--axis",
+        default="x",
+        choices=["x", "y", "z", "-x", "-y", "-z"],
+        help="basic coordinate that is the station; '-x' when the nose points to -X (default x)",
+    )
+    p.add_argument(
+        "--plane",
+        default="xz",
+        choices=["xy", "xz", "yx", "yz", "zx", "zy"],
+        help="bending plane, the axis letter first or second (xz: T3 and R2; xy: T2 and R3)",
+    )
+    p.add_argument(
+        "--units",
+        choices=["si", "mm-t-s", "mm-kg-ms", "in-lbf-s", "in-lbm-s", "ft-lbf-s"],
+        help="the run's unit system (needed with --grids)",
+    )
+    p.add_argument("--modes", nargs="+", metavar="J", help="the run's mode numbers to keep")
+    p.add_argument(
+        "--normalization",
+        default="mass",
+        choices=["mass", "max", "station"],
+        help="unit generalised mass (default), largest deflection 1, or 1 at --reference-station",
+    )
+    p.add_argument("--reference-station", metavar="X", help="station of unit deflection (m or with unit)")
+    p.add_argument(
+        "--slopes",
+        default="auto",
+        choices=["auto", "rotations", "translations"],
+        help="slopes from the rotation components or from the translations (default auto)",
+    )
+    p.add_argument(
+        "--rigid-below",
+        type=finite(0.0, 1e6),
+        default=0.01,
+        metavar="HZ",
+        help="modes below this frequency are rigid-body modes (default 0.01 Hz)",
+    )
+    p.add_argument("--bdf", metavar="FILE", help="bulk data with the GRID entries (coordinates)")
+    p.add_argument("--mass-matrix", metavar="FILE", help="the g-set mass matrix (.op4 or .npy)")
+    p.add_argument("--out", metavar="FILE", help="write the mode table as CSV (x_m, phi1, sigma1, ...)")
+    _common(p)
+    p.set_defaults(run="commands_nastran:_cmd_import_modes")
+
+    p = sub.add_parser(
         "place",
         help="search sensor stations minimising a criterion",
         epilog="example: flexdyn place --allowed 0.1:103.3:2.4 --criterion worst-error --top 5",

@@ -22,6 +22,7 @@ from flexdyn import (
     Beam,
     BeamModes,
     ModalModel,
+    NastranImport,
     PitchLoopParameters,
     SpacecraftDescription,
 )
@@ -29,6 +30,7 @@ from flexdyn.app.files import parse_toml, read_text
 from flexdyn.app.settings_spec import SETTING_RANGES, SETTINGS
 from flexdyn.app.tracked import refuse_unread, track
 from flexdyn.app.units import quantity_to_si
+from flexdyn.app.vehicle_nastran import _NastranReader
 from flexdyn.app.vehicle_structures import _StructureReaders
 from flexdyn.exceptions import InputError
 
@@ -90,6 +92,8 @@ class Vehicle:
         (``"mass"`` or ``"station"``), so every view of its modes uses one scaling.
     arrays : SpacecraftDescription or None
         Hub and membrane arrays when ``[structure] type = "membrane-arrays"``.
+    nastran : NastranImport or None
+        The Nastran run the modes were imported from (``[structure] nastran_op2``).
     settings : mapping
         Per-analysis settings from ``[settings.<analysis>]`` (validated, SI).
     attitude : AttitudeParameters or None
@@ -116,6 +120,7 @@ class Vehicle:
     beam_modes: BeamModes | None = None
     beam_normalization: tuple[str, float | None] | None = None
     arrays: SpacecraftDescription | None = None
+    nastran: NastranImport | None = None
     settings: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     attitude: AttitudeParameters | None = None
     simulation: Mapping[str, Any] = field(default_factory=dict)
@@ -155,7 +160,9 @@ class Vehicle:
             "path": self.path,
             "source": self.source,
             "analyses": list(self.analyses),
-            "structure": self.modes.to_dict()
+            "structure": {**self.modes.to_dict(), "nastran": self.nastran.to_dict()}
+            if self.nastran is not None and self.modes is not None
+            else self.modes.to_dict()
             if self.modes is not None
             else self.arrays.to_dict()
             if self.arrays is not None
@@ -218,7 +225,7 @@ def load_vehicle(path: str | os.PathLike[str] | None = None) -> Vehicle:
     return vehicle
 
 
-class _Reader(_StructureReaders):
+class _Reader(_StructureReaders, _NastranReader):
     """Reads one file's tables, naming ``file: [table] key`` in every error."""
 
     def __init__(self, label: str, folder: Path) -> None:
@@ -343,7 +350,12 @@ class _Reader(_StructureReaders):
                 attitude=self.attitude_table(doc),
                 simulation=self.simulation_table(doc),
             )
-        modes, beam, beam_modes, beam_norm = self.structure(st)
+        imported = None
+        if "nastran_op2" in st or "nastran_f06" in st or st.get("type") == "nastran":
+            imported = self.nastran(st)
+            modes, beam, beam_modes, beam_norm = imported.model, None, None, None
+        else:
+            modes, beam, beam_modes, beam_norm = self.structure(st)
         sensors = self.table(doc, "sensors")
         kind = self.text(sensors, "sensors", "kind", "attitude")
         if kind not in SENSOR_KINDS:
@@ -377,6 +389,7 @@ class _Reader(_StructureReaders):
             beam=beam,
             beam_modes=beam_modes,
             beam_normalization=beam_norm,
+            nastran=imported,
             settings=settings,
             source=self.text(head, "vehicle", "source", ""),
             raw=doc,

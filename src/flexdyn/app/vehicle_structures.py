@@ -7,7 +7,7 @@ A mixin of :class:`flexdyn.app.vehicle._Reader` (which provides ``qty``, ``qtys`
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal
 
 from flexdyn import (
     CASES,
@@ -17,6 +17,7 @@ from flexdyn import (
     MembraneArray,
     ModalModel,
     SpacecraftDescription,
+    Spring,
 )
 from flexdyn.exceptions import InputError
 
@@ -24,6 +25,14 @@ if TYPE_CHECKING:
     from flexdyn.app.vehicle import Vehicle
 
 __all__ = ["_StructureReaders"]
+
+#: End and support conditions of a beam and the DOFs each holds at zero.
+CONDITIONS: dict[str, tuple[Literal["w", "theta"], ...]] = {
+    "free": (),
+    "pinned": ("w",),
+    "sliding": ("theta",),
+    "clamped": ("w", "theta"),
+}
 
 
 class _StructureReaders:
@@ -89,6 +98,8 @@ class _StructureReaders:
                     name=self.text(item, where, "name", ""),
                 )
             )
+        supports = self.supports(t, s, x)
+        springs = self.springs(t, s)
         norm = self.text(t, s, "normalization", "mass")
         if norm not in ("mass", "station"):
             raise InputError(
@@ -105,6 +116,8 @@ class _StructureReaders:
                 rotary_inertia=rho_i,
                 n_elements=n_el,
                 lumped=lumped,
+                springs=springs,
+                supports=supports,
             )
             modes = beam.modes(n_modes, order=order)
             model = modes.to_modal_model(
@@ -115,6 +128,67 @@ class _StructureReaders:
         except InputError as exc:
             raise InputError(f"{self.label}: [structure] {exc}") from exc
         return model, beam, modes, (norm, ref)
+
+    def supports(
+        self, t: Mapping[str, Any], s: str, x: tuple[float, ...]
+    ) -> list[tuple[Literal["w", "theta"], float]]:
+        """``ends = [first, last]`` and ``[[structure.supports]]`` as held DOFs."""
+        held: list[tuple[Literal["w", "theta"], float]] = []
+        ends = self.get(t, s, "ends", ["free", "free"])
+        if not (isinstance(ends, list) and len(ends) == 2 and all(e in CONDITIONS for e in ends)):
+            raise InputError(
+                f"{self.where(s, 'ends')} = {ends!r}: two of {list(CONDITIONS)} "
+                "(first station, last station)"
+            )
+        for cond, at in zip(ends, (x[0], x[-1]), strict=True):
+            held += [(dof, at) for dof in CONDITIONS[cond]]
+        items = self.get(t, s, "supports", [])
+        if not isinstance(items, list):
+            raise InputError(
+                f"{self.where(s, 'supports')} must be an array of tables ([[structure.supports]])"
+            )
+        for k, item in enumerate(items):
+            where = f"structure.supports[{k}]"
+            if not isinstance(item, dict):
+                raise InputError(f"{self.label}: [{where}] must be a table")
+            at = self.qty(item, where, "station", "[length]")
+            cond = self.text(item, where, "condition")
+            if cond not in CONDITIONS or cond == "free":
+                raise InputError(
+                    f"{self.where(where, 'condition')} = {cond!r}: allowed 'pinned', 'sliding', "
+                    "'clamped'"
+                )
+            held += [(dof, at) for dof in CONDITIONS[cond]]
+        return held
+
+    def springs(self, t: Mapping[str, Any], s: str) -> list[Spring]:
+        """``[[structure.springs]]``: to ground, or between two stations with ``to_station``."""
+        out = []
+        items = self.get(t, s, "springs", [])
+        if not isinstance(items, list):
+            raise InputError(
+                f"{self.where(s, 'springs')} must be an array of tables ([[structure.springs]])"
+            )
+        for k, item in enumerate(items):
+            where = f"structure.springs[{k}]"
+            if not isinstance(item, dict):
+                raise InputError(f"{self.label}: [{where}] must be a table")
+            spring = Spring(
+                x_m=self.qty(item, where, "station", "[length]"),
+                k_n_m=self.qty(
+                    item, where, "translational", "[force]/[length]", default=0.0, nonnegative=True
+                ),
+                k_nm_rad=self.qty(
+                    item, where, "rotational", "[force]*[length]", default=0.0, nonnegative=True
+                ),
+                x2_m=self.qty(item, where, "to_station", "[length]", default=None),
+            )
+            if spring.k_n_m == 0 and spring.k_nm_rad == 0:
+                raise InputError(
+                    f"{self.label}: [{where}] needs a translational or rotational stiffness"
+                )
+            out.append(spring)
+        return out
 
     def spacecraft_vehicle(
         self,

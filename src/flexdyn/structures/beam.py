@@ -102,6 +102,9 @@ class Beam:
         Rotary inertia per length ``rho I``, kg m (None: none).
     lumped : tuple of LumpedMass
     springs : tuple of Spring
+    supports : tuple of ("w" | "theta", station)
+        DOFs held at zero in every :meth:`modes` call (clamped: both at a
+        station; pinned: ``w``; sliding: ``theta``); none for a free-free vehicle.
     """
 
     nodes_m: FloatArray
@@ -111,6 +114,7 @@ class Beam:
     rotary_inertia: FloatArray | None = None
     lumped: tuple[LumpedMass, ...] = field(default=())
     springs: tuple[Spring, ...] = field(default=())
+    supports: tuple[tuple[Literal["w", "theta"], float], ...] = field(default=())
 
     def __post_init__(self) -> None:
         x = np.asarray(self.nodes_m, dtype=float)
@@ -142,6 +146,10 @@ class Beam:
                 self._check_station(s.x2_m, "spring")
             if s.k_n_m < 0 or s.k_nm_rad < 0:
                 raise InputError(f"spring at {s.x_m} m must have stiffness >= 0")
+        for kind, at in self.supports:
+            if kind not in ("w", "theta"):
+                raise InputError(f"support DOF kind must be 'w' or 'theta', got {kind!r}")
+            self._check_station(at, "support")
 
     def _check_station(self, x: float, what: str) -> None:
         lo, hi = float(self.nodes_m[0]), float(self.nodes_m[-1])
@@ -161,6 +169,7 @@ class Beam:
         rotary_inertia: float | None = None,
         lumped: Sequence[LumpedMass] = (),
         springs: Sequence[Spring] = (),
+        supports: Sequence[tuple[Literal["w", "theta"], float]] = (),
     ) -> Beam:
         """A uniform beam from 0 to ``length_m`` with ``n_elements`` equal elements."""
         if n_elements < 1 or length_m <= 0:
@@ -175,6 +184,7 @@ class Beam:
             else np.full(n_elements, float(rotary_inertia)),
             lumped=tuple(lumped),
             springs=tuple(springs),
+            supports=tuple(supports),
         )
 
     @classmethod
@@ -189,12 +199,13 @@ class Beam:
         n_elements: int = 200,
         lumped: Sequence[LumpedMass] = (),
         springs: Sequence[Spring] = (),
+        supports: Sequence[tuple[Literal["w", "theta"], float]] = (),
     ) -> Beam:
         """A beam from distributions tabulated at stations, meshed into ``n_elements``.
 
         Properties are interpolated linearly at element mid-points; the
         tabulated stations and the lumped-mass and spring stations are kept as
-        nodes. Nodes closer together than ``1e-6`` of the length (a mass at
+        nodes, and so are the ``supports`` stations. Nodes closer together than ``1e-6`` of the length (a mass at
         "40 m" on a beam of "131.2336 ft", 40.0000013 m) are merged into one,
         the beam's ends and the tabulated stations taking precedence, so that
         unit round-off never makes a sliver element.
@@ -216,7 +227,21 @@ class Beam:
 
         lumped = [replace(lm, x_m=snap(lm.x_m)) for lm in lumped]
         springs = [replace(spr, x_m=snap(spr.x_m)) for spr in springs]
-        extra = np.asarray([lm.x_m for lm in lumped] + [spr.x_m for spr in springs], dtype=float)
+        held: list[tuple[Literal["w", "theta"], float]] = [
+            (kind, snap(float(at_x))) for kind, at_x in supports
+        ]
+        for what, at_x in (
+            [("lumped mass", lm.x_m) for lm in lumped]
+            + [("spring", spr.x_m) for spr in springs]
+            + [("spring", spr.x2_m) for spr in springs if spr.x2_m is not None]
+            + [("support", h[1]) for h in held]
+        ):
+            if not x[0] - tol <= at_x <= x[-1] + tol:
+                raise InputError(f"{what} at {at_x} m is outside the beam [{x[0]}, {x[-1]}] m")
+        extra = np.asarray(
+            [lm.x_m for lm in lumped] + [spr.x_m for spr in springs] + [h[1] for h in held],
+            dtype=float,
+        )
         nodes = _merge_close([x, extra, base], tol)
         mid = 0.5 * (nodes[1:] + nodes[:-1])
 
@@ -238,6 +263,7 @@ class Beam:
             rotary_inertia=at(rotary_inertia, "rotary_inertia"),
             lumped=tuple(lumped),
             springs=tuple(springs),
+            supports=tuple(held),
         )
 
     # ---------------------------------------------------------------- matrices
@@ -338,8 +364,9 @@ class Beam:
         n_modes : int
             Number of elastic modes.
         fixed : sequence of ("w" | "theta", station)
-            Constrained DOFs (e.g. ``[("w", 0), ("w", L)]`` simply supported);
-            none for the free-free vehicle.
+            Constrained DOFs in addition to the beam's own ``supports``
+            (e.g. ``[("w", 0), ("w", L)]`` simply supported); none for the
+            free-free vehicle.
         order : int
             Polynomial order of the elements: 3 is the cubic-Hermite (or Timoshenko)
             element; above 3, hierarchical elements
@@ -353,6 +380,7 @@ class Beam:
         """
         if n_modes < 1:
             raise InputError("n_modes must be at least 1")
+        fixed = (*self.supports, *fixed)
         if order != 3:
             from flexdyn.structures.beam_hierarchical import hierarchical_modes
 

@@ -1,0 +1,114 @@
+"""``flexdyn import-modes``: a Nastran SOL 103 run (OP2 or F06) -> the package's mode table."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from flexdyn import import_nastran, list_nastran_modes, read_nastran
+from flexdyn.app.units import quantity_to_si
+from flexdyn.app.vehicle_nastran import parse_grids
+from flexdyn.exceptions import InputError
+
+__all__ = ["_cmd_import_modes"]
+
+
+def _cmd_import_modes(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    for option in ("source", "bdf", "mass_matrix", "out"):
+        value = getattr(args, option)
+        flag = "RUN" if option == "source" else "--" + option.replace("_", "-")
+        if value is not None and (not value.strip() or "\x00" in value):
+            raise InputError(f"{flag}: {value!r} is not a file name")
+    run = read_nastran(args.source)
+    if not args.grids:
+        for option in ("out", "modes", "bdf", "mass_matrix", "reference_station"):
+            if getattr(args, option) is not None:
+                flag = "--" + option.replace("_", "-")
+                raise InputError(f"{flag} needs --grids (the grids along the vehicle's axis)")
+        rows = list_nastran_modes(run, units=args.units, rigid_below_hz=args.rigid_below)
+        d = {
+            "source": run.source,
+            "format": run.kind,
+            "title": run.title,
+            "units": args.units,
+            "modes": [_row(m.to_dict()) for m in rows],
+        }
+        head = (
+            f"{run.source}: {run.n_modes} modes ({run.kind}"
+            + (f", {run.title}" if run.title else "")
+            + "); give --grids and --units to import shapes"
+        )
+        lines = [head, f"{'mode':>5} {'Hz':>12} {'gen. mass':>12}  kind"]
+        lines += [
+            f"{m.number:>5} {m.frequency_hz:>12.6g} {_num(m.generalized_mass):>12}  {m.kind}"
+            for m in rows
+        ]
+        return d, "\n".join(lines)
+    if args.units is None:
+        raise InputError(
+            "--units is needed to import shapes: the run's unit system (e.g. in-lbf-s)"
+        )
+    ref = None
+    if args.reference_station is not None:
+        ref = quantity_to_si(args.reference_station, "[length]", where="--reference-station")
+    imp = import_nastran(
+        run,
+        grids=parse_grids(args.grids, where="--grids"),
+        axis=args.axis,
+        plane=args.plane,
+        units=args.units,
+        modes=None if args.modes is None else parse_grids(args.modes, where="--modes"),
+        normalization=args.normalization,
+        reference_station_m=ref,
+        slopes=args.slopes,
+        rigid_below_hz=args.rigid_below,
+        bdf=args.bdf,
+        mass_matrix=args.mass_matrix,
+    )
+    if args.out:
+        imp.model.to_csv(args.out)
+    d = imp.to_dict()
+    d["modes"] = [_row(m) for m in d["modes"]]  # type: ignore[attr-defined]
+    if args.out:
+        d["csv"] = args.out
+    return d, _text(imp, args.out)
+
+
+def _row(m: dict[str, Any]) -> dict[str, Any]:
+    """The JSON row of a mode: number, frequency_hz, generalized_mass and rigid first."""
+    first = ("number", "frequency_hz", "generalized_mass", "rigid")
+    return {**{k: m[k] for k in first}, **{k: v for k, v in m.items() if k not in first}}
+
+
+def _num(v: float | None, fmt: str = ".6g") -> str:
+    return "-" if v is None else format(v, fmt)
+
+
+def _text(imp: Any, out: str | None) -> str:
+    run = imp.run
+    lines = [
+        f"{run.source}: {run.n_modes} modes ({run.kind}, units {imp.units.name}); "
+        f"{imp.model.n_modes} kept in plane {imp.plane} at {len(imp.grids)} grids",
+        f"slopes from {imp.slope_source}",
+    ]
+    total = imp.checks.get("total_mass_kg")
+    if total is not None:
+        lines.append(f"total mass (grid-point weight generator): {total:.6g} kg")
+    slope = dict(zip(imp.kept, imp.largest_slope, strict=True))
+    frac = imp.effective_mass_fraction
+    lines.append(
+        f"{'mode':>5} {'Hz':>12} {'gen. mass':>12} {'kind':<13} {'in-plane':>8} "
+        f"{'eff. mass':>9} {'kept':>4} {'max slope 1/m':>14}"
+    )
+    for k, m in enumerate(imp.modes):
+        lines.append(
+            f"{m.number:>5} {m.frequency_hz:>12.6g} {_num(m.generalized_mass):>12} "
+            f"{m.kind:<13} {m.in_plane_fraction:>8.3f} "
+            f"{'-' if frac is None else format(frac[k], '.3f'):>9} {'yes' if m.kept else '':>4} "
+            f"{_num(slope.get(m.number), '.6g'):>14}"
+        )
+    notes = sorted({m.note for m in imp.modes if m.note})
+    lines += notes
+    if out:
+        lines.append(f"wrote {out} ({imp.model.n_stations} stations, {imp.model.n_modes} modes)")
+    return "\n".join(lines)

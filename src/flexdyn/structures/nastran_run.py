@@ -1,0 +1,216 @@
+"""What a Nastran normal-modes run (SOL 103) holds, as read from its OP2 or F06: :class:`NastranRun`.
+
+The readers (``flexdyn.structures.nastran_op2``, ``flexdyn.structures.nastran_f06``)
+give a :class:`NastranRun` in the run's own units; :func:`flexdyn.structures.nastran.import_nastran`
+turns it into a :class:`~flexdyn.structures.modal.ModalModel` in SI units. The unit
+systems Nastran users work in are in :data:`UNIT_SYSTEMS`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flexdyn.exceptions import InputError
+
+__all__ = ["UNIT_SYSTEMS", "NastranRun", "UnitSystem", "unit_system"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+#: The components of a grid point, in the order Nastran prints them.
+COMPONENTS = ("T1", "T2", "T3", "R1", "R2", "R3")
+
+_LBF = 4.4482216152605  # N (exact, by definition of the pound-force)
+_INCH = 0.0254  # m (exact)
+_FOOT = 0.3048  # m (exact)
+_G_IN = 386.08858267716535  # standard gravity, in/s^2 (9.80665 / 0.0254)
+
+
+@dataclass(frozen=True)
+class UnitSystem:
+    """A consistent Nastran unit system and the WTMASS it implies.
+
+    Attributes
+    ----------
+    name : str
+        The name used in vehicle files and on the command line (``"in-lbf-s"``).
+    length_m, force_n, time_s : float
+        One unit of length, force and time in SI.
+    wtmass : float
+        The ``PARAM,WTMASS`` the run must have for its masses to be in
+        ``force * time^2 / length`` (1.0, or 1/386.09 for masses entered in lbm).
+    description : str
+    """
+
+    name: str
+    length_m: float
+    force_n: float
+    time_s: float
+    wtmass: float
+    description: str
+
+    @property
+    def mass_kg(self) -> float:
+        """One unit of mass (force * time^2 / length after WTMASS), kg."""
+        return self.force_n * self.time_s**2 / self.length_m
+
+
+#: Every unit system :func:`unit_system` knows, by name.
+UNIT_SYSTEMS: dict[str, UnitSystem] = {
+    u.name: u
+    for u in (
+        UnitSystem("si", 1.0, 1.0, 1.0, 1.0, "m, N, s, kg"),
+        UnitSystem("mm-t-s", 1e-3, 1.0, 1.0, 1.0, "mm, N, s, tonne"),
+        UnitSystem("mm-kg-ms", 1e-3, 1e3, 1e-3, 1.0, "mm, kN, ms, kg"),
+        UnitSystem("in-lbf-s", _INCH, _LBF, 1.0, 1.0, "in, lbf, s, lbf s^2/in"),
+        UnitSystem(
+            "in-lbm-s",
+            _INCH,
+            _LBF,
+            1.0,
+            1.0 / _G_IN,
+            "in, lbf, s, masses entered in lbm with PARAM,WTMASS,0.00259",
+        ),
+        UnitSystem("ft-lbf-s", _FOOT, _LBF, 1.0, 1.0, "ft, lbf, s, slug"),
+    )
+}
+
+
+def unit_system(name: str) -> UnitSystem:
+    """The unit system called ``name`` (see :data:`UNIT_SYSTEMS`).
+
+    Examples
+    --------
+    >>> round(unit_system("in-lbf-s").mass_kg, 4)
+    175.1268
+    """
+    try:
+        return UNIT_SYSTEMS[name]
+    except KeyError:
+        raise InputError(
+            f"units {name!r}: allowed {', '.join(repr(k) for k in UNIT_SYSTEMS)}"
+        ) from None
+
+
+@dataclass(frozen=True, eq=False)
+class NastranRun:
+    """The eigen-solution of one Nastran SOL 103 run, in the run's units.
+
+    Attributes
+    ----------
+    source : str
+        The file it was read from.
+    kind : {"op2", "f06"}
+    mode_numbers : ndarray of int, shape (n_modes,)
+        Nastran's mode numbers, in the run's order.
+    eigenvalues : ndarray, shape (n_modes,)
+        ``omega^2`` in (rad / time unit)^2, as the run prints them.
+    generalized_mass, generalized_stiffness : ndarray, shape (n_modes,), or None
+        As the run prints them (None when the file has no eigenvalue table).
+    grids : ndarray of int, shape (n_points,)
+        Point ids of the eigenvector output, in the run's order.
+    point_types : tuple of str
+        ``"G"`` for a grid point (six components), ``"S"`` for a scalar point.
+    vectors : ndarray, shape (n_modes, n_points, 6)
+        Eigenvector components T1 T2 T3 R1 R2 R3 (a scalar point uses T1 only).
+    coordinates : dict of int to (x, y, z), or None
+        Basic coordinates of grid points, in the run's length unit, where the
+        file holds them (OP2 GEOM1, or an F06 with the sorted bulk-data echo).
+    coordinate_systems : dict of int to (cp, cd)
+        The input (CP) and output (CD) coordinate systems of each grid read.
+    wtmass : float or None
+        ``PARAM,WTMASS`` as the file states it (None: not stated, Nastran's default 1.0).
+    total_mass : float or None
+        Total mass from the grid-point weight generator (``PARAM,GRDPNT``), run units.
+    title : str
+    """
+
+    source: str
+    kind: str
+    mode_numbers: IntArray
+    eigenvalues: FloatArray
+    generalized_mass: FloatArray | None
+    generalized_stiffness: FloatArray | None
+    grids: IntArray
+    point_types: tuple[str, ...]
+    vectors: FloatArray
+    coordinates: dict[int, tuple[float, float, float]] | None = None
+    coordinate_systems: dict[int, tuple[int, int]] = field(default_factory=dict)
+    wtmass: float | None = None
+    total_mass: float | None = None
+    title: str = ""
+
+    def __post_init__(self) -> None:
+        n = self.mode_numbers.size
+        if n == 0:
+            raise InputError(f"{self.source}: the run holds no eigenvectors (no real modes)")
+        if self.vectors.shape != (n, self.grids.size, 6):
+            raise InputError(
+                f"{self.source}: {n} modes but eigenvectors of shape {self.vectors.shape}"
+            )
+        for name in ("eigenvalues", "generalized_mass", "generalized_stiffness"):
+            v = getattr(self, name)
+            if v is not None and v.shape != (n,):
+                raise InputError(f"{self.source}: {name} has {v.size} entries for {n} modes")
+        if not np.all(np.isfinite(self.vectors)) or not np.all(np.isfinite(self.eigenvalues)):
+            raise InputError(f"{self.source}: the eigen-solution holds non-finite numbers")
+        for name in ("generalized_mass", "generalized_stiffness"):
+            v = getattr(self, name)
+            if v is not None and not np.all(np.isfinite(v)):
+                raise InputError(
+                    f"{self.source}: the {name.replace('_', ' ')} holds non-finite numbers"
+                )
+        if self.generalized_mass is not None and np.any(self.generalized_mass <= 0):
+            j = int(np.argmax(self.generalized_mass <= 0))
+            raise InputError(
+                f"{self.source}: mode {self.mode_numbers[j]} has a generalised mass "
+                f"{self.generalized_mass[j]:.6g} <= 0"
+            )
+        if np.unique(self.mode_numbers).size != n:
+            raise InputError(f"{self.source}: a mode number appears twice")
+        if np.unique(self.grids).size != self.grids.size:
+            raise InputError(f"{self.source}: a point id appears twice in the eigenvectors")
+
+    @property
+    def n_modes(self) -> int:
+        """Number of modes in the run."""
+        return int(self.mode_numbers.size)
+
+    @property
+    def cycles(self) -> FloatArray:
+        """Natural frequencies, cycles per time unit of the run (``sqrt(max(lambda, 0)) / 2 pi``)."""
+        return np.sqrt(np.maximum(self.eigenvalues, 0.0)) / (2 * np.pi)
+
+    def grid_index(self, grid: int) -> int:
+        """Row of ``grid`` in ``grids`` (InputError naming the grid when absent)."""
+        hit = np.flatnonzero(self.grids == grid)
+        if hit.size == 0:
+            raise InputError(
+                f"{self.source}: grid {grid} is not in the run's eigenvectors "
+                f"(it has {self.grids.size} points, {self.grids.min()}..{self.grids.max()})"
+            )
+        if self.point_types[int(hit[0])] != "G":
+            raise InputError(f"{self.source}: point {grid} is a scalar point, not a grid")
+        return int(hit[0])
+
+    def to_dict(self) -> dict[str, object]:
+        """A JSON-ready summary of the run's mode table (run units)."""
+
+        def lst(a: FloatArray | None) -> list[float] | None:
+            return None if a is None else [float(v) for v in a]
+
+        return {
+            "source": self.source,
+            "kind": self.kind,
+            "title": self.title,
+            "mode_numbers": [int(v) for v in self.mode_numbers],
+            "eigenvalues": lst(self.eigenvalues),
+            "cycles": lst(self.cycles),
+            "generalized_mass": lst(self.generalized_mass),
+            "n_points": int(self.grids.size),
+            "wtmass": self.wtmass,
+            "total_mass": self.total_mass,
+        }
