@@ -118,8 +118,8 @@ _WHERE = {
     "ModalPlant": "flexdyn.sim.plant",
     "ModalSchedule": "flexdyn.sensing.schedule",
     "ModeSet": "flexdyn.structures.modes",
-    "ImportedMode": "flexdyn.structures.nastran",
-    "NastranImport": "flexdyn.structures.nastran",
+    "ImportedMode": "flexdyn.structures.nastran_result",
+    "NastranImport": "flexdyn.structures.nastran_result",
     "NastranRun": "flexdyn.structures.nastran_run",
     "UNIT_SYSTEMS": "flexdyn.structures.nastran_run",
     "import_nastran": "flexdyn.structures.nastran",
@@ -247,13 +247,8 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
     from flexdyn.structures.membrane import CASES, MembraneArray
     from flexdyn.structures.modal import ModalModel
     from flexdyn.structures.modes import ModeSet
-    from flexdyn.structures.nastran import (
-        ImportedMode,
-        NastranImport,
-        import_nastran,
-        list_nastran_modes,
-        read_nastran,
-    )
+    from flexdyn.structures.nastran import import_nastran, list_nastran_modes, read_nastran
+    from flexdyn.structures.nastran_result import ImportedMode, NastranImport
     from flexdyn.structures.nastran_run import UNIT_SYSTEMS, NastranRun
     from flexdyn.structures.spacecraft import Appendage, Spacecraft
     from flexdyn.sweep.evaluators import PitchLoopEvaluator

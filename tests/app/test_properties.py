@@ -331,26 +331,18 @@ def test_completion_shell_argument(shell):
         assert shell in ("bash", "zsh", "fish") and "flexdyn" in out
 
 
-@pytest.mark.fuzz
-def test_fuzz_everything_longer():
-    """`make fuzz`: every property above with FLEXDYN_FUZZ_EXAMPLES (default 1,000) examples each."""
+def run_longer(path: str) -> int:
+    """Run the properties of the test file ``path`` with FLEXDYN_FUZZ_EXAMPLES (default 1,000)
+    examples each, in a fresh pytest; its exit code."""
     import subprocess
     import sys
 
     env = {**os.environ, "FLEXDYN_EXAMPLES": os.environ.get("FLEXDYN_FUZZ_EXAMPLES", "1000")}
-    res = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "pytest",
-            "-q",
-            "-p",
-            "no:cacheprovider",
-            __file__,
-            "-m",
-            "not fuzz",
-        ],
-        env=env,
-        check=False,
-    )
-    assert res.returncode == 0
+    argv = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", path, "-m", "not fuzz"]
+    return subprocess.run(argv, env=env, check=False).returncode
+
+
+@pytest.mark.fuzz
+def test_fuzz_everything_longer():
+    """`make fuzz`: every property above with many more examples."""
+    assert run_longer(__file__) == 0

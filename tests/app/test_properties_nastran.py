@@ -9,14 +9,13 @@ replaced), and every option given any value. The contract is the one of
 
 from __future__ import annotations
 
-import os
 import shutil
 from pathlib import Path
 
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from test_properties import FAST, NUMBERS, _mutations, assert_contract
+from test_properties import FAST, NUMBERS, _mutations, assert_contract, run_longer
 
 from flexdyn import InputError, import_nastran, read_nastran
 
@@ -231,24 +230,5 @@ def test_a_damaged_file_through_the_library_is_an_input_error(tmp_path):
 
 @pytest.mark.fuzz
 def test_fuzz_nastran_longer():
-    """`make fuzz`: every property above with FLEXDYN_FUZZ_EXAMPLES (default 1,000) examples."""
-    import subprocess
-    import sys
-
-    env = {**os.environ, "FLEXDYN_EXAMPLES": os.environ.get("FLEXDYN_FUZZ_EXAMPLES", "1000")}
-    res = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "pytest",
-            "-q",
-            "-p",
-            "no:cacheprovider",
-            __file__,
-            "-m",
-            "not fuzz",
-        ],
-        env=env,
-        check=False,
-    )
-    assert res.returncode == 0
+    """`make fuzz`: every property above with many more examples."""
+    assert run_longer(__file__) == 0

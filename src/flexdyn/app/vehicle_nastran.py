@@ -48,9 +48,9 @@ def parse_grids(items: Any, *, where: str) -> list[int]:
         if isinstance(item, int) and not isinstance(item, bool) and item > 0:
             out.append(item)
             continue
-        m = re.fullmatch(r"\s*(\d+)\s*:\s*(\d+)\s*", item) if isinstance(item, str) else None
+        m = re.fullmatch(r"\s*([0-9]+)\s*:\s*([0-9]+)\s*", item) if isinstance(item, str) else None
         if m is None:
-            if isinstance(item, str) and item.strip().isdigit() and int(item) > 0:
+            if isinstance(item, str) and re.fullmatch(r"\s*[0-9]+\s*", item) and int(item) > 0:
                 out.append(int(item))
                 continue
             raise InputError(f"{where}: {item!r} is not a grid id or a 'first:last' range")

@@ -79,15 +79,7 @@ class _StructureReaders:
                 "interior unknowns; hierarchical elements need few (a handful per mode)"
             )
         lumped = []
-        items = self.get(t, s, "lumped", [])
-        if not isinstance(items, list):
-            raise InputError(
-                f"{self.where(s, 'lumped')} must be an array of tables ([[structure.lumped]])"
-            )
-        for k, item in enumerate(items):
-            where = f"structure.lumped[{k}]"
-            if not isinstance(item, dict):
-                raise InputError(f"{self.label}: [{where}] must be a table")
+        for where, item in self.table_array(t, s, "lumped"):
             lumped.append(
                 LumpedMass(
                     x_m=self.qty(item, where, "station", "[length]"),
@@ -129,6 +121,21 @@ class _StructureReaders:
             raise InputError(f"{self.label}: [structure] {exc}") from exc
         return model, beam, modes, (norm, ref)
 
+    def table_array(
+        self, t: Mapping[str, Any], s: str, key: str
+    ) -> list[tuple[str, dict[str, Any]]]:
+        """``[[s.key]]`` entries as ``(where, table)`` pairs (none when absent)."""
+        items = self.get(t, s, key, [])
+        if not isinstance(items, list):
+            raise InputError(f"{self.where(s, key)} must be an array of tables ([[{s}.{key}]])")
+        out = []
+        for k, item in enumerate(items):
+            where = f"{s}.{key}[{k}]"
+            if not isinstance(item, dict):
+                raise InputError(f"{self.label}: [{where}] must be a table")
+            out.append((where, item))
+        return out
+
     def supports(
         self, t: Mapping[str, Any], s: str, x: tuple[float, ...]
     ) -> list[tuple[Literal["w", "theta"], float]]:
@@ -142,15 +149,7 @@ class _StructureReaders:
             )
         for cond, at in zip(ends, (x[0], x[-1]), strict=True):
             held += [(dof, at) for dof in CONDITIONS[cond]]
-        items = self.get(t, s, "supports", [])
-        if not isinstance(items, list):
-            raise InputError(
-                f"{self.where(s, 'supports')} must be an array of tables ([[structure.supports]])"
-            )
-        for k, item in enumerate(items):
-            where = f"structure.supports[{k}]"
-            if not isinstance(item, dict):
-                raise InputError(f"{self.label}: [{where}] must be a table")
+        for where, item in self.table_array(t, s, "supports"):
             at = self.qty(item, where, "station", "[length]")
             cond = self.text(item, where, "condition")
             if cond not in CONDITIONS or cond == "free":
@@ -164,15 +163,7 @@ class _StructureReaders:
     def springs(self, t: Mapping[str, Any], s: str) -> list[Spring]:
         """``[[structure.springs]]``: to ground, or between two stations with ``to_station``."""
         out = []
-        items = self.get(t, s, "springs", [])
-        if not isinstance(items, list):
-            raise InputError(
-                f"{self.where(s, 'springs')} must be an array of tables ([[structure.springs]])"
-            )
-        for k, item in enumerate(items):
-            where = f"structure.springs[{k}]"
-            if not isinstance(item, dict):
-                raise InputError(f"{self.label}: [{where}] must be a table")
+        for where, item in self.table_array(t, s, "springs"):
             spring = Spring(
                 x_m=self.qty(item, where, "station", "[length]"),
                 k_n_m=self.qty(

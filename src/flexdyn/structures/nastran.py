@@ -42,24 +42,27 @@ table from it:
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 from flexdyn.structures.modal import ModalModel
-from flexdyn.structures.nastran_run import COMPONENTS, NastranRun, UnitSystem, unit_system
+from flexdyn.structures.nastran_result import ImportedMode, NastranImport
+from flexdyn.structures.nastran_run import NastranRun, UnitSystem, unit_system
+from flexdyn.structures.nastran_shapes import (
+    classify_modes,
+    normalize_shapes,
+    plane_geometry,
+    resolve_clusters,
+    slope_choice,
+)
 
-__all__ = ["ImportedMode", "NastranImport", "import_nastran", "list_nastran_modes", "read_nastran"]
+__all__ = ["import_nastran", "list_nastran_modes", "read_nastran"]
 
 FloatArray = NDArray[np.float64]
-_AXES = "xyz"
-_CLUSTER_RTOL = 1e-5
-_CLEAR = 0.7  # share of the translation that names a mode's kind
 
 
 def read_nastran(path: str | os.PathLike[str]) -> NastranRun:
@@ -79,144 +82,6 @@ def read_nastran(path: str | os.PathLike[str]) -> NastranRun:
         raise InputError(f"{path}: cannot read ({exc.strerror})") from exc
     framed = head in (b"\x04\x00\x00\x00", b"\x00\x00\x00\x04")
     return read_op2(path) if framed else read_f06(path)
-
-
-@dataclass(frozen=True)
-class ImportedMode:
-    """One mode of the run, as the import saw it.
-
-    Attributes
-    ----------
-    number : int
-        Nastran's mode number.
-    frequency_hz : float
-    generalized_mass : float or None
-        As the run prints it (run units).
-    rigid : bool
-    kind : str
-        ``rigid``, ``bending``, ``out-of-plane``, ``axial``, ``torsion`` or ``mixed``.
-    in_plane_fraction : float
-        Share of the mode's translation (sum of squares over the chosen grids) in the plane.
-    kept : bool
-        In the imported :class:`~flexdyn.structures.modal.ModalModel`.
-    note : str
-        E.g. how a repeated pair was resolved.
-    """
-
-    number: int
-    frequency_hz: float
-    generalized_mass: float | None
-    rigid: bool
-    kind: str
-    in_plane_fraction: float
-    kept: bool
-    note: str = ""
-
-    def to_dict(self) -> dict[str, object]:
-        return {
-            "number": self.number,
-            "frequency_hz": self.frequency_hz,
-            "generalized_mass": self.generalized_mass,
-            "rigid": self.rigid,
-            "kind": self.kind,
-            "in_plane_fraction": self.in_plane_fraction,
-            "kept": self.kept,
-            "note": self.note,
-        }
-
-
-@dataclass(frozen=True, eq=False, repr=False)
-class NastranImport(Displayable):
-    """A Nastran run turned into the package's modal table, with what was done to it.
-
-    Attributes
-    ----------
-    model : ModalModel
-        The kept modes at the chosen grids (SI units, the package's sign convention).
-    run : NastranRun
-    units : UnitSystem
-    modes : tuple of ImportedMode
-        Every mode of the run, in the run's order.
-    kept : tuple of int
-        The run's mode numbers of ``model``'s modes, in order.
-    grids : tuple of int
-        The chosen grids, ordered by station.
-    axis, plane : str
-    slope_source : str
-        Where the slopes came from, in words.
-    largest_slope : ndarray, shape (n_kept,)
-        ``max |sigma|`` over the stations, 1/m (after normalisation).
-    effective_mass_fraction : ndarray, shape (n_modes,), or None
-        Each run mode's effective mass in the lateral direction / the total
-        (None: no mass matrix given).
-    checks : dict
-        ``eigen_table``: largest ``|K - lambda M| / |K|`` of the printed table;
-        ``orthogonality``: ``nastran_mass.mass_orthogonality`` (with a mass matrix); ``total_mass_kg``; ``wtmass``.
-    """
-
-    model: ModalModel
-    run: NastranRun
-    units: UnitSystem
-    modes: tuple[ImportedMode, ...]
-    kept: tuple[int, ...]
-    grids: tuple[int, ...]
-    axis: str
-    plane: str
-    slope_source: str
-    largest_slope: FloatArray
-    effective_mass_fraction: FloatArray | None
-    checks: Mapping[str, Any]
-
-    def _summary(self) -> str:
-        return (
-            f"{self.model.n_modes} of {self.run.n_modes} modes from {self.run.source} "
-            f"({self.run.kind}, {self.units.name}), {len(self.grids)} grids, plane {self.plane}"
-        )
-
-    def _table(self) -> Mapping[str, Any]:
-        frac = self.effective_mass_fraction
-        return {
-            "mode": [m.number for m in self.modes],
-            "frequency_hz": [m.frequency_hz for m in self.modes],
-            "generalized_mass": [m.generalized_mass for m in self.modes],
-            "kind": [m.kind for m in self.modes],
-            "in_plane_fraction": [m.in_plane_fraction for m in self.modes],
-            "effective_mass_fraction": [None] * len(self.modes) if frac is None else list(frac),
-            "kept": [m.kept for m in self.modes],
-        }
-
-    def to_dict(self) -> dict[str, object]:
-        """JSON-ready: every run mode, the kept ones with their largest slopes, the checks."""
-        frac = self.effective_mass_fraction
-        omega = self.model.omega_rad_s
-        assert omega is not None
-        mass = self.model.generalized_mass_kg
-        modes = []
-        for k, m in enumerate(self.modes):
-            row = m.to_dict()
-            row["effective_mass_fraction"] = None if frac is None else float(frac[k])
-            modes.append(row)
-        return {
-            "source": self.run.source,
-            "format": self.run.kind,
-            "title": self.run.title,
-            "units": self.units.name,
-            "axis": self.axis,
-            "plane": self.plane,
-            "grids": list(self.grids),
-            "slope_source": self.slope_source,
-            "modes": modes,
-            "kept": [
-                {
-                    "number": n,
-                    "frequency_hz": float(omega[k] / (2 * np.pi)),
-                    "generalized_mass_kg": None if mass is None else float(mass[k]),
-                    "largest_slope_per_m": float(self.largest_slope[k]),
-                }
-                for k, n in enumerate(self.kept)
-            ],
-            "checks": dict(self.checks),
-        }
 
 
 def _rigid(
@@ -251,41 +116,42 @@ def list_nastran_modes(
     run = source if isinstance(source, NastranRun) else read_nastran(source)
     time_s = 1.0 if units is None else unit_system(units).time_s
     freq_hz, rigid = _rigid(run, time_s, rigid_below_hz)
+    n = run.n_modes
+    return _rows(
+        run,
+        freq_hz,
+        rigid,
+        ["rigid" if r else "elastic" for r in rigid],
+        np.full(n, np.nan),
+        np.zeros(n, dtype=bool),
+        [""] * n,
+    )
+
+
+def _rows(
+    run: NastranRun,
+    freq_hz: FloatArray,
+    rigid: NDArray[np.bool_],
+    kinds: list[str],
+    frac: FloatArray,
+    keep: NDArray[np.bool_],
+    notes: list[str],
+) -> tuple[ImportedMode, ...]:
+    """One :class:`ImportedMode` per mode of the run, in its order."""
+    genm = run.generalized_mass
     return tuple(
         ImportedMode(
             number=int(run.mode_numbers[j]),
             frequency_hz=float(freq_hz[j]),
-            generalized_mass=None
-            if run.generalized_mass is None
-            else float(run.generalized_mass[j]),
+            generalized_mass=None if genm is None else float(genm[j]),
             rigid=bool(rigid[j]),
-            kind="rigid" if rigid[j] else "elastic",
-            in_plane_fraction=float("nan"),
-            kept=False,
+            kind=kinds[j],
+            in_plane_fraction=float(frac[j]),
+            kept=bool(keep[j]),
+            note=notes[j],
         )
         for j in range(run.n_modes)
     )
-
-
-def _geometry(axis: str, plane: str) -> tuple[int, int, int, float, float]:
-    """(axis, lateral, rotation) component indices, the forward sign and Levi-Civita sign."""
-    a = axis.strip().lower()
-    sign = -1.0 if a.startswith("-") else 1.0
-    a = a.lstrip("+-")
-    if a not in _AXES:
-        raise InputError(
-            f"axis {axis!r}: allowed 'x', 'y', 'z' (or '-x' etc. when the nose points that way)"
-        )
-    pl = plane.strip().lower()
-    if len(pl) != 2 or a not in pl or pl[0] == pl[1] or any(c not in _AXES for c in pl):
-        raise InputError(
-            f"plane {plane!r}: two of x, y, z including the axis {a!r} (e.g. {a + ('z' if a != 'z' else 'x')!r})"
-        )
-    b = pl.replace(a, "", 1)
-    ia, ib = _AXES.index(a), _AXES.index(b)
-    ic = 3 - ia - ib
-    eps = 1.0 if (ia, ib, ic) in ((0, 1, 2), (1, 2, 0), (2, 0, 1)) else -1.0
-    return ia, ib, ic, sign, eps
 
 
 def import_nastran(
@@ -390,7 +256,7 @@ def _import(
 ) -> NastranImport:
     u = unit_system(units)
     _check_wtmass(run, u)
-    ia, ib, ic, sign, eps = _geometry(axis, plane)
+    ia, ib, ic, sign, eps = plane_geometry(axis, plane)
     if slopes not in ("auto", "rotations", "translations"):
         raise InputError(f"slopes {slopes!r}: allowed 'auto', 'rotations', 'translations'")
     if normalization not in ("mass", "max", "station"):
@@ -413,8 +279,10 @@ def _import(
             f"({station[k]:.6g} m along {axis}, coordinates from {where}); choose one grid "
             "per station"
         )
-    vec, genm, notes = _resolve_clusters(run, rows, ib, ic, rigid)
-    kinds, frac = _kinds(vec[:, rows, :], ia, ib, ic, rigid, float(np.ptp(station)) / u.length_m)
+    vec, genm, notes = resolve_clusters(run, rows, ib, ic, rigid)
+    kinds, frac = classify_modes(
+        vec[:, rows, :], ia, ib, ic, rigid, float(np.ptp(station)) / u.length_m
+    )
     if rigid.all():
         raise InputError(
             f"every mode is below the rigid-body threshold of {rigid_below_hz:g} Hz "
@@ -422,7 +290,7 @@ def _import(
         )
     keep = _keep(run, kinds, rigid, modes)
     phi = vec[:, rows, ib][keep].T  # (n_stations, n_kept), dimensionless
-    use_rot, slope_source = _slope_choice(vec[:, rows, :], keep, ib, ic, grid_list, slopes)
+    use_rot, slope_source = slope_choice(vec[:, rows, :], keep, ib, ic, grid_list, slopes)
     if use_rot:
         sigma = -sign * eps * vec[:, rows, 3 + ic][keep].T / u.length_m
     else:
@@ -430,7 +298,7 @@ def _import(
 
         sigma = -CubicSpline(station, phi, axis=0)(station, 1)
     mass_kg = None if genm is None else genm[keep] * u.mass_kg
-    phi, sigma, mass_kg = _normalize(
+    phi, sigma, mass_kg = normalize_shapes(
         phi, sigma, mass_kg, station, normalization, reference_station_m
     )
     numbers = tuple(int(n) for n in run.mode_numbers[keep])
@@ -443,21 +311,7 @@ def _import(
         damping_ratio=damping_ratio,
         names=tuple(f"mode {n}" for n in numbers),
     )
-    table = tuple(
-        ImportedMode(
-            number=int(run.mode_numbers[j]),
-            frequency_hz=float(freq_hz[j]),
-            generalized_mass=None
-            if run.generalized_mass is None
-            else float(run.generalized_mass[j]),
-            rigid=bool(rigid[j]),
-            kind=kinds[j],
-            in_plane_fraction=float(frac[j]),
-            kept=bool(keep[j]),
-            note=notes[j],
-        )
-        for j in range(run.n_modes)
-    )
+    table = _rows(run, freq_hz, rigid, kinds, frac, keep, notes)
     checks, eff = _checks(run, u, vec, genm, ib, mass_matrix)
     return NastranImport(
         model=model,
@@ -521,71 +375,6 @@ def _coordinates(
     return {g: coords[g] for g in grids}, where
 
 
-def _resolve_clusters(
-    run: NastranRun, rows: list[int], ib: int, ic: int, rigid: NDArray[np.bool_]
-) -> tuple[FloatArray, FloatArray | None, list[str]]:
-    """Rotate each cluster of repeated eigenvalues so its members lie in or out of the plane."""
-    vec = run.vectors.copy()
-    genm = None if run.generalized_mass is None else run.generalized_mass.astype(float).copy()
-    notes = [""] * run.n_modes
-    lam = run.eigenvalues
-    j = 0
-    while j < run.n_modes:
-        k = j + 1
-        while (
-            k < run.n_modes
-            and not rigid[k]
-            and abs(lam[k] - lam[j]) <= _CLUSTER_RTOL * max(abs(lam[j]), abs(lam[k]))
-        ):
-            k += 1
-        if k - j >= 2 and not rigid[j]:
-            idx = list(range(j, k))
-            w = np.ones(len(idx)) if genm is None else genm[idx]
-            basis = vec[idx] / np.sqrt(w)[:, None, None]  # unit generalised mass each
-            out = basis[:, rows, ic].reshape(len(idx), -1)  # out-of-plane translations
-            _, _, vt = np.linalg.svd(out.T, full_matrices=True)
-            rot = vt[::-1]  # smallest out-of-plane content first
-            new = np.einsum("ij,jpc->ipc", rot, basis)
-            vec[idx] = new
-            if genm is not None:
-                genm[idx] = 1.0
-            span = f"{run.mode_numbers[j]}-{run.mode_numbers[k - 1]}"
-            for i in idx:
-                notes[i] = f"repeated frequency: modes {span} rotated into and out of the plane"
-        j = k
-    return vec, genm, notes
-
-
-def _kinds(
-    v: FloatArray, ia: int, ib: int, ic: int, rigid: NDArray[np.bool_], span: float
-) -> tuple[list[str], FloatArray]:
-    t = np.sum(v[:, :, :3] ** 2, axis=1)  # (n_modes, 3)
-    total = t.sum(axis=1)
-    twist = np.sum(v[:, :, 3 + ia] ** 2, axis=1) * max(span, 1e-300) ** 2
-    frac = np.divide(t[:, ib], total, out=np.zeros_like(total), where=total > 0)
-    kinds = []
-    for j in range(v.shape[0]):
-        if rigid[j]:
-            kinds.append("rigid")
-        elif total[j] == 0 and twist[j] == 0:
-            kinds.append("no motion")
-        elif total[j] <= 1e-9 * twist[j]:
-            kinds.append("torsion")
-            frac[j] = 0.0
-        else:
-            share = t[j] / total[j]
-            kinds.append(
-                "bending"
-                if share[ib] >= _CLEAR
-                else "out-of-plane"
-                if share[ic] >= _CLEAR
-                else "axial"
-                if share[ia] >= _CLEAR
-                else "mixed"
-            )
-    return kinds, frac
-
-
 def _keep(
     run: NastranRun, kinds: list[str], rigid: NDArray[np.bool_], modes: Sequence[int] | None
 ) -> NDArray[np.bool_]:
@@ -611,58 +400,6 @@ def _keep(
     if not keep.any():
         raise InputError("modes: at least one mode must be kept")
     return keep
-
-
-def _slope_choice(
-    v: FloatArray, keep: NDArray[np.bool_], ib: int, ic: int, grids: list[int], slopes: str
-) -> tuple[bool, str]:
-    rot = v[keep][:, :, 3 + ic]
-    lat = v[keep][:, :, ib]
-    missing = [g for k, g in enumerate(grids) if not rot[:, k].any() and lat[:, k].any()]
-    comp = COMPONENTS[3 + ic]
-    if slopes == "rotations" or (slopes == "auto" and not missing):
-        return True, f"rotations ({comp})"
-    why = f" (grids {', '.join(map(str, missing[:5]))} carry no {comp})" if missing else ""
-    return False, f"translations ({COMPONENTS[ib]}, cubic-spline derivative){why}"
-
-
-def _normalize(
-    phi: FloatArray,
-    sigma: FloatArray,
-    mass_kg: FloatArray | None,
-    station: FloatArray,
-    normalization: str,
-    reference: float | None,
-) -> tuple[FloatArray, FloatArray, FloatArray | None]:
-    big = phi[np.argmax(np.abs(phi), axis=0), np.arange(phi.shape[1])]
-    if np.any(big == 0):
-        k = int(np.argmax(big == 0))
-        raise InputError(f"kept mode {k + 1} has no lateral deflection at the chosen grids")
-    if normalization == "mass":
-        if mass_kg is None:
-            raise InputError(
-                "normalization 'mass' needs the generalised masses, which this file does not "
-                "hold (an OP2 without LAMA); use 'max' or 'station', or read the F06"
-            )
-        scale = np.sign(big) / np.sqrt(mass_kg)
-    elif normalization == "max":
-        scale = 1.0 / big
-    else:
-        if reference is None:
-            raise InputError("normalization 'station' needs reference_station_m")
-        if not station[0] <= reference <= station[-1]:
-            raise InputError(
-                f"reference station {reference} m is outside the grids' span "
-                f"[{station[0]:.6g}, {station[-1]:.6g}] m"
-            )
-        from scipy.interpolate import CubicSpline
-
-        at = np.atleast_1d(CubicSpline(station, phi, axis=0)(reference))
-        if np.any(np.abs(at) < 1e-9 * np.abs(phi).max(axis=0)):
-            raise InputError(f"a mode has a node at the reference station {reference} m")
-        scale = 1.0 / at
-    mass = None if mass_kg is None else mass_kg * scale**2
-    return phi * scale + 0.0, sigma * scale + 0.0, mass  # + 0.0: no negative zeros
 
 
 def _checks(

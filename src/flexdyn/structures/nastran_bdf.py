@@ -17,6 +17,7 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 from flexdyn.exceptions import InputError
+from flexdyn.structures.nastran_run import read_file
 
 __all__ = ["BulkGrids", "grids_from_lines", "nastran_number", "read_bdf_grids"]
 
@@ -143,16 +144,7 @@ def _read(p: Path, out: BulkGrids, depth: int) -> None:
     label = str(p)
     if depth > 10:
         raise InputError(f"{label}: INCLUDEs nested more than 10 deep")
-    try:
-        if p.is_dir():
-            raise InputError(f"{label}: is a folder, not a bulk-data (bdf) file")
-        if p.stat().st_size > _MAX_DECK_BYTES:
-            raise InputError(f"{label}: larger than 512 MiB: not read")
-        data = p.read_bytes()
-    except OSError as exc:
-        raise InputError(f"{label}: cannot read the bulk data (bdf file: {exc.strerror})") from exc
-    if b"\x00" in data:
-        raise InputError(f"{label}: is a binary file, not a bulk-data (bdf) file")
+    data = read_file(p, "a bulk-data (bdf) file", max_bytes=_MAX_DECK_BYTES, text=True)
     text = data.decode("latin-1")
     chunk: list[tuple[str, str]] = []
     for k, line in enumerate(text.splitlines(), start=1):

@@ -20,13 +20,12 @@ from __future__ import annotations
 
 import os
 import re
-from pathlib import Path
 
 import numpy as np
 
 from flexdyn.exceptions import InputError
 from flexdyn.structures.nastran_bdf import BulkGrids, grids_from_lines
-from flexdyn.structures.nastran_run import NastranRun
+from flexdyn.structures.nastran_run import NastranRun, read_file
 
 __all__ = ["read_f06"]
 
@@ -63,17 +62,7 @@ def read_f06(path: str | os.PathLike[str]) -> NastranRun:
         If the file is not text, or holds no eigenvalue table or no eigenvectors.
     """
     label = str(path)
-    p = Path(path)
-    try:
-        if p.is_dir():
-            raise InputError(f"{label}: is a folder, not an F06 file")
-        if p.stat().st_size > _MAX_BYTES:
-            raise InputError(f"{label}: larger than 2 GiB: not read")
-        data = p.read_bytes()
-    except OSError as exc:
-        raise InputError(f"{label}: cannot read the F06 file ({exc.strerror})") from exc
-    if b"\x00" in data:
-        raise InputError(f"{label}: is a binary file, not an F06 (an OP2 is read as .op2)")
+    data = read_file(path, "an F06 file (an OP2 is read as .op2)", max_bytes=_MAX_BYTES, text=True)
     lines = data.decode("latin-1").splitlines()
     table: dict[int, tuple[float, float, float]] = {}
     vectors: dict[int, dict[int, list[float]]] = {}

@@ -23,13 +23,12 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
 
 from flexdyn.exceptions import InputError
-from flexdyn.structures.nastran_run import NastranRun
+from flexdyn.structures.nastran_run import NastranRun, read_file
 
 __all__ = ["read_op2"]
 
@@ -190,17 +189,7 @@ def read_op2(path: str | os.PathLike[str]) -> NastranRun:
         If the file is not a 32-bit OP2, is truncated, or holds no real eigenvectors.
     """
     label = str(path)
-    p = Path(path)
-    try:
-        if p.is_dir():
-            raise InputError(f"{label}: is a folder, not an OP2 file")
-        if p.stat().st_size > _MAX_BYTES:
-            raise InputError(
-                f"{label}: larger than 2 GiB; request DISP output on the axis grids only"
-            )
-        buf = p.read_bytes()
-    except OSError as exc:
-        raise InputError(f"{label}: cannot read the OP2 file ({exc.strerror})") from exc
+    buf = read_file(path, "an OP2 file", max_bytes=_MAX_BYTES, text=False)
     r = _Reader(buf, label)
     tables = r.tables()
     by_name: dict[str, list[_Table]] = {}

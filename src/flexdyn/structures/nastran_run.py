@@ -8,14 +8,16 @@ systems Nastran users work in are in :data:`UNIT_SYSTEMS`.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
 from flexdyn.exceptions import InputError
 
-__all__ = ["UNIT_SYSTEMS", "NastranRun", "UnitSystem", "unit_system"]
+__all__ = ["UNIT_SYSTEMS", "NastranRun", "UnitSystem", "read_file", "unit_system"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -27,6 +29,28 @@ _LBF = 4.4482216152605  # N (exact, by definition of the pound-force)
 _INCH = 0.0254  # m (exact)
 _FOOT = 0.3048  # m (exact)
 _G_IN = 386.08858267716535  # standard gravity, in/s^2 (9.80665 / 0.0254)
+
+
+def read_file(path: str | os.PathLike[str], what: str, *, max_bytes: int, text: bool) -> bytes:
+    """The bytes of a Nastran file, or one-line InputErrors that name it and say ``what`` it is.
+
+    ``text`` files are refused when they hold a NUL byte (a binary file given as text).
+    """
+    label = str(path)
+    try:
+        p = Path(path)
+        if p.is_dir():
+            raise InputError(f"{label}: is a folder, not {what}")
+        if p.stat().st_size > max_bytes:
+            raise InputError(f"{label}: larger than {max_bytes // 2**20} MiB: not read as {what}")
+        data = p.read_bytes()
+    except OSError as exc:
+        raise InputError(f"{label}: cannot read {what} ({exc.strerror})") from exc
+    except ValueError as exc:  # a NUL in the name
+        raise InputError(f"{label!r}: not a file name ({exc})") from exc
+    if text and b"\x00" in data:
+        raise InputError(f"{label}: is a binary file, not {what}")
+    return data
 
 
 @dataclass(frozen=True)
