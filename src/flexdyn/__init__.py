@@ -36,7 +36,10 @@ Control
     ``RhpCount``, ``RootTrack``, ``delay_margin``, ``one_mode_comparison``,
     ``rhp_count``, ``track_modes``, ``DamperStudy``, ``damper_study``,
     ``AttitudeLoop``, ``AttitudeParameters``, ``LoopPoles``, ``Butterworth``,
-    ``DiscreteFilter``
+    ``DiscreteFilter``; the launch vehicle at a frozen flight time: ``FrozenPoint``,
+    ``GimballedEngine``, ``Aerodynamics``, ``SloshTank``, ``LaunchSensor``,
+    ``LaunchPlant``, ``LaunchLoop``, ``StabilityRequirements``, ``StabilityVerdict``,
+    ``ModeStability``, ``assess_stability``, ``disk_margin``
 Time domain
     ``ExtractionComparison``, ``compare_extraction``, ``ModalPlant``,
     ``SimulationResult``, ``SimulationSettings``, ``simulate``, ``Experiment``,
@@ -64,6 +67,18 @@ from flexdyn._version import __version__
 #: (and the command line's ``--help`` and ``--version``) do not pay for python-control
 #: and SciPy's signal module until an analysis needs them.
 _WHERE = {
+    "Aerodynamics": "flexdyn.control.launch",
+    "FrozenPoint": "flexdyn.control.launch",
+    "GimballedEngine": "flexdyn.control.launch",
+    "LaunchPlant": "flexdyn.control.launch",
+    "LaunchSensor": "flexdyn.control.launch",
+    "SloshTank": "flexdyn.control.launch",
+    "LaunchLoop": "flexdyn.control.launch_margins",
+    "ModeStability": "flexdyn.control.launch_margins",
+    "StabilityRequirements": "flexdyn.control.launch_margins",
+    "StabilityVerdict": "flexdyn.control.launch_margins",
+    "assess_stability": "flexdyn.control.launch_margins",
+    "disk_margin": "flexdyn.control.launch_margins",
     "Accelerometer": "flexdyn.control.feedback",
     "accelerometer_matrix": "flexdyn.sensing.processing",
     "Appendage": "flexdyn.structures.spacecraft",
@@ -188,6 +203,22 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
     from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
     from flexdyn.control.filters import Butterworth, DiscreteFilter
     from flexdyn.control.frequency import FrequencyResponse, Margins, frequency_grid, loop_margins
+    from flexdyn.control.launch import (
+        Aerodynamics,
+        FrozenPoint,
+        GimballedEngine,
+        LaunchPlant,
+        LaunchSensor,
+        SloshTank,
+    )
+    from flexdyn.control.launch_margins import (
+        LaunchLoop,
+        ModeStability,
+        StabilityRequirements,
+        StabilityVerdict,
+        assess_stability,
+        disk_margin,
+    )
     from flexdyn.control.modification import (
         DelayMargin,
         OneModeComparison,
@@ -277,6 +308,7 @@ __all__ = [
     "REPORT_GROUPS",
     "UNIT_SYSTEMS",
     "Accelerometer",
+    "Aerodynamics",
     "Appendage",
     "AttitudeLoop",
     "AttitudeParameters",
@@ -300,9 +332,14 @@ __all__ = [
     "FeedbackLaw",
     "FlexdynError",
     "FrequencyResponse",
+    "FrozenPoint",
+    "GimballedEngine",
     "GroupedTable",
     "ImportedMode",
     "InputError",
+    "LaunchLoop",
+    "LaunchPlant",
+    "LaunchSensor",
     "LimitCycle",
     "LoopPoles",
     "LumpedMass",
@@ -312,6 +349,7 @@ __all__ = [
     "ModalPlant",
     "ModalSchedule",
     "ModeSet",
+    "ModeStability",
     "ModifiedSpacecraft",
     "MonteCarloResult",
     "NastranImport",
@@ -331,9 +369,12 @@ __all__ = [
     "SimulationSettings",
     "SingularLayoutError",
     "SlopeGroup",
+    "SloshTank",
     "Spacecraft",
     "SpacecraftDescription",
     "Spring",
+    "StabilityRequirements",
+    "StabilityVerdict",
     "Study",
     "SustainedOscillation",
     "SweepResult",
@@ -342,12 +383,14 @@ __all__ = [
     "WorstCase",
     "__version__",
     "accelerometer_matrix",
+    "assess_stability",
     "batch_stability",
     "bending_branches",
     "compare_extraction",
     "damper_study",
     "delay_margin",
     "detect_limit_cycle",
+    "disk_margin",
     "error_coefficients",
     "frequency_grid",
     "grouped_table",

@@ -1,0 +1,563 @@
+"""A launch vehicle at a frozen flight time: rigid body, gimballed engine, bending, slosh, aerodynamics.
+
+The pitch-plane (or yaw-plane) small-perturbation equations of motion, derived
+by Lagrange's equations in the frame that accelerates with the vehicle
+(``docs/theory/launch-vehicle-control.md``; ``tests/control/test_launch_plant.py``
+derives them a second time with sympy from the bodies' positions and checks
+every matrix entry). Generalised coordinates::
+
+    q = [w, theta, eta_1 .. eta_N, psi_1 .. psi_S]
+
+``w`` is the lateral (+z) displacement of the centre of mass of the vehicle
+with its engine locked and its slosh masses removed, ``theta`` the attitude
+(nose-up), ``eta_j`` the bending coordinates (free-free modes of that locked
+vehicle, :class:`~flexdyn.structures.modal.ModalModel` conventions: ``phi`` along
++z, slope ``sigma = -d phi/dx`` nose-up), ``psi_k`` the angle of slosh pendulum
+``k`` from the axial acceleration. The engine deflection ``delta`` (positive:
+thrust pushes the tail toward +z, a nose-up moment) is imposed by the actuator;
+it and its second derivative drive the vehicle::
+
+    M q'' + C q' + K q = b0 delta + b2 delta''
+
+* thrust ``T`` along the engine axis at the gimbal: ``T delta`` laterally,
+  ``T l_c delta`` in pitch, ``T phi_j(x_g) delta`` on mode ``j``; the bent and
+  rotated thrust line gives the follower terms in ``K``;
+* the engine's inertia (mass ``m_R`` with its centre ``l_R`` aft of the
+  gimbal, inertia ``I_R`` about its own centre): ``b2`` (the "tail wags dog"
+  terms; in pitch ``J = I_R + m_R l_R (l_R + l_c)``, the engine's inertia about
+  the gimbal plus ``m_R l_R l_c``) and, through the axial acceleration ``a``,
+  ``m_R l_R a delta`` in ``b0``. The attitude response to ``delta`` has the zeros
+  ``s^2 = -(T l_c + m_R l_R a) / J``: a pair on the imaginary axis at the
+  tail-wags-dog frequency, above which the engine's inertia reverses the moment;
+* aerodynamics: the normal force ``N_alpha alpha`` at the centre of pressure,
+  ``alpha = theta + w'/V``, and the axial force ``A`` along the axis;
+* slosh pendulums: mass ``m_k`` on a massless rod ``L_k`` hinged at ``x_k``,
+  natural frequency ``sqrt(a / L_k)`` in a tank held still; a spring-mass tank
+  model enters as its equivalent pendulum (:meth:`SloshTank.spring_mass`).
+
+Gravity's turning of the trajectory and the pitch damping of the aerodynamics
+are left out (the short-period, frozen-time analysis of NASA SP-8036 practice).
+With aerodynamics, slosh and the engine's inertia switched off the equations are
+those of NASA TN D-3109's pitch loop (:meth:`LaunchPlant.from_pitch_loop`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flexdyn.exceptions import InputError
+from flexdyn.structures.modal import ModalModel
+
+if TYPE_CHECKING:
+    import control
+
+    from flexdyn.control.autopilot import PitchLoopParameters
+
+__all__ = [
+    "Aerodynamics",
+    "FrozenPoint",
+    "GimballedEngine",
+    "LaunchPlant",
+    "LaunchSensor",
+    "SecondOrder",
+    "SloshTank",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+def _finite(name: str, value: float, *, positive: bool = False, nonnegative: bool = False) -> float:
+    v = float(value)
+    if not np.isfinite(v) or (positive and v <= 0) or (nonnegative and v < 0):
+        need = "> 0" if positive else ">= 0" if nonnegative else "finite"
+        raise InputError(f"{name} = {value!r}: must be a number {need}")
+    return v
+
+
+@dataclass(frozen=True)
+class GimballedEngine:
+    """The gimballed engine (all the thrust passes through its gimbal).
+
+    Attributes
+    ----------
+    thrust_n : float
+        ``T``, N.
+    gimbal_station_m : float
+        Station of the gimbal, m (the vehicle's station frame, x forward).
+    mass_kg : float
+        ``m_R``, the swinging mass.
+    cg_aft_of_gimbal_m : float
+        ``l_R``, m: the engine's centre of mass behind the gimbal.
+    inertia_kg_m2 : float
+        ``I_R``, about the engine's own centre of mass.
+    """
+
+    thrust_n: float
+    gimbal_station_m: float
+    mass_kg: float = 0.0
+    cg_aft_of_gimbal_m: float = 0.0
+    inertia_kg_m2: float = 0.0
+
+    def __post_init__(self) -> None:
+        _finite("thrust_n", self.thrust_n, positive=True)
+        _finite("gimbal_station_m", self.gimbal_station_m)
+        for name in ("mass_kg", "cg_aft_of_gimbal_m", "inertia_kg_m2"):
+            _finite(name, getattr(self, name), nonnegative=True)
+
+    @property
+    def inertia_about_gimbal_kg_m2(self) -> float:
+        """``I_R + m_R l_R^2``."""
+        return self.inertia_kg_m2 + self.mass_kg * self.cg_aft_of_gimbal_m**2
+
+
+@dataclass(frozen=True)
+class Aerodynamics:
+    """Quasi-steady aerodynamics at one flight time.
+
+    Attributes
+    ----------
+    normal_force_n_per_rad : float
+        ``N_alpha = q S C_N_alpha``, N/rad.
+    center_of_pressure_m : float
+        Station of the centre of pressure, m.
+    velocity_m_s : float
+        Air-relative speed ``V`` (``alpha = theta + w'/V``).
+    axial_force_n : float
+        ``A``, the axial (drag) force, N.
+    """
+
+    normal_force_n_per_rad: float
+    center_of_pressure_m: float
+    velocity_m_s: float
+    axial_force_n: float = 0.0
+
+    def __post_init__(self) -> None:
+        _finite("normal_force_n_per_rad", self.normal_force_n_per_rad, nonnegative=True)
+        _finite("center_of_pressure_m", self.center_of_pressure_m)
+        _finite("velocity_m_s", self.velocity_m_s, positive=True)
+        _finite("axial_force_n", self.axial_force_n, nonnegative=True)
+
+
+@dataclass(frozen=True)
+class SloshTank:
+    """A slosh mode of one tank as an equivalent pendulum (NASA SP-8009 practice).
+
+    Attributes
+    ----------
+    mass_kg : float
+        The sloshing mass (not in the vehicle's mass, inertia or modes).
+    hinge_station_m : float
+        Station of the pendulum's hinge; the mass hangs ``length_m`` behind it.
+    length_m : float
+        Pendulum length ``L``: the slosh frequency is ``sqrt(a / L)``.
+    damping_ratio : float
+    name : str
+    """
+
+    mass_kg: float
+    hinge_station_m: float
+    length_m: float
+    damping_ratio: float = 0.0
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        _finite("slosh mass_kg", self.mass_kg, positive=True)
+        _finite("slosh hinge_station_m", self.hinge_station_m)
+        _finite("slosh length_m", self.length_m, positive=True)
+        _finite("slosh damping_ratio", self.damping_ratio, nonnegative=True)
+
+    @classmethod
+    def spring_mass(
+        cls,
+        *,
+        mass_kg: float,
+        station_m: float,
+        stiffness_n_m: float,
+        axial_acceleration_m_s2: float,
+        damping_ratio: float = 0.0,
+        name: str = "",
+    ) -> SloshTank:
+        """The pendulum equivalent to a spring-mass slosh model at ``station_m``.
+
+        Same mass, same frequency ``sqrt(k / m) = sqrt(a / L)`` (so ``L = m a / k``),
+        the mass at the spring's station (the hinge ``L`` ahead of it).
+        """
+        a = _finite("axial_acceleration_m_s2", axial_acceleration_m_s2, positive=True)
+        k = _finite("stiffness_n_m", stiffness_n_m, positive=True)
+        length = mass_kg * a / k
+        return cls(mass_kg, station_m + length, length, damping_ratio, name)
+
+
+@dataclass(frozen=True)
+class LaunchSensor:
+    """A gyro or accelerometer on the structure, with its own second-order dynamics.
+
+    Attributes
+    ----------
+    kind : {"attitude", "rate", "accel"}
+    station_m : float
+    bandwidth_rad_s : float or None
+        Natural frequency of the sensor's second-order response (None: ideal).
+    damping_ratio : float
+    slopes, shapes : sequence of float, optional
+        The modes' slopes and shapes seen by the sensor, overriding the modal
+        model's at ``station_m`` (a blended "virtual" sensor, or a table's own numbers).
+    name : str
+    """
+
+    kind: str
+    station_m: float = 0.0
+    bandwidth_rad_s: float | None = None
+    damping_ratio: float = 0.7
+    slopes: tuple[float, ...] | None = None
+    shapes: tuple[float, ...] | None = None
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("attitude", "rate", "accel"):
+            raise InputError(f"sensor kind {self.kind!r}: allowed 'attitude', 'rate', 'accel'")
+        _finite("sensor station_m", self.station_m)
+        if self.bandwidth_rad_s is not None:
+            _finite("sensor bandwidth_rad_s", self.bandwidth_rad_s, positive=True)
+        _finite("sensor damping_ratio", self.damping_ratio, positive=True)
+
+    @property
+    def label(self) -> str:
+        return self.name or f"{self.kind} @ {self.station_m:g} m"
+
+
+@dataclass(frozen=True, eq=False)
+class FrozenPoint:
+    """The vehicle at one flight time.
+
+    Attributes
+    ----------
+    time_s : float
+    mass_kg : float
+        The vehicle with its engine, without the slosh masses, kg.
+    inertia_kg_m2 : float
+        Its pitch inertia about its centre of mass.
+    cg_station_m : float
+    engine : GimballedEngine
+    modes : ModalModel or None
+        Free-free bending modes of that vehicle (frequencies and generalised masses set).
+    aero : Aerodynamics or None
+    slosh : tuple of SloshTank
+    """
+
+    time_s: float
+    mass_kg: float
+    inertia_kg_m2: float
+    cg_station_m: float
+    engine: GimballedEngine
+    modes: ModalModel | None = None
+    aero: Aerodynamics | None = None
+    slosh: tuple[SloshTank, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        _finite("mass_kg", self.mass_kg, positive=True)
+        _finite("inertia_kg_m2", self.inertia_kg_m2, positive=True)
+        _finite("cg_station_m", self.cg_station_m)
+        if self.modes is not None and (
+            self.modes.omega_rad_s is None or self.modes.generalized_mass_kg is None
+        ):
+            raise InputError("the modes need frequencies and generalised masses")
+        object.__setattr__(self, "slosh", tuple(self.slosh))
+
+    @property
+    def axial_acceleration_m_s2(self) -> float:
+        """``a = (T - A) / (m + sum m_k)``: the specific force along the axis, m/s^2."""
+        drag = 0.0 if self.aero is None else self.aero.axial_force_n
+        total = self.mass_kg + sum(t.mass_kg for t in self.slosh)
+        return (self.engine.thrust_n - drag) / total
+
+
+@dataclass(frozen=True)
+class SecondOrder:
+    """``M q'' + C q' + K q = b0 delta + b2 delta''`` and the sensors' rows.
+
+    Attributes
+    ----------
+    M, C, K : ndarray, shape (n, n)
+    b0, b2 : ndarray, shape (n,)
+    names : tuple of str
+        The coordinates.
+    axial_acceleration_m_s2 : float
+    """
+
+    M: FloatArray
+    C: FloatArray
+    K: FloatArray
+    b0: FloatArray
+    b2: FloatArray
+    names: tuple[str, ...]
+    axial_acceleration_m_s2: float
+
+
+@dataclass(frozen=True, eq=False)
+class LaunchPlant:
+    """The vehicle of a :class:`FrozenPoint` with terms switched on or off, as python-control systems.
+
+    Parameters
+    ----------
+    point : FrozenPoint
+    aerodynamics, engine_inertia, slosh, bending, drift : bool
+        Keep each term (all on by default). Without ``drift`` the lateral
+        equation is dropped (and with it the aerodynamic ``w'/V`` term).
+    """
+
+    point: FrozenPoint
+    aerodynamics: bool = True
+    engine_inertia: bool = True
+    slosh: bool = True
+    bending: bool = True
+    drift: bool = True
+    _given: SecondOrder | None = field(default=None, repr=False)
+    _sensor_rows: Any = field(default=None, repr=False)
+
+    @classmethod
+    def from_pitch_loop(
+        cls, params: PitchLoopParameters, error_coefficients: Sequence[float] = ()
+    ) -> tuple[LaunchPlant, LaunchSensor]:
+        """NASA TN D-3109's loop as this model's special case, and its blended attitude sensor.
+
+        The report gives coefficients, not the vehicle: ``theta'' = K_p1 delta``
+        and ``eta_j'' + 2 zeta_j w_j eta_j' + w_j^2 eta_j = K_j1 delta + K_j2 delta''``
+        (the report's ``D_j``, with no engine inertia on the rigid body); the
+        blended attitude reads ``theta + sum a_j eta_j``.
+        """
+        n = params.n_modes
+        a = tuple(float(v) for v in error_coefficients) or (0.0,) * n
+        w = np.asarray(params.omega_rad_s, dtype=float)
+        z = np.asarray(params.damping_ratio, dtype=float)
+        so = SecondOrder(
+            M=np.eye(n + 1),
+            C=np.diag(np.concatenate([[0.0], 2 * z * w])),
+            K=np.diag(np.concatenate([[0.0], w**2])),
+            b0=np.concatenate([[params.control_effectiveness], params.force_coefficients]),
+            b2=np.concatenate([[0.0], params.inertia_coefficients]),
+            names=("theta", *(f"eta{j + 1}" for j in range(n))),
+            axial_acceleration_m_s2=0.0,
+        )
+        point = FrozenPoint(0.0, 1.0, 1.0, 0.0, GimballedEngine(1.0, -1.0))
+        plant = cls(point, drift=False, _given=so)
+        return plant, LaunchSensor("attitude", slopes=a, shapes=(0.0,) * n, name="blended attitude")
+
+    # ---------------------------------------------------------------- equations
+    @cached_property
+    def second_order(self) -> SecondOrder:
+        """The equations of motion (see the module docstring)."""
+        if self._given is not None:
+            return self._given
+        p = self.point
+        e = p.engine
+        modes = p.modes if self.bending else None
+        tanks = p.slosh if self.slosh else ()
+        aero = p.aero if self.aerodynamics else None
+        nm = 0 if modes is None else modes.n_modes
+        ns = len(tanks)
+        n = 2 + nm + ns
+        iw, it, ie = 0, 1, slice(2, 2 + nm)
+        acc = p.axial_acceleration_m_s2
+        lc = p.cg_station_m - e.gimbal_station_m  # gimbal behind the centre of mass
+        mr, lr, ir = (
+            (e.mass_kg, e.cg_aft_of_gimbal_m, e.inertia_kg_m2) if self.engine_inertia else (0, 0, 0)
+        )
+        thrust = e.thrust_n
+        phi_g, sig_g = self._at(modes, e.gimbal_station_m)
+        m = np.zeros((n, n))
+        c = np.zeros((n, n))
+        k = np.zeros((n, n))
+        b0 = np.zeros(n)
+        b2 = np.zeros(n)
+        m[iw, iw], m[it, it] = p.mass_kg, p.inertia_kg_m2
+        if modes is not None:
+            assert modes.omega_rad_s is not None and modes.generalized_mass_kg is not None
+            gm, om = modes.generalized_mass_kg, modes.omega_rad_s
+            zeta = np.zeros(nm) if modes.damping_ratio is None else modes.damping_ratio
+            m[ie, ie] = np.diag(gm)
+            c[ie, ie] = np.diag(2 * zeta * om * gm)
+            k[ie, ie] = np.diag(om**2 * gm)
+        # thrust along the deflected engine axis at the (displaced) gimbal
+        drag = 0.0 if aero is None else aero.axial_force_n
+        k[iw, it] += thrust - drag
+        k[iw, ie] += thrust * sig_g
+        k[it, ie] -= thrust * (phi_g - lc * sig_g)
+        k[ie, ie] += thrust * np.outer(phi_g, sig_g)
+        b0[iw], b0[it], b0[ie] = thrust, thrust * lc, thrust * phi_g
+        # the swinging engine: its inertial reaction, and its weight in the axial field
+        j_pitch = ir + mr * lr * (lr + lc)
+        b2[iw], b2[it] = mr * lr, j_pitch
+        b2[ie] = mr * lr * (phi_g + lr * sig_g) + ir * sig_g
+        b0[it] += mr * acc * lr
+        b0[ie] += mr * acc * lr * sig_g
+        if aero is not None:  # normal force N_alpha (theta + w'/V) at the centre of pressure
+            na, rcp = aero.normal_force_n_per_rad, aero.center_of_pressure_m - p.cg_station_m
+            phi_cp, _ = self._at(modes, aero.center_of_pressure_m)
+            rows = np.zeros(n)
+            rows[iw], rows[it], rows[ie] = 1.0, -rcp, phi_cp  # where the force acts
+            k[:, it] += na * rows
+            c[:, iw] += na / aero.velocity_m_s * rows
+        for q, tank in enumerate(tanks):
+            ik = 2 + nm + q
+            rh = tank.hinge_station_m - p.cg_station_m
+            phi_h, _ = self._at(modes, tank.hinge_station_m)
+            v = np.zeros(n)
+            v[iw], v[it], v[ie], v[ik] = 1.0, -rh, phi_h, tank.length_m
+            m += tank.mass_kg * np.outer(v, v)
+            k[it, it] -= tank.mass_kg * acc * rh
+            k[it, ie] += tank.mass_kg * acc * phi_h
+            k[ie, it] += tank.mass_kg * acc * phi_h
+            k[ik, ik] += tank.mass_kg * acc * tank.length_m
+            w_s = np.sqrt(max(acc, 0.0) / tank.length_m)
+            c[ik, ik] += 2 * tank.damping_ratio * w_s * tank.mass_kg * tank.length_m**2
+        names = (
+            "w",
+            "theta",
+            *(f"eta{j + 1}" for j in range(nm)),
+            *(t.name or f"slosh{q + 1}" for q, t in enumerate(tanks)),
+        )
+        so = SecondOrder(m, c, k, b0, b2, names, acc)
+        if not self.drift:
+            keep = [i for i in range(n) if i != iw]
+            so = SecondOrder(
+                m[np.ix_(keep, keep)],
+                c[np.ix_(keep, keep)],
+                k[np.ix_(keep, keep)],
+                b0[keep],
+                b2[keep],
+                names[1:],
+                acc,
+            )
+        return so
+
+    @staticmethod
+    def _at(modes: ModalModel | None, x: float) -> tuple[FloatArray, FloatArray]:
+        if modes is None:
+            return np.zeros(0), np.zeros(0)
+        return np.asarray(modes.shapes_at(x), dtype=float), np.asarray(
+            modes.slopes_at(x), dtype=float
+        )
+
+    # ---------------------------------------------------------------- systems
+    def sensor_row(self, sensor: LaunchSensor) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The sensor's reading as ``r_q q + r_v q' + r_a q''`` (before its own dynamics)."""
+        so = self.second_order
+        n = len(so.names)
+        nm = sum(1 for s in so.names if s.startswith("eta"))
+        off = 1 if self.drift and self._given is None else 0  # where theta is
+        modes = self.point.modes if self.bending and self._given is None else None
+        phi, sig = self._at(modes, sensor.station_m)
+        if sensor.slopes is not None:
+            sig = np.asarray(sensor.slopes, dtype=float)
+        if sensor.shapes is not None:
+            phi = np.asarray(sensor.shapes, dtype=float)
+        if sig.size != nm or phi.size != nm:
+            raise InputError(f"sensor {sensor.label}: {sig.size} slopes for {nm} modes")
+        att = np.zeros(n)
+        att[off] = 1.0
+        att[off + 1 : off + 1 + nm] = sig
+        zero = np.zeros(n)
+        if sensor.kind == "attitude":
+            return att, zero, zero
+        if sensor.kind == "rate":
+            return zero, att, zero
+        lat = np.zeros(n)  # lateral acceleration of the point, plus the tilted axial specific force
+        if off:
+            lat[0] = 1.0
+        lat[off] = -(sensor.station_m - self.point.cg_station_m) if self._given is None else 0.0
+        lat[off + 1 : off + 1 + nm] = phi
+        return so.axial_acceleration_m_s2 * att, zero, lat
+
+    def state_space(
+        self,
+        actuator: Any,
+        sensors: Sequence[LaunchSensor],
+        *,
+        delay_s: float = 0.0,
+        pade_order: int = 4,
+    ) -> control.StateSpace:
+        """From the actuator command to the sensors' readings, as a python-control ``StateSpace``.
+
+        Parameters
+        ----------
+        actuator : control.TransferFunction or control.StateSpace
+            From the command to the engine deflection ``delta``, continuous, SISO,
+            of relative degree at least 2 (so ``delta''`` is a state combination).
+        sensors : sequence of LaunchSensor
+        delay_s : float
+            A computation delay at the command (Pade approximant of ``pade_order``).
+
+        Returns
+        -------
+        control.StateSpace
+            Input ``"u"``; one output per sensor.
+        """
+        import control
+
+        from flexdyn.control.blocks import siso_matrices
+
+        aa, ba, ca = siso_matrices(actuator, "actuator")
+        if abs(float(ca @ ba)) > 1e-12 * max(1.0, float(np.abs(ca).max() * np.abs(ba).max())):
+            raise InputError(
+                "actuator: relative degree 1; the engine's inertia needs delta'' (use a "
+                "second-order actuator, or filter and actuator in series)"
+            )
+        so = self.second_order
+        n = len(so.names)
+        minv = np.linalg.inv(so.M)
+        na = aa.shape[0]
+        # delta = ca xa,  delta'' = ca aa^2 xa + (ca aa ba) u
+        d0, d2x, d2u = ca, ca @ aa @ aa, float(ca @ aa @ ba)
+        nx = na + 2 * n
+        a = np.zeros((nx, nx))
+        b = np.zeros(nx)
+        xa, xq, xv = slice(0, na), slice(na, na + n), slice(na + n, nx)
+        a[xa, xa], b[xa] = aa, ba
+        a[xq, xv] = np.eye(n)
+        a[xv, xq] = -minv @ so.K
+        a[xv, xv] = -minv @ so.C
+        a[xv, xa] = minv @ (np.outer(so.b0, d0) + np.outer(so.b2, d2x))
+        b[xv] = minv @ so.b2 * d2u
+        rows_c, rows_d = [], []
+        for s in sensors:
+            rq, rv, ra = self.sensor_row(s)
+            row = np.zeros(nx)
+            row[xq], row[xv] = rq, rv
+            row += ra @ a[xv]  # q'' as a state combination ...
+            rows_c.append(row)
+            rows_d.append(float(ra @ b[xv]))  # ... and a direct path from u
+        sys = control.ss(
+            a,
+            b[:, None],
+            np.array(rows_c),
+            np.array(rows_d)[:, None],
+            inputs="u",
+            outputs=[s.label for s in sensors],
+        )
+        dyn = [
+            control.tf(
+                [s.bandwidth_rad_s**2],
+                [1.0, 2 * s.damping_ratio * s.bandwidth_rad_s, s.bandwidth_rad_s**2],
+            )
+            if s.bandwidth_rad_s is not None
+            else control.tf([1.0], [1.0])
+            for s in sensors
+        ]
+        if any(s.bandwidth_rad_s is not None for s in sensors):
+            filt = control.append(*[control.ss(d) for d in dyn])
+            sys = control.series(sys, filt)
+        if delay_s > 0:
+            num, den = control.pade(_finite("delay_s", delay_s, positive=True), pade_order)
+            sys = control.series(control.ss(control.tf(num, den)), sys)
+        elif delay_s < 0 or not np.isfinite(delay_s):
+            raise InputError(f"delay_s = {delay_s}: must be a number >= 0")
+        return control.ss(
+            sys.A, sys.B, sys.C, sys.D, inputs="u", outputs=[s.label for s in sensors]
+        )
