@@ -29,7 +29,7 @@ set a program's own with :class:`StabilityRequirements`.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
@@ -37,7 +37,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from flexdyn.control.frequency import frequency_grid, loop_margins
+from flexdyn.control.frequency import Margins, frequency_grid, loop_margins
 from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 
@@ -51,6 +51,8 @@ __all__ = [
     "StabilityVerdict",
     "assess_stability",
     "disk_margin",
+    "grid_margins",
+    "verdict_from",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -223,7 +225,10 @@ class StabilityVerdict(Displayable):
 
     @property
     def worst(self) -> tuple[str, float, float, str]:
-        """``(what, margin, required, unit)`` of the smallest surplus."""
+        """``(what, margin, required, unit)`` of the smallest surplus (an unstable closed loop
+        first: ``("closed loop unstable", 0, 1, "")``)."""
+        if not self.stable:
+            return ("closed loop unstable", 0.0, 1.0, "")
         r = self.requirements
         cases = [
             ("rigid gain margin", self.rigid_gain_margin_db, r.rigid_gain_margin_db, "dB"),
@@ -318,6 +323,34 @@ def assess_stability(
     poles = np.linalg.eigvals(np.asarray(sys.A, dtype=float))
     grid = frequency_grid(poles, w_min=w_min, w_max=top)
     margins = loop_margins(loop.response, grid)
+    stable = bool(np.all(loop.closed_loop_poles().real < 0))
+    return verdict_from(
+        margins,
+        lambda lo, hi: _peak(loop, lo, hi, grid),
+        loop.response(grid),
+        flexible,
+        band=band,
+        requirements=req,
+        time_s=time_s,
+        stable=stable,
+    )
+
+
+def verdict_from(
+    margins: Margins,
+    peak: Callable[[float, float], float],
+    l_grid: ComplexArray,
+    flexible: Sequence[tuple[str, str, float]],
+    *,
+    band: float,
+    requirements: StabilityRequirements,
+    time_s: float,
+    stable: bool,
+) -> StabilityVerdict:
+    """The verdict from a loop's crossings, its peak over a band and its response on a grid
+    (shared by :func:`assess_stability` and the grid-only evaluation of a filter design)."""
+    req = requirements
+    freqs = [float(f) for _, _, f in flexible]
     bands = [((1 - band) * f, (1 + band) * f) for f in freqs]
 
     def modal(w: FloatArray) -> NDArray[np.bool_]:
@@ -328,7 +361,7 @@ def assess_stability(
 
     # phase crossings inside a mode's band are that mode's; the others the rigid body's
     rigid_p = ~modal(margins.phase_crossover_rad_s)
-    gms = np.abs(20 * np.log10(margins.gain_margins[rigid_p]))
+    gms = np.abs(20 * np.log10(np.abs(margins.gain_margins[rigid_p])))
     gm_db = float(gms.min()) if gms.size else float("inf")
     # the lowest gain crossing below every band is the rigid body's; a resonance that
     # reaches 0 dB crosses it on both sides, possibly far from its band: each other
@@ -341,7 +374,6 @@ def assess_stability(
             owner[i] = int(np.argmin(np.abs(np.log(w / np.asarray(freqs)))))
     pms = margins.phase_margins_deg[owner == -1]
     pm_deg = float(pms[np.argmin(np.abs(pms))]) if pms.size else float("inf")
-    dm = disk_margin(loop.response(grid))
     rows = []
     for j, ((name, kind, f), (lo, hi)) in enumerate(zip(flexible, bands, strict=True)):
         if np.any(owner == j):
@@ -349,11 +381,38 @@ def assess_stability(
             need = req.mode_phase_margin_deg
             rows.append(ModeStability(name, kind, f, "phase", pm, need, pm >= need))
         else:
-            att = -20 * np.log10(_peak(loop, lo, hi, grid))
+            att = -20 * np.log10(peak(lo, hi))
             need = req.attenuation_margin_db
             rows.append(ModeStability(name, kind, f, "gain", att, need, att >= need))
-    stable = bool(np.all(loop.closed_loop_poles().real < 0))
-    return StabilityVerdict(time_s, stable, gm_db, pm_deg, dm, tuple(rows), req)
+    return StabilityVerdict(time_s, stable, gm_db, pm_deg, disk_margin(l_grid), tuple(rows), req)
+
+
+def grid_margins(l_jw: ComplexArray, omega: FloatArray) -> Margins:
+    """Every crossing of ``L`` on a grid, located by linear interpolation in log-frequency
+    (no refinement: the fast, approximate twin of :func:`~flexdyn.control.frequency.loop_margins`)."""
+    lw = np.asarray(l_jw, dtype=complex)
+    w = np.asarray(omega, dtype=float)
+    lg = np.log(w)
+    mag = np.log(np.abs(lw))
+    i = np.flatnonzero(np.sign(mag[:-1]) * np.sign(mag[1:]) < 0)
+    f = mag[i] / (mag[i] - mag[i + 1])
+    wc = np.exp(lg[i] + f * (lg[i + 1] - lg[i]))
+    ang = np.unwrap(np.angle(-lw))  # 0 where L = -|L|
+    pm_at = np.rad2deg(np.angle(np.exp(1j * (ang[i] + f * (ang[i + 1] - ang[i])))))
+    im = lw.imag
+    k = np.flatnonzero(
+        (np.sign(im[:-1]) * np.sign(im[1:]) < 0) & ((lw.real[:-1] < 0) | (lw.real[1:] < 0))
+    )
+    g = im[k] / (im[k] - im[k + 1])
+    re = lw.real[k] + g * (lw.real[k + 1] - lw.real[k])
+    keep = re < 0
+    wp = np.exp(lg[k] + g * (lg[k + 1] - lg[k]))[keep]
+    return Margins(
+        gain_margins=-1.0 / re[keep],
+        phase_crossover_rad_s=wp,
+        phase_margins_deg=pm_at,
+        gain_crossover_rad_s=wc,
+    )
 
 
 def _peak(loop: LaunchLoop, lo: float, hi: float, grid: FloatArray) -> float:
