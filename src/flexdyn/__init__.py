@@ -39,7 +39,11 @@ Control
     ``DiscreteFilter``; the launch vehicle at a frozen flight time: ``FrozenPoint``,
     ``GimballedEngine``, ``Aerodynamics``, ``SloshTank``, ``LaunchSensor``,
     ``LaunchPlant``, ``LaunchLoop``, ``StabilityRequirements``, ``StabilityVerdict``,
-    ``ModeStability``, ``assess_stability``, ``disk_margin``
+    ``ModeStability``, ``assess_stability``, ``disk_margin``; across the flight:
+    ``FlightSchedule``, ``mac_matrix``, ``FlightControlLaw``, ``LaunchVehicle``,
+    ``Dispersion``, ``disperse``, ``flight_stability``, ``FlightStability``,
+    ``flight_cases``, ``BendingFilter``, ``FilterSection``, ``LoopCase``,
+    ``design_filter``, ``design_flight_filter``, ``FilterDesign``
 Time domain
     ``ExtractionComparison``, ``compare_extraction``, ``ModalPlant``,
     ``SimulationResult``, ``SimulationSettings``, ``simulate``, ``Experiment``,
@@ -67,6 +71,21 @@ from flexdyn._version import __version__
 #: (and the command line's ``--help`` and ``--version``) do not pay for python-control
 #: and SciPy's signal module until an analysis needs them.
 _WHERE = {
+    "BendingFilter": "flexdyn.control.launch_filter",
+    "FilterSection": "flexdyn.control.launch_filter",
+    "FilterDesign": "flexdyn.control.launch_filter",
+    "LoopCase": "flexdyn.control.launch_filter",
+    "design_filter": "flexdyn.control.launch_filter",
+    "FlightSchedule": "flexdyn.control.launch_schedule",
+    "mac_matrix": "flexdyn.control.launch_schedule",
+    "Dispersion": "flexdyn.control.launch_flight",
+    "FlightControlLaw": "flexdyn.control.launch_flight",
+    "FlightStability": "flexdyn.control.launch_flight",
+    "LaunchVehicle": "flexdyn.control.launch_flight",
+    "disperse": "flexdyn.control.launch_flight",
+    "design_flight_filter": "flexdyn.control.launch_flight",
+    "flight_cases": "flexdyn.control.launch_flight",
+    "flight_stability": "flexdyn.control.launch_flight",
     "Aerodynamics": "flexdyn.control.launch",
     "FrozenPoint": "flexdyn.control.launch",
     "GimballedEngine": "flexdyn.control.launch",
@@ -211,6 +230,23 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         LaunchSensor,
         SloshTank,
     )
+    from flexdyn.control.launch_filter import (
+        BendingFilter,
+        FilterDesign,
+        FilterSection,
+        LoopCase,
+        design_filter,
+    )
+    from flexdyn.control.launch_flight import (
+        Dispersion,
+        FlightControlLaw,
+        FlightStability,
+        LaunchVehicle,
+        design_flight_filter,
+        disperse,
+        flight_cases,
+        flight_stability,
+    )
     from flexdyn.control.launch_margins import (
         LaunchLoop,
         ModeStability,
@@ -219,6 +255,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         assess_stability,
         disk_margin,
     )
+    from flexdyn.control.launch_schedule import FlightSchedule, mac_matrix
     from flexdyn.control.modification import (
         DelayMargin,
         OneModeComparison,
@@ -316,6 +353,7 @@ __all__ = [
     "Beam",
     "BeamModes",
     "BendingBranch",
+    "BendingFilter",
     "BiasResult",
     "Blender",
     "BranchCrossing",
@@ -326,11 +364,17 @@ __all__ = [
     "DamperStudy",
     "DelayMargin",
     "DiscreteFilter",
+    "Dispersion",
     "ErrorCoefficients",
     "Experiment",
     "ExtractionComparison",
     "FeedbackLaw",
+    "FilterDesign",
+    "FilterSection",
     "FlexdynError",
+    "FlightControlLaw",
+    "FlightSchedule",
+    "FlightStability",
     "FrequencyResponse",
     "FrozenPoint",
     "GimballedEngine",
@@ -340,7 +384,9 @@ __all__ = [
     "LaunchLoop",
     "LaunchPlant",
     "LaunchSensor",
+    "LaunchVehicle",
     "LimitCycle",
+    "LoopCase",
     "LoopPoles",
     "LumpedMass",
     "Margins",
@@ -389,9 +435,14 @@ __all__ = [
     "compare_extraction",
     "damper_study",
     "delay_margin",
+    "design_filter",
+    "design_flight_filter",
     "detect_limit_cycle",
     "disk_margin",
+    "disperse",
     "error_coefficients",
+    "flight_cases",
+    "flight_stability",
     "frequency_grid",
     "grouped_table",
     "gyro_processing",
@@ -403,6 +454,7 @@ __all__ = [
     "load_study",
     "load_vehicle",
     "loop_margins",
+    "mac_matrix",
     "monte_carlo",
     "one_mode_comparison",
     "parse_slope_errors",

@@ -155,6 +155,48 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run="commands:_cmd_modes")
 
     p = sub.add_parser(
+        "flight",
+        help="launch-vehicle stability criteria at every frozen flight time",
+        epilog="example: flexdyn flight --times 60 80 100 --dispersions 10 --json",
+    )
+    p.add_argument(
+        "vehicle", nargs="?", help="vehicle file with a [flight] table (default: booster_flight)"
+    )
+    p.add_argument("--times", nargs="+", metavar="T", help="flight times (s, or with unit)")
+    p.add_argument(
+        "--dispersions",
+        type=count(0, 10_000),
+        default=0,
+        help="dispersed modal-data cases per time (frequencies, damping, slopes)",
+    )
+    p.add_argument("--seed", type=seed, default=0, help="dispersion seed (a whole number >= 0)")
+    _common(p, plot=True)
+    p.set_defaults(run="commands_flight:_cmd_flight")
+
+    p = sub.add_parser(
+        "design-filter",
+        help="bending filter by optimisation over the flight and dispersions",
+        epilog="example: flexdyn design-filter --dispersions 4 --out filter.toml --json",
+    )
+    p.add_argument(
+        "vehicle", nargs="?", help="vehicle file with a [flight] table (default: booster_flight)"
+    )
+    p.add_argument("--times", nargs="+", metavar="T", help="flight times (s, or with unit)")
+    p.add_argument(
+        "--dispersions",
+        type=count(0, 200),
+        default=4,
+        help="dispersed cases per time (default 4)",
+    )
+    p.add_argument("--seed", type=seed, default=0, help="optimiser and dispersion seed")
+    p.add_argument(
+        "--maxiter", type=count(1, 1000), default=20, help="optimiser generations (default 20)"
+    )
+    p.add_argument("--out", metavar="FILE", help="write the filter as a [flight.filter] table")
+    _common(p, plot=True)
+    p.set_defaults(run="commands_flight:_cmd_design_filter")
+
+    p = sub.add_parser(
         "import-modes",
         help="modes of a Nastran SOL 103 run (OP2 or F06) as the package's mode table",
         epilog="example: flexdyn import-modes run.op2 --grids 1:11 --plane xz --units in-lbf-s "

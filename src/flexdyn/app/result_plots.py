@@ -15,6 +15,10 @@ from matplotlib.axes import Axes
 
 from flexdyn import (
     BatchStability,
+    BendingFilter,
+    FilterDesign,
+    FlightStability,
+    StabilityVerdict,
     DamperStudy,
     ExtractionComparison,
     FrequencyResponse,
@@ -34,6 +38,10 @@ from flexdyn import (
 __all__ = [
     "axes_for",
     "plot_BatchStability",
+    "plot_BendingFilter",
+    "plot_FilterDesign",
+    "plot_FlightStability",
+    "plot_StabilityVerdict",
     "plot_DamperStudy",
     "plot_ExtractionComparison",
     "plot_FrequencyResponse",
@@ -274,3 +282,65 @@ def plot_PlacementResult(result: PlacementResult, ax: Axes) -> Axes:
     """The ranked layouts' scores, best first."""
     ax.bar(np.arange(1, len(result.score) + 1), result.score, color="C0")
     return _finish(ax, "rank", result.criterion, f"best sensor layouts ({result.method})")
+
+
+def plot_StabilityVerdict(verdict: StabilityVerdict, ax: Axes) -> Axes:
+    """Each margin as a fraction of its requirement (1 = just met), rigid body first."""
+    r = verdict.requirements
+    names = ["rigid GM", "rigid PM", *(m.name for m in verdict.modes)]
+    ratio = [
+        verdict.rigid_gain_margin_db / r.rigid_gain_margin_db,
+        abs(verdict.rigid_phase_margin_deg) / r.rigid_phase_margin_deg,
+        *(m.margin / m.required for m in verdict.modes),
+    ]
+    ratio = [min(v, 10.0) for v in ratio]
+    colors = ["C2" if v >= 1 else "C3" for v in ratio]
+    ax.barh(names, ratio, color=colors)
+    ax.axvline(1.0, color="k", lw=0.8)
+    ax.set_xlabel("margin / required (capped at 10)")
+    ax.set_title(f"t = {verdict.time_s:g} s" + ("" if verdict.stable else ": UNSTABLE"))
+    return ax
+
+
+def plot_FlightStability(result: FlightStability, ax: Axes) -> Axes:
+    """Margin / required of every criterion against flight time (nominal modal data)."""
+    times = [v.time_s for v in result.nominal]
+    series: dict[str, list[float]] = {}
+    for v in result.nominal:
+        r = v.requirements
+        rows = [
+            ("rigid GM", v.rigid_gain_margin_db / r.rigid_gain_margin_db),
+            ("rigid PM", abs(v.rigid_phase_margin_deg) / r.rigid_phase_margin_deg),
+            *((f"{m.name} ({m.stabilisation})", m.margin / m.required) for m in v.modes),
+        ]
+        for name, val in rows:
+            series.setdefault(name, []).append(min(val, 10.0))
+    for name, vals in series.items():
+        if len(vals) == len(times):
+            ax.plot(times, vals, "o-", label=name)
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.set_xlabel("flight time (s)")
+    ax.set_ylabel("margin / required (capped at 10)")
+    ax.legend(fontsize="small")
+    return ax
+
+
+def plot_BendingFilter(filt: BendingFilter, ax: Axes) -> Axes:
+    """The filter's magnitude, dB, against frequency."""
+    w = np.geomspace(0.1, 1e3, 800)
+    ax.semilogx(w, 20 * np.log10(np.abs(filt.response(w))))
+    ax.set_xlabel("frequency (rad/s)")
+    ax.set_ylabel("|F| (dB)")
+    ax.set_title(filt._summary())
+    return ax
+
+
+def plot_FilterDesign(design: FilterDesign, ax: Axes) -> Axes:
+    """The designed filter's magnitude against the starting design's."""
+    w = np.geomspace(0.1, 1e3, 800)
+    ax.semilogx(w, 20 * np.log10(np.abs(design.start.response(w))), "--", label="start")
+    ax.semilogx(w, 20 * np.log10(np.abs(design.filter.response(w))), label="designed")
+    ax.set_xlabel("frequency (rad/s)")
+    ax.set_ylabel("|F| (dB)")
+    ax.legend()
+    return ax

@@ -21,6 +21,7 @@ from flexdyn import (
     AttitudeParameters,
     Beam,
     BeamModes,
+    LaunchVehicle,
     ModalModel,
     NastranImport,
     PitchLoopParameters,
@@ -30,6 +31,7 @@ from flexdyn.app.files import parse_toml, read_text
 from flexdyn.app.settings_spec import SETTING_RANGES, SETTINGS
 from flexdyn.app.tracked import refuse_unread, track
 from flexdyn.app.units import quantity_to_si
+from flexdyn.app.vehicle_flight import _FlightReader
 from flexdyn.app.vehicle_nastran import _NastranReader
 from flexdyn.app.vehicle_structures import _StructureReaders
 from flexdyn.exceptions import InputError
@@ -54,10 +56,11 @@ ANALYSES = (
     "attitude",
     "simulation",
     "sweeps",
+    "flight",
 )
 
 #: Names of the vehicles shipped inside the package (``flexdyn/data``).
-EMBEDDED_VEHICLES = ("booster", "saturn_class", "hermes")
+EMBEDDED_VEHICLES = ("booster", "saturn_class", "hermes", "booster_flight")
 
 SENSOR_KINDS = ("attitude", "rate", "accel")
 
@@ -94,6 +97,8 @@ class Vehicle:
         Hub and membrane arrays when ``[structure] type = "membrane-arrays"``.
     nastran : NastranImport or None
         The Nastran run the modes were imported from (``[structure] nastran_op2``).
+    launch : LaunchVehicle or None
+        The vehicle across its flight (``[flight]``): schedule and control law.
     settings : mapping
         Per-analysis settings from ``[settings.<analysis>]`` (validated, SI).
     attitude : AttitudeParameters or None
@@ -121,6 +126,7 @@ class Vehicle:
     beam_normalization: tuple[str, float | None] | None = None
     arrays: SpacecraftDescription | None = None
     nastran: NastranImport | None = None
+    launch: LaunchVehicle | None = None
     settings: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     attitude: AttitudeParameters | None = None
     simulation: Mapping[str, Any] = field(default_factory=dict)
@@ -225,7 +231,7 @@ def load_vehicle(path: str | os.PathLike[str] | None = None) -> Vehicle:
     return vehicle
 
 
-class _Reader(_StructureReaders, _NastranReader):
+class _Reader(_StructureReaders, _NastranReader, _FlightReader):
     """Reads one file's tables, naming ``file: [table] key`` in every error."""
 
     def __init__(self, label: str, folder: Path) -> None:
@@ -322,6 +328,7 @@ class _Reader(_StructureReaders, _NastranReader):
             "settings",
             "attitude",
             "simulation",
+            "flight",
         }
         for key in doc:
             if key not in known:
@@ -373,6 +380,7 @@ class _Reader(_StructureReaders, _NastranReader):
                 )
         nose = self.qty(sensors, "sensors", "nose_station", "[length]", default=None)
         x_cg = self.qty(sensors, "sensors", "x_cg", "[length]", default=None)
+        launch = self.flight(doc, modes, stations, name) if "flight" in doc else None
         ap_table = self.table(doc, "autopilot", required=False)
         autopilot = self.autopilot(ap_table, modes) if ap_table else None
         return Vehicle(
@@ -390,6 +398,7 @@ class _Reader(_StructureReaders, _NastranReader):
             beam_modes=beam_modes,
             beam_normalization=beam_norm,
             nastran=imported,
+            launch=launch,
             settings=settings,
             source=self.text(head, "vehicle", "source", ""),
             raw=doc,
@@ -574,17 +583,18 @@ class _Reader(_StructureReaders, _NastranReader):
         )
 
 
-def parse_stations(values: Sequence[str], *, where: str) -> tuple[float, ...]:
-    """Parse CLI station options (``"19.3"``, ``"63.3ft"``) to metres."""
+def parse_stations(
+    values: Sequence[str], *, where: str, dimension: str = "[length]"
+) -> tuple[float, ...]:
+    """Parse CLI station options (``"19.3"``, ``"63.3ft"``) to metres (or times to seconds)."""
+    what = "a time must be a finite number (s" if dimension == "[time]" else "a station must be a finite number (m"
     out = []
     for v in values:
         try:
             x = float(v)
         except ValueError:
-            x = quantity_to_si(v, "[length]", where=where)
+            x = quantity_to_si(v, dimension, where=where)
         if not np.isfinite(x):
-            raise InputError(
-                f"{where} {v!r}: a station must be a finite number (m, or with a unit)"
-            )
+            raise InputError(f"{where} {v!r}: {what}, or with a unit)")
         out.append(x)
     return tuple(out)

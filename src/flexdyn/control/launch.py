@@ -229,7 +229,9 @@ class LaunchSensor:
 
     @property
     def label(self) -> str:
-        return self.name or f"{self.kind} @ {self.station_m:g} m"
+        """A name for python-control signals (no dots or spaces): ``attitude_19p3m``."""
+        raw = self.name or f"{self.kind}_{self.station_m:g}m"
+        return raw.replace(".", "p").replace(" ", "_").replace("-", "m")
 
 
 @dataclass(frozen=True, eq=False)
@@ -533,13 +535,20 @@ class LaunchPlant:
             row += ra @ a[xv]  # q'' as a state combination ...
             rows_c.append(row)
             rows_d.append(float(ra @ b[xv]))  # ... and a direct path from u
+        cm = np.array(rows_c)
+        # a position nothing depends on (the drift w: no force follows it, no sensor
+        # reads it) is a bare integrator; leave it out rather than carry a pole at 0
+        idle = [
+            na + i for i in range(n) if not np.any(so.K[:, i]) and not np.any(cm[:, na + i])
+        ]
+        keep = np.setdiff1d(np.arange(nx), idle)
         sys = control.ss(
-            a,
-            b[:, None],
-            np.array(rows_c),
+            a[np.ix_(keep, keep)],
+            b[keep, None],
+            cm[:, keep],
             np.array(rows_d)[:, None],
             inputs="u",
-            outputs=[s.label for s in sensors],
+            outputs=_unique([s.label for s in sensors]),
         )
         dyn = [
             control.tf(
@@ -559,5 +568,13 @@ class LaunchPlant:
         elif delay_s < 0 or not np.isfinite(delay_s):
             raise InputError(f"delay_s = {delay_s}: must be a number >= 0")
         return control.ss(
-            sys.A, sys.B, sys.C, sys.D, inputs="u", outputs=[s.label for s in sensors]
+            sys.A, sys.B, sys.C, sys.D, inputs="u", outputs=_unique([s.label for s in sensors])
         )
+
+
+def _unique(names: list[str]) -> list[str]:
+    """Signal names, a suffix added to repeats (two gyros at one station)."""
+    out: list[str] = []
+    for n in names:
+        out.append(n if n not in out else f"{n}_{len(out)}")
+    return out

@@ -3,6 +3,7 @@
 A :class:`BendingFilter` is a cascade of sections, each a ratio of quadratics in
 ``s`` with unit DC gain:
 
+* ``lag``      ``w / (s + w)`` (first order, as TN D-3109's filter);
 * ``lowpass``  ``w^2 / (s^2 + 2 zeta w s + w^2)``;
 * ``notch``    ``(s^2 + 2 depth zeta w s + w^2) / (s^2 + 2 zeta w s + w^2)`` (``depth`` < 1:
   the attenuation at ``w`` is ``depth``);
@@ -16,9 +17,10 @@ package's :class:`~flexdyn.control.filters.DiscreteFilter`, scipy's SOS rows).
 :func:`design_filter` chooses the sections' parameters to maximise the smallest
 margin surplus (margin / required - 1) of the bending and slosh modes over a set
 of loop cases (frozen times x dispersions), subject to the rigid-body gain and
-phase margins meeting their requirements and the rigid-body crossover staying at
-least ``keep_bandwidth`` of the unfiltered one (penalties), every closed loop
-stable: scipy's differential evolution, seeded, so that the design is
+phase margins meeting their requirements (or, where the unfiltered loop already
+falls short, not falling below its own) and the rigid-body crossover staying at
+least ``keep_bandwidth`` of the unfiltered one (steep penalties), every closed
+loop stable: scipy's differential evolution, seeded, so that the design is
 reproducible. Each candidate is judged on a fixed frequency grid from the cases'
 unfiltered responses (the filter's response multiplies them), with the crossings
 located by interpolation and the closed loop's stability from its eigenvalues;
@@ -49,7 +51,7 @@ __all__ = ["BendingFilter", "FilterDesign", "FilterSection", "LoopCase", "design
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
-KINDS = ("lowpass", "notch", "leadlag")
+KINDS = ("lag", "lowpass", "notch", "leadlag")
 
 
 @dataclass(frozen=True)
@@ -73,6 +75,8 @@ class FilterSection:
     def coefficients(self) -> tuple[FloatArray, FloatArray]:
         """``(b, a)``: numerator and denominator in ``s`` (``[s^2, s, 1]``)."""
         w, z = self.frequency_rad_s, self.damping_ratio
+        if self.kind == "lag":
+            return np.array([0.0, 0.0, w]), np.array([0.0, 1.0, w])
         if self.kind == "lowpass":
             return np.array([0.0, 0.0, w * w]), np.array([1.0, 2 * z * w, w * w])
         if self.kind == "notch":
@@ -301,11 +305,40 @@ class _Evaluator:
         self.grids, self.resp, self.ss = [], [], []
         for c in self.cases:
             sys = c.loop.open_loop
-            grid = frequency_grid(np.linalg.eigvals(np.asarray(sys.A, dtype=float)), w_max=top)
+            # the loop's lightly damped poles, and a log grid fine enough for the filter's
+            # own (damping >= 0.2) peaks, which the loop's poles do not place
+            grid = np.union1d(
+                frequency_grid(np.linalg.eigvals(np.asarray(sys.A, dtype=float)), w_max=top),
+                np.geomspace(1e-2, top, 2000),
+            )
             self.grids.append(grid)
             self.resp.append(c.loop.response(grid))
             self.ss.append(tuple(np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D)))
         self.count = 0
+        # the rigid margins to keep: the requirement, or the unfiltered loop's own if lower
+        self.targets = []
+        for c, grid, lw in zip(self.cases, self.grids, self.resp, strict=True):
+            v = self._verdict(c, grid, lw)
+            self.targets.append(
+                (
+                    min(requirements.rigid_gain_margin_db, v.rigid_gain_margin_db),
+                    min(requirements.rigid_phase_margin_deg, abs(v.rigid_phase_margin_deg)),
+                )
+            )
+
+    def _verdict(self, c: LoopCase, grid: FloatArray, ll: ComplexArray) -> StabilityVerdict:
+        from flexdyn.control.launch_margins import grid_margins, verdict_from
+
+        return verdict_from(
+            grid_margins(ll, grid),
+            functools.partial(_grid_peak, grid, ll),
+            ll,
+            c.flexible,
+            band=self.band,
+            requirements=self.req,
+            time_s=c.time_s,
+            stable=True,
+        )
 
     def crossover(self, filt: BendingFilter | None) -> float:
         """The lowest rigid-body crossover over the cases (rad/s)."""
@@ -322,35 +355,24 @@ class _Evaluator:
         """``(flexible, rigid)``: the smallest margin surplus of the flexible modes over the
         cases, and how far the rigid body's margins fall short of their requirements (0 when
         met), on the grid. An unstable case scores ``-1 - (share of unstable cases)``."""
-        from flexdyn.control.launch_margins import grid_margins, verdict_from
 
         self.count += 1
         flex, short = np.inf, 0.0
         num, den = _ss(filt)
         unstable = 0
-        r = self.req
-        for c, grid, lw, (a, b, cc, d) in zip(
-            self.cases, self.grids, self.resp, self.ss, strict=True
+        for c, grid, lw, (a, b, cc, d), (gm0, pm0) in zip(
+            self.cases, self.grids, self.resp, self.ss, self.targets, strict=True
         ):
             ll = lw * filt.response(grid)
             if not _stable(a, b, cc, d, num, den):
                 unstable += 1
                 continue
-            v = verdict_from(
-                grid_margins(ll, grid),
-                functools.partial(_grid_peak, grid, ll),
-                ll,
-                c.flexible,
-                band=self.band,
-                requirements=r,
-                time_s=c.time_s,
-                stable=True,
-            )
+            v = self._verdict(c, grid, ll)
             flex = min([flex, *(m.surplus for m in v.modes)])
             short = max(
                 short,
-                max(0.0, 1.0 - v.rigid_gain_margin_db / r.rigid_gain_margin_db),
-                max(0.0, 1.0 - abs(v.rigid_phase_margin_deg) / r.rigid_phase_margin_deg),
+                max(0.0, 1.0 - v.rigid_gain_margin_db / gm0) if gm0 > 0 else 0.0,
+                max(0.0, 1.0 - abs(v.rigid_phase_margin_deg) / pm0) if pm0 > 0 else 0.0,
             )
         if unstable:
             return -1.0 - unstable / len(self.cases), 1.0
@@ -412,6 +434,7 @@ def _pack(
     x, bounds, where = [], [], []
     for k, sec in enumerate(start.sections):
         names = {
+            "lag": ["frequency_rad_s"],
             "lowpass": ["frequency_rad_s", "damping_ratio"],
             "notch": ["frequency_rad_s", "damping_ratio", "depth"],
             "leadlag": ["frequency_rad_s", "ratio"],
@@ -420,7 +443,7 @@ def _pack(
             v = float(getattr(sec, name))
             lo, hi = {
                 "frequency_rad_s": (v / 2.5, v * 2.5),
-                "damping_ratio": (0.05, 1.5),
+                "damping_ratio": (0.2, 1.2),
                 "depth": (0.01, 0.9),
                 "ratio": (1.01, 20.0),
             }[name]
@@ -487,7 +510,7 @@ def design_filter(
         filt = _unpack(first, x, where)
         flex, rigid_short = ev.worst(filt)
         bandwidth_short = max(0.0, floor - ev.crossover(filt)) / max(floor, 1e-12)
-        return -flex + 10.0 * (rigid_short + bandwidth_short)
+        return -flex + 100.0 * (rigid_short + bandwidth_short)
 
     if x0.size:
         res = differential_evolution(

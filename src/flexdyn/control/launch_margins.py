@@ -11,7 +11,8 @@ blend) and ``F`` the bending filter. :func:`assess_stability` says, as numbers:
 * the rigid-body gain and phase margins (the crossings below the first flexible
   mode's band) and the balanced disk margin (its gain and phase forms);
 * for every bending and slosh mode, whether it is **gain-stabilised** (the
-  loop's peak over the mode's band stays below 0 dB: its attenuation margin is
+  loop's peak over the mode's band, ``+-band`` of its frequency cut at the
+  geometric mean with a closer neighbour, stays below 0 dB: its attenuation margin is
   the distance to 0 dB) or **phase-stabilised** (the loop crosses 0 dB because of
   the mode: its phase margin is the distance of the phase from -180 deg at those
   crossings), each against a required value. The lowest 0 dB crossing, below
@@ -351,7 +352,15 @@ def verdict_from(
     (shared by :func:`assess_stability` and the grid-only evaluation of a filter design)."""
     req = requirements
     freqs = [float(f) for _, _, f in flexible]
-    bands = [((1 - band) * f, (1 + band) * f) for f in freqs]
+    # each mode's band, cut at the geometric mean with a neighbour closer than the band
+    bands = []
+    for j, f in enumerate(freqs):
+        lo, hi = (1 - band) * f, (1 + band) * f
+        if j > 0:
+            lo = max(lo, float(np.sqrt(freqs[j - 1] * f)))
+        if j + 1 < len(freqs):
+            hi = min(hi, float(np.sqrt(f * freqs[j + 1])))
+        bands.append((lo, hi))
 
     def modal(w: FloatArray) -> NDArray[np.bool_]:
         out = np.zeros(w.shape, dtype=bool)
