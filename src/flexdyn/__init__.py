@@ -43,7 +43,8 @@ Control
     ``FlightSchedule``, ``mac_matrix``, ``FlightControlLaw``, ``LaunchVehicle``,
     ``Dispersion``, ``disperse``, ``flight_stability``, ``FlightStability``,
     ``flight_cases``, ``BendingFilter``, ``FilterSection``, ``LoopCase``,
-    ``design_filter``, ``design_flight_filter``, ``FilterDesign``
+    ``design_filter``, ``design_flight_filter``, ``FilterDesign``,
+    ``compare_blending_filtering``, ``BlendingComparison``
 Time domain
     ``ExtractionComparison``, ``compare_extraction``, ``ModalPlant``,
     ``SimulationResult``, ``SimulationSettings``, ``simulate``, ``Experiment``,
@@ -71,6 +72,9 @@ from flexdyn._version import __version__
 #: (and the command line's ``--help`` and ``--version``) do not pay for python-control
 #: and SciPy's signal module until an analysis needs them.
 _WHERE = {
+    "describe_margin": "flexdyn.control.launch_margins",
+    "BlendingComparison": "flexdyn.control.launch_compare",
+    "compare_blending_filtering": "flexdyn.control.launch_compare",
     "BendingFilter": "flexdyn.control.launch_filter",
     "FilterSection": "flexdyn.control.launch_filter",
     "FilterDesign": "flexdyn.control.launch_filter",
@@ -230,6 +234,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         LaunchSensor,
         SloshTank,
     )
+    from flexdyn.control.launch_compare import BlendingComparison, compare_blending_filtering
     from flexdyn.control.launch_filter import (
         BendingFilter,
         FilterDesign,
@@ -253,6 +258,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         StabilityRequirements,
         StabilityVerdict,
         assess_stability,
+        describe_margin,
         disk_margin,
     )
     from flexdyn.control.launch_schedule import FlightSchedule, mac_matrix
@@ -356,6 +362,7 @@ __all__ = [
     "BendingFilter",
     "BiasResult",
     "Blender",
+    "BlendingComparison",
     "BranchCrossing",
     "Butterworth",
     "ContourError",
@@ -432,9 +439,11 @@ __all__ = [
     "assess_stability",
     "batch_stability",
     "bending_branches",
+    "compare_blending_filtering",
     "compare_extraction",
     "damper_study",
     "delay_margin",
+    "describe_margin",
     "design_filter",
     "design_flight_filter",
     "detect_limit_cycle",

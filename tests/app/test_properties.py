@@ -119,6 +119,12 @@ OPTIONS = [
     (["simulate", "--json", "--modes", "1"], "--duration", "duration"),
     (["sweep", "--json"], "--workers", "workers"),
     (["report", "--json", "--out", "REPORT_OUT"], "--workers", "workers"),
+    (["flight", "--json"], "--times", "times"),
+    (["flight", "--json", "--times", "80"], "--dispersions", "dispersions"),
+    (["flight", "--json", "--times", "80", "--dispersions", "1"], "--seed", "seed"),
+    (["design-filter", "--json", "--times", "80", "--dispersions", "0"], "--maxiter", "maxiter"),
+    (["design-filter", "--json", "--times", "80", "--maxiter", "1"], "--dispersions", "dispersions"),
+    (["design-filter", "--json", "--dispersions", "0", "--maxiter", "1"], "--times", "times"),
 ]
 
 
@@ -139,6 +145,10 @@ def _cheap(base: list[str], option: str, value: str) -> bool:
     if option == "--workers" and math.isfinite(x) and x >= 1:
         return False  # a real sweep or report
     if option == "--top" and math.isfinite(x) and x > 50:
+        return False
+    if base[0] in ("flight", "design-filter") and option == "--dispersions" and x > 2:
+        return False  # valid; many dispersed loops take a while
+    if base[0] == "design-filter" and option == "--maxiter" and x > 2:
         return False
     if base[0] == "simulate" and option == "--gain" and math.isfinite(x) and abs(x) > 500:
         return False  # valid; tracking the modes to so strong a loop takes a while
@@ -232,7 +242,8 @@ def _mutations(text: str) -> st.SearchStrategy[str]:
 
 
 VEHICLE_TEXTS = {
-    name: (DATA / f"{name}.toml").read_text() for name in ("booster", "hermes", "saturn_class")
+    name: (DATA / f"{name}.toml").read_text()
+    for name in ("booster", "hermes", "saturn_class", "booster_flight")
 }
 CSV_TEXT = (DATA / "booster_t80_modes.csv").read_text()
 
@@ -245,7 +256,7 @@ def test_mutated_vehicle_files(name, data, tmp_path):
     text = data.draw(_mutations(VEHICLE_TEXTS[name]))
     path = tmp_path / f"{name}.toml"
     path.write_text(text, encoding="utf-8")
-    if name == "booster":
+    if name in ("booster", "booster_flight"):
         (tmp_path / "booster_t80_modes.csv").write_text(CSV_TEXT)
     try:
         load_vehicle(path)

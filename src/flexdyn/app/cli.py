@@ -193,6 +193,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--maxiter", type=count(1, 1000), default=20, help="optimiser generations (default 20)"
     )
     p.add_argument("--out", metavar="FILE", help="write the filter as a [flight.filter] table")
+    p.add_argument(
+        "--compare",
+        action="store_true",
+        help="also design for one gyro and compare with the blended gyros (TN D-3109)",
+    )
     _common(p, plot=True)
     p.set_defaults(run="commands_flight:_cmd_design_filter")
 
@@ -230,7 +235,9 @@ def build_parser() -> argparse.ArgumentParser:
         choices=["mass", "max", "station"],
         help="unit generalised mass (default), largest deflection 1, or 1 at --reference-station",
     )
-    p.add_argument("--reference-station", metavar="X", help="station of unit deflection (m or with unit)")
+    p.add_argument(
+        "--reference-station", metavar="X", help="station of unit deflection (m or with unit)"
+    )
     p.add_argument(
         "--slopes",
         default="auto",
@@ -246,7 +253,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--bdf", metavar="FILE", help="bulk data with the GRID entries (coordinates)")
     p.add_argument("--mass-matrix", metavar="FILE", help="the g-set mass matrix (.op4 or .npy)")
-    p.add_argument("--out", metavar="FILE", help="write the mode table as CSV (x_m, phi1, sigma1, ...)")
+    p.add_argument(
+        "--out", metavar="FILE", help="write the mode table as CSV (x_m, phi1, sigma1, ...)"
+    )
     _common(p)
     p.set_defaults(run="commands_nastran:_cmd_import_modes")
 

@@ -6,7 +6,14 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from flexdyn import BendingFilter, design_flight_filter, flight_stability, load_vehicle
+from flexdyn import (
+    BendingFilter,
+    compare_blending_filtering,
+    describe_margin,
+    design_flight_filter,
+    flight_stability,
+    load_vehicle,
+)
 from flexdyn.app.vehicle import embedded_path, parse_stations
 from flexdyn.exceptions import InputError
 
@@ -16,20 +23,29 @@ __all__ = ["_cmd_design_filter", "_cmd_flight", "filter_toml"]
 def _launch(args: argparse.Namespace) -> Any:
     v = load_vehicle(args.vehicle if args.vehicle is not None else embedded_path("booster_flight"))
     if v.launch is None:
-        raise InputError(f"{v.path}: the vehicle has no [flight] table (a launch vehicle's schedule)")
+        raise InputError(
+            f"{v.path}: the vehicle has no [flight] table (a launch vehicle's schedule)"
+        )
     return v
 
 
-def _times(args: argparse.Namespace) -> list[float] | None:
+def _times(args: argparse.Namespace, v: Any) -> list[float] | None:
     if not args.times:
         return None
-    return list(parse_stations(args.times, where="--times", dimension="[time]"))
+    times = list(parse_stations(args.times, where="--times", dimension="[time]"))
+    span = v.launch.schedule.times_s
+    for t in times:
+        if not span[0] <= t <= span[-1]:
+            raise InputError(
+                f"--times {t:g} s: outside the vehicle's schedule [{span[0]:g}, {span[-1]:g}] s"
+            )
+    return times
 
 
 def _cmd_flight(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     v = _launch(args)
     result = flight_stability(
-        v.launch, times_s=_times(args), dispersions=args.dispersions, seed=args.seed
+        v.launch, times_s=_times(args, v), dispersions=args.dispersions, seed=args.seed
     )
     d = result.to_dict()
     lines = [f"{v.title}: {len(result.nominal)} frozen times, {len(result.verdicts)} cases"]
@@ -45,12 +61,8 @@ def _cmd_flight(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
                 f"    {m.name:<12s} {m.frequency_rad_s:6.3g} rad/s  {m.stabilisation}-stabilised "
                 f"{m.margin:6.2f} {unit} (required {m.required:g}) {ok}"
             )
-    w = d["worst"]
-    assert isinstance(w, dict)
-    lines.append(
-        f"binding: {w['what']} {w['margin']:.3g} {w['unit']} (required {w['required']:g}) "
-        f"at {w['case']}"
-    )
+    label, worst = result.binding
+    lines.append(f"binding: {describe_margin(worst.worst)} at {label}")
     if args.plot:
         from flexdyn.app.plots import save
 
@@ -75,9 +87,11 @@ def filter_toml(filt: BendingFilter) -> str:
 
 def _cmd_design_filter(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     v = _launch(args)
+    if args.compare:
+        return _compare(args, v)
     design = design_flight_filter(
         v.launch,
-        times_s=_times(args),
+        times_s=_times(args, v),
         dispersions=args.dispersions,
         seed=args.seed,
         maxiter=args.maxiter,
@@ -90,10 +104,8 @@ def _cmd_design_filter(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         f"start:    {design.start._summary()}",
         f"designed: {design.filter._summary()}",
     ]
-    for name, (label, (what, margin, required, unit)) in (("before", before), ("after", after)):
-        lines.append(
-            f"binding {name}: {what} {margin:.3g} {unit} (required {required:g}) at {label}"
-        )
+    for name, (label, worst) in (("before", before), ("after", after)):
+        lines.append(f"binding {name}: {describe_margin(worst)} at {label}")
     if args.out:
         text = (
             f"# bending filter designed by flexdyn design-filter for {v.name} (seed {design.seed})\n"
@@ -110,3 +122,30 @@ def _cmd_design_filter(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 
         save(design.plot().figure, args.plot)
     return d, "\n".join(lines)
+
+
+def _compare(args: argparse.Namespace, v: Any) -> tuple[dict[str, Any], str]:
+    if args.out:
+        raise InputError("--out writes one filter; give it without --compare")
+    cmp = compare_blending_filtering(
+        v.launch,
+        times_s=_times(args, v),
+        dispersions=args.dispersions,
+        seed=args.seed,
+        maxiter=args.maxiter,
+    )
+    lines = [f"{v.title}: blending against filtering over {cmp.cases} cases (slopes +-20 %)"]
+    for r in cmp.rows():
+        b = r["binding"]
+        lines += [
+            f"{r['design']}:",
+            f"    filter       {r['filter_summary']}",
+            f"    worst        {describe_margin((b['what'], b['margin'], b['required'], b['unit']))} "
+            f"at {r['binding_case']}; surplus {r['worst_surplus']:+.2f}; "
+            f"{'all met' if r['all_met'] else 'not all met'}",
+            f"    bending in the attitude feedback, max_j |a_j|: median {r['error_coefficient_median']:.3g}, "
+            f"largest {r['error_coefficient_max']:.3g}",
+        ]
+    if args.plot:
+        raise InputError("--plot draws one design; give it without --compare")
+    return cmp.to_dict(), "\n".join(lines)

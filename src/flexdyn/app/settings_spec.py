@@ -25,6 +25,7 @@ SETTINGS: dict[str, dict[str, tuple[str, str]]] = {
     "attitude": {},
     "simulation": {},
     "sweeps": {"samples": ("int", "")},
+    "flight": {"dispersions": ("int", ""), "maxiter": ("int", "")},
 }
 
 #: Allowed range of each setting (inclusive), as the command-line options have.
@@ -40,4 +41,6 @@ SETTING_RANGES: dict[str, tuple[float, float]] = {
     "n_gains": (1, 2000),
     "delays": (0, 1e4),
     "n_modes": (1, 5000),
+    "dispersions": (0, 10_000),
+    "maxiter": (0, 1000),
 }

@@ -41,15 +41,16 @@ class _FlightReader:
 
     def per_time(
         self, t: Mapping[str, Any], s: str, key: str, dim: str, n: int, **kw: Any
-    ) -> tuple[float, ...] | None:
+    ) -> tuple[float, ...]:
         """One value per time from a list of ``n``, or one value for all."""
         v = self.get(t, s, key, kw.pop("default", ...))
-        if v is None:
-            return None
         if isinstance(v, list):
             out = self.qtys({key: v}, s, key, dim, **kw)
+            assert out is not None
             if len(out) != n:
-                raise InputError(f"{self.where(s, key)} must have {n} entries (one per time), got {len(out)}")
+                raise InputError(
+                    f"{self.where(s, key)} must have {n} entries (one per time), got {len(out)}"
+                )
             return tuple(out)
         return (self.qty({key: v}, s, key, dim, **kw),) * n
 
@@ -133,7 +134,11 @@ class _FlightReader:
         self, t: Mapping[str, Any], s: str, key: str, dim: str, n: int, m: int
     ) -> list[tuple[float, ...]]:
         rows = self.get(t, s, key)
-        if not isinstance(rows, list) or len(rows) != n or not all(isinstance(r, list) for r in rows):
+        if (
+            not isinstance(rows, list)
+            or len(rows) != n
+            or not all(isinstance(r, list) for r in rows)
+        ):
             raise InputError(
                 f"{self.where(s, key)} must be {n} lists (one per time) of {m} values (one per mode)"
             )
@@ -189,8 +194,12 @@ class _FlightReader:
                 blend=bool(self.get(t, s, "blend", True)),
                 filter=BendingFilter(tuple(sections)),
                 delay_s=self.qty(t, s, "delay", "[time]", default=0.0, nonnegative=True),
-                actuator_rate_limit_rad_s=self.qty(act, a, "rate_limit", "1/[time]", default=None, positive=True),
-                actuator_position_limit_rad=self.qty(act, a, "position_limit", "", default=None, positive=True),
+                actuator_rate_limit_rad_s=self.qty(
+                    act, a, "rate_limit", "1/[time]", default=None, positive=True
+                ),
+                actuator_position_limit_rad=self.qty(
+                    act, a, "position_limit", "", default=None, positive=True
+                ),
             )
         except InputError as exc:
             raise InputError(f"{self.label}: [flight] {exc}") from exc

@@ -538,9 +538,7 @@ class LaunchPlant:
         cm = np.array(rows_c)
         # a position nothing depends on (the drift w: no force follows it, no sensor
         # reads it) is a bare integrator; leave it out rather than carry a pole at 0
-        idle = [
-            na + i for i in range(n) if not np.any(so.K[:, i]) and not np.any(cm[:, na + i])
-        ]
+        idle = [na + i for i in range(n) if not np.any(so.K[:, i]) and not np.any(cm[:, na + i])]
         keep = np.setdiff1d(np.arange(nx), idle)
         sys = control.ss(
             a[np.ix_(keep, keep)],

@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flexdyn.control.launch_margins import describe_margin
 from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 
@@ -245,11 +246,8 @@ class FilterDesign(Displayable):
         }
 
     def _summary(self) -> str:
-        label, (what, margin, required, unit) = self.binding()
-        return (
-            f"{self.filter._summary()}; binding {what} {margin:.3g} {unit} "
-            f"(required {required:g}) at {label}"
-        )
+        label, worst = self.binding()
+        return f"{self.filter._summary()}; binding {describe_margin(worst)} at {label}"
 
     def _table(self) -> dict[str, object]:
         return {

@@ -25,6 +25,7 @@ from flexdyn.control.launch_margins import (
     StabilityRequirements,
     StabilityVerdict,
     assess_stability,
+    describe_margin,
 )
 from flexdyn.control.launch_schedule import FlightSchedule
 from flexdyn.display import Displayable
@@ -36,8 +37,8 @@ __all__ = [
     "FlightControlLaw",
     "FlightStability",
     "LaunchVehicle",
-    "disperse",
     "design_flight_filter",
+    "disperse",
     "flight_cases",
     "flight_stability",
 ]
@@ -111,15 +112,27 @@ class FlightControlLaw:
 
 @dataclass(frozen=True)
 class Dispersion:
-    """Relative changes of the modal data: one factor per mode for each quantity."""
+    """Relative changes of the modal data.
+
+    Attributes
+    ----------
+    frequency, damping : tuple of float
+        One factor per mode.
+    slopes : tuple of tuple of float
+        One factor per station and mode of the modal table (``(n_stations, n_modes)``):
+        each sensor sees its own slope error, as in TN D-3109's error analysis (a factor
+        common to a mode at every station would leave the blend exact).
+    label : str
+    """
 
     frequency: tuple[float, ...]
     damping: tuple[float, ...]
-    slopes: tuple[float, ...]
+    slopes: tuple[tuple[float, ...], ...]
     label: str = "dispersed"
 
 
 def disperse(
+    n_stations: int,
     n_modes: int,
     n: int,
     *,
@@ -128,16 +141,22 @@ def disperse(
     damping: tuple[float, float] = (0.5, 1.0),
     slopes: float = 0.2,
 ) -> list[Dispersion]:
-    """``n`` dispersions (seeded): frequencies and slopes within ``+-frequency`` and
-    ``+-slopes`` (fractions), damping scaled within ``damping``; the nominal first."""
+    """``n`` dispersions (seeded), the nominal first: frequencies within ``+-frequency``,
+    damping scaled within ``damping``, each tabulated slope within ``+-slopes`` (fractions)."""
+    if not (0 <= frequency < 1 and 0 <= slopes < 1 and 0 < damping[0] <= damping[1]):
+        raise InputError(
+            f"dispersion bounds frequency={frequency}, slopes={slopes}, damping={damping}: "
+            "fractions in [0, 1) and a positive damping range"
+        )
     rng = np.random.default_rng(seed)
-    out = [Dispersion((1.0,) * n_modes, (1.0,) * n_modes, (1.0,) * n_modes, "nominal")]
+    ones = tuple((1.0,) * n_modes for _ in range(n_stations))
+    out = [Dispersion((1.0,) * n_modes, (1.0,) * n_modes, ones, "nominal")]
     for k in range(n):
         out.append(
             Dispersion(
                 tuple(1 + rng.uniform(-frequency, frequency, n_modes)),
                 tuple(rng.uniform(*damping, n_modes)),
-                tuple(1 + rng.uniform(-slopes, slopes, n_modes)),
+                tuple(map(tuple, 1 + rng.uniform(-slopes, slopes, (n_stations, n_modes)))),
                 f"dispersion {k + 1}",
             )
         )
@@ -146,16 +165,27 @@ def disperse(
 
 def _dispersed(modes: ModalModel, d: Dispersion) -> ModalModel:
     assert modes.omega_rad_s is not None
+    factors = np.asarray(d.slopes, dtype=float)
+    if factors.shape != modes.slopes.shape:
+        raise InputError(
+            f"a dispersion of {factors.shape} slope factors for a modal table of {modes.slopes.shape}"
+        )
     zeta = np.zeros(modes.n_modes) if modes.damping_ratio is None else modes.damping_ratio
     return ModalModel.from_arrays(
         modes.x_m,
         shapes=modes.shapes,
-        slopes=modes.slopes * np.asarray(d.slopes),
+        slopes=modes.slopes * factors,
         omega_rad_s=modes.omega_rad_s * np.asarray(d.frequency),
         generalized_mass_kg=modes.generalized_mass_kg,
         damping_ratio=zeta * np.asarray(d.damping),
         names=modes.names,
     )
+
+
+def _dispersions(points: Sequence[FrozenPoint], n: int, seed: int, **kw: Any) -> list[Dispersion]:
+    first = points[0].modes
+    shape = (first.n_stations, first.n_modes) if first is not None else (0, 0)
+    return disperse(*shape, n, seed=seed, **kw)
 
 
 @dataclass(frozen=True, eq=False)
@@ -181,11 +211,15 @@ class LaunchVehicle:
         out = []
         if point.modes is not None:
             assert point.modes.omega_rad_s is not None
-            out += [("bending " + n.replace("mode ", ""), "bending", float(w))
-                    for n, w in zip(point.modes.names, point.modes.omega_rad_s, strict=True)]
+            out += [
+                ("bending " + n.replace("mode ", ""), "bending", float(w))
+                for n, w in zip(point.modes.names, point.modes.omega_rad_s, strict=True)
+            ]
         a = point.axial_acceleration_m_s2
-        out += [(t.name or f"slosh {k + 1}", "slosh", float(np.sqrt(a / t.length_m)))
-                for k, t in enumerate(point.slosh)]
+        out += [
+            (t.name or f"slosh {k + 1}", "slosh", float(np.sqrt(a / t.length_m)))
+            for k, t in enumerate(point.slosh)
+        ]
         return tuple(sorted(out, key=lambda r: r[2]))
 
     def loop(
@@ -223,7 +257,9 @@ def flight_cases(
         w = vehicle.weights(p)
         for d in dispersions:
             loop = vehicle.loop(p, weights=w, filter=BendingFilter(), dispersion=d)
-            flex = vehicle.flexible(p if p.modes is None else replace(p, modes=_dispersed(p.modes, d)))
+            flex = vehicle.flexible(
+                p if p.modes is None else replace(p, modes=_dispersed(p.modes, d))
+            )
             cases.append(LoopCase(f"t = {p.time_s:g} s, {d.label}", loop, flex, p.time_s))
     return cases
 
@@ -240,6 +276,7 @@ class FlightStability(Displayable):
     @property
     def binding(self) -> tuple[str, StabilityVerdict]:
         """The case (label, verdict) with the smallest margin surplus."""
+
         def surplus(v: StabilityVerdict) -> float:
             _, margin, required, _ = v.worst
             return -1.0 if not v.stable else margin / required - 1.0
@@ -271,10 +308,9 @@ class FlightStability(Displayable):
 
     def _summary(self) -> str:
         label, v = self.binding
-        what, margin, required, unit = v.worst
         return (
             f"{self.vehicle}: {len(self.nominal)} times, {len(self.verdicts)} cases; "
-            f"binding {what} {margin:.3g} {unit} (required {required:g}) at {label}"
+            f"binding {describe_margin(v.worst)} at {label}"
         )
 
     def _table(self) -> Mapping[str, Any]:
@@ -318,14 +354,15 @@ def flight_stability(
     from flexdyn.control.launch_schedule import frozen_points
 
     points = frozen_points(vehicle.schedule, times_s)
-    n_modes = 0 if points[0].modes is None else points[0].modes.n_modes
-    disp = disperse(n_modes, dispersions, seed=seed)
+    disp = _dispersions(points, dispersions, seed)
     labels, verdicts, nominal = [], [], []
     for p in points:
         w = vehicle.weights(p)
         for d in disp:
             loop = vehicle.loop(p, weights=w, filter=filter, dispersion=d)
-            flex = vehicle.flexible(p if p.modes is None else replace(p, modes=_dispersed(p.modes, d)))
+            flex = vehicle.flexible(
+                p if p.modes is None else replace(p, modes=_dispersed(p.modes, d))
+            )
             v = assess_stability(loop, flex, time_s=p.time_s, requirements=requirements)
             labels.append(f"t = {p.time_s:g} s, {d.label}")
             verdicts.append(v)
@@ -354,8 +391,7 @@ def design_flight_filter(
     from flexdyn.control.launch_schedule import frozen_points
 
     points = frozen_points(vehicle.schedule, times_s)
-    n_modes = 0 if points[0].modes is None else points[0].modes.n_modes
-    cases = flight_cases(vehicle, points, disperse(n_modes, dispersions, seed=seed))
+    cases = flight_cases(vehicle, points, _dispersions(points, dispersions, seed))
     return design_filter(
         cases, requirements=requirements, seed=seed, maxiter=maxiter, popsize=popsize
     )

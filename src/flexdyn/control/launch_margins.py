@@ -51,6 +51,7 @@ __all__ = [
     "StabilityRequirements",
     "StabilityVerdict",
     "assess_stability",
+    "describe_margin",
     "disk_margin",
     "grid_margins",
     "verdict_from",
@@ -137,6 +138,14 @@ class LaunchLoop:
             raise InputError("1 + L(infinity) = 0: the closed loop is not proper")
         acl = a - b @ c / (1.0 + d[0, 0])
         return np.linalg.eigvals(acl).astype(complex)
+
+
+def describe_margin(worst: tuple[str, float, float, str]) -> str:
+    """A verdict's ``worst`` in words: ``"bending 1 4.36 dB (required 6)"``."""
+    what, margin, required, unit = worst
+    if what == "closed loop unstable":
+        return what
+    return f"{what} {margin:.3g} {unit} (required {required:g})"
 
 
 def disk_margin(l_jw: ComplexArray) -> tuple[float, float, float]:
@@ -266,11 +275,10 @@ class StabilityVerdict(Displayable):
         }
 
     def _summary(self) -> str:
-        what, margin, required, unit = self.worst
         return (
             f"t = {self.time_s:g} s: {'stable' if self.stable else 'UNSTABLE'}, rigid GM "
             f"{self.rigid_gain_margin_db:.3g} dB, PM {self.rigid_phase_margin_deg:.3g} deg; "
-            f"binding {what} {margin:.3g} {unit} (required {required:g})"
+            f"binding {describe_margin(self.worst)}"
         )
 
     def _table(self) -> Mapping[str, Any]:

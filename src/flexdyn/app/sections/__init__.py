@@ -8,6 +8,7 @@ from flexdyn.app.sections.attitude import attitude_section, simulation_section
 from flexdyn.app.sections.autopilot import autopilot_section
 from flexdyn.app.sections.beam_modes import beam_modes_section
 from flexdyn.app.sections.blending import blending_section
+from flexdyn.app.sections.flight import flight_section
 from flexdyn.app.sections.modal_errors import modal_errors_section
 from flexdyn.app.sections.spacecraft import (
     array_modes_section,
@@ -31,4 +32,5 @@ SECTIONS: dict[str, tuple[str, Callable[[Vehicle], str]]] = {
     "attitude": ("Attitude control loop", attitude_section),
     "simulation": ("Nonlinear sampled-data simulation", simulation_section),
     "sweeps": ("Monte Carlo sweep", sweep_section),
+    "flight": ("Flight control across the flight", flight_section),
 }

@@ -1,0 +1,131 @@
+"""Report section: the launch vehicle across its flight (stability criteria, filter, blending)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from flexdyn import compare_blending_filtering, describe_margin, flight_stability
+from flexdyn.app.html import figure, note, table
+from flexdyn.app.plots import to_svg
+from flexdyn.app.vehicle import Vehicle
+from flexdyn.exceptions import InputError
+
+__all__ = ["flight_section"]
+
+
+def flight_section(v: Vehicle) -> str:
+    """Margins at every frozen time, Nichols charts with the exclusion zone, and (with
+    ``[settings.flight] maxiter`` above 0) the blending-versus-filtering designs."""
+    if v.launch is None:
+        raise InputError(f"{v.path}: the vehicle has no [flight] table")
+    n_disp = int(v.setting("flight", "dispersions", 2))
+    result = flight_stability(v.launch, dispersions=n_disp)
+    rows = []
+    for n in result.nominal:
+        for m in n.modes:
+            unit = "dB" if m.stabilisation == "gain" else "deg"
+            rows.append(
+                [
+                    n.time_s,
+                    m.name,
+                    m.frequency_rad_s,
+                    f"{m.stabilisation}-stabilised",
+                    f"{m.margin:.2f} {unit}",
+                    m.required,
+                    "met" if m.met else "NOT MET",
+                ]
+            )
+    rigid = [
+        [
+            n.time_s,
+            "stable" if n.stable else "UNSTABLE",
+            n.rigid_gain_margin_db,
+            n.rigid_phase_margin_deg,
+            n.disk_margin[1],
+            n.disk_margin[2],
+        ]
+        for n in result.nominal
+    ]
+    label, worst = result.binding
+    parts = [
+        f"<p>{len(result.nominal)} frozen times, {len(result.verdicts)} cases with "
+        f"{n_disp} dispersions of the modal data per time. Binding: "
+        f"<b>{describe_margin(worst.worst)}</b> at {label}.</p>",
+        table(
+            [
+                "t (s)",
+                "closed loop",
+                "rigid GM (dB)",
+                "rigid PM (deg)",
+                "disk GM (dB)",
+                "disk PM (deg)",
+            ],
+            rigid,
+            caption="Rigid-body margins (nominal modal data)",
+        ),
+        table(
+            ["t (s)", "mode", "rad/s", "stabilisation", "margin", "required", ""],
+            rows,
+            caption="Bending and slosh modes (nominal modal data)",
+        ),
+        figure(
+            to_svg(result.plot().figure), "Each margin over its requirement, against flight time."
+        ),
+        figure(
+            to_svg(_nichols(v)),
+            "Nichols charts at the frozen times, with the exclusion zone "
+            "(+-6 dB, +-30 deg around the critical point).",
+        ),
+    ]
+    maxiter = int(v.setting("flight", "maxiter", 0))
+    if maxiter > 0:
+        cmp = compare_blending_filtering(v.launch, dispersions=n_disp, maxiter=maxiter)
+        crow = [
+            [
+                r["design"],
+                r["filter_summary"],
+                f"{r['worst_surplus']:+.2f}",
+                f"{r['binding']['what']} at {r['binding_case']}",
+                "yes" if r["all_met"] else "no",
+                r["error_coefficient_median"],
+                r["error_coefficient_max"],
+            ]
+            for r in cmp.rows()
+        ]
+        parts.append(
+            table(
+                [
+                    "design",
+                    "filter",
+                    "worst surplus",
+                    "binding",
+                    "all met",
+                    "median max|a_j|",
+                    "largest max|a_j|",
+                ],
+                crow,
+                caption=f"Blending against filtering ({cmp.cases} cases, slopes +-20 %)",
+            )
+        )
+    if "illustrative" in v.source.lower() or "illustrative" in v.title.lower():
+        parts.append(note("Illustrative data beyond the report's 80 s tables: not flight data."))
+    return "\n".join(parts)
+
+
+def _nichols(v: Vehicle):
+    import matplotlib.pyplot as plt
+
+    assert v.launch is not None
+    fig, ax = plt.subplots(figsize=(6.4, 4.6), layout="constrained")
+    w = np.geomspace(0.05, 60.0, 4000)
+    for p in v.launch.schedule.matched[0]:
+        lw = v.launch.loop(p).response(w)
+        phase = np.rad2deg(np.unwrap(np.angle(lw)))
+        phase -= 360.0 * np.round((phase[np.argmin(np.abs(np.abs(lw) - 1))] + 180.0) / 360.0)
+        ax.plot(phase, 20 * np.log10(np.abs(lw)), label=f"t = {p.time_s:g} s")
+    ax.add_patch(plt.Rectangle((-210, -6), 60, 12, color="C3", alpha=0.25, label="exclusion zone"))
+    ax.set_xlabel("phase (deg)")
+    ax.set_ylabel("gain (dB)")
+    ax.set_ylim(-60, 60)
+    ax.legend(fontsize="small")
+    return fig

@@ -1,0 +1,83 @@
+"""The booster across its flight: the example's published numbers, criteria over the flight,
+dispersions, the filter design and the blending-versus-filtering comparison."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from flexdyn import (
+    assess_stability,
+    compare_blending_filtering,
+    design_flight_filter,
+    disperse,
+    flight_stability,
+    load_vehicle,
+)
+from flexdyn.control.launch import LaunchPlant
+
+
+@pytest.fixture(scope="module")
+def launch():
+    return load_vehicle("booster_flight").launch
+
+
+def test_the_80_s_point_reproduces_table_iii(launch):
+    p = launch.schedule.at(80.0)
+    so = LaunchPlant(p, aerodynamics=False, slosh=False, drift=False).second_order
+    # theta'' = K_p1 delta (+ engine terms), eta_j'' + ... = K_j1 delta + K_j2 delta''
+    k_p1 = p.engine.thrust_n * (p.cg_station_m - p.engine.gimbal_station_m) / p.inertia_kg_m2
+    assert k_p1 == pytest.approx(0.85, rel=2e-3)
+    gm = p.modes.generalized_mass_kg
+    k_j1 = p.engine.thrust_n * p.modes.shapes_at(p.engine.gimbal_station_m) / gm
+    np.testing.assert_allclose(k_j1, [26.355, 23.96], rtol=2e-3)
+    k_j2 = so.b2[1:] / np.diag(so.M)[1:]
+    np.testing.assert_allclose(k_j2, [0.04412, 0.042116], rtol=0.04)
+    np.testing.assert_allclose(p.modes.omega_rad_s, [5.039, 11.99])
+
+
+def test_criteria_at_every_listed_time(launch):
+    r = flight_stability(launch)
+    assert [v.time_s for v in r.nominal] == [60.0, 80.0, 100.0]
+    assert all(v.stable for v in r.nominal)
+    d = r.to_dict()
+    t = d["times"][1]
+    assert set(t) >= {"time_s", "rigid", "modes", "worst", "met"}
+    for m in t["modes"]:
+        assert m["kind"] in ("bending", "slosh") and m["stabilisation"] in ("gain", "phase")
+        assert ("margin_db" in m) == (m["stabilisation"] == "gain") and "required" in m
+    assert d["worst"]["case"].startswith("t = ")
+    mid = flight_stability(launch, times_s=[70.0]).nominal[0]
+    assert mid.time_s == 70.0 and len(mid.modes) == 4
+
+
+def test_dispersions_are_seeded_and_perturb_each_station(launch):
+    a, b = disperse(44, 2, 3, seed=5), disperse(44, 2, 3, seed=5)
+    assert a == b and a[0].label == "nominal" and len(a) == 4
+    f = np.asarray(a[1].slopes)
+    assert f.shape == (44, 2) and np.ptp(f[:, 0]) > 0.1  # independent per station
+    r = flight_stability(launch, dispersions=2, seed=1)
+    assert len(r.verdicts) == 9 and len(r.nominal) == 3
+
+
+def test_the_filter_design_is_seeded_and_its_verdicts_exact(launch):
+    d = design_flight_filter(launch, dispersions=1, maxiter=3, popsize=5, seed=2)
+    again = design_flight_filter(launch, dispersions=1, maxiter=3, popsize=5, seed=2)
+    assert d.filter == again.filter
+    assert len(d.verdicts) == 6
+    p = launch.schedule.at(60.0)
+    loop = dataclasses.replace(launch.loop(p, filter=d.filter))
+    fresh = assess_stability(loop, launch.flexible(p), time_s=60.0)
+    assert fresh.worst == pytest.approx(d.verdicts[0].worst)
+
+
+def test_blending_keeps_the_bending_out_of_the_feedback(launch):
+    c = compare_blending_filtering(launch, times_s=[80.0], dispersions=2, maxiter=2, popsize=5)
+    single, blended = c.rows()
+    assert single["design"].startswith("one gyro") and blended["design"].startswith("blended")
+    # slopes +-20 % at each gyro: the blend's error coefficients stay ten times smaller
+    assert blended["error_coefficient_max"] < 0.2 * single["error_coefficient_median"]
+    assert [s.kind for s in c.designs[1].filter.sections] == ["lowpass"]
+    assert c.cases == 3 and "worst surplus" in repr(c)
