@@ -44,7 +44,7 @@ Control
     ``Dispersion``, ``disperse``, ``flight_stability``, ``FlightStability``,
     ``flight_cases``, ``BendingFilter``, ``FilterSection``, ``LoopCase``,
     ``design_filter``, ``design_flight_filter``, ``FilterDesign``,
-    ``compare_blending_filtering``, ``BlendingComparison``
+    ``compare_blending_filtering``, ``BlendingComparison``, ``DigitalLoop``
 Time domain
     ``ExtractionComparison``, ``compare_extraction``, ``ModalPlant``,
     ``SimulationResult``, ``SimulationSettings``, ``simulate``, ``Experiment``,
@@ -72,6 +72,7 @@ from flexdyn._version import __version__
 #: (and the command line's ``--help`` and ``--version``) do not pay for python-control
 #: and SciPy's signal module until an analysis needs them.
 _WHERE = {
+    "DigitalLoop": "flexdyn.control.launch_digital",
     "describe_margin": "flexdyn.control.launch_margins",
     "BlendingComparison": "flexdyn.control.launch_compare",
     "compare_blending_filtering": "flexdyn.control.launch_compare",
@@ -235,6 +236,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         SloshTank,
     )
     from flexdyn.control.launch_compare import BlendingComparison, compare_blending_filtering
+    from flexdyn.control.launch_digital import DigitalLoop
     from flexdyn.control.launch_filter import (
         BendingFilter,
         FilterDesign,
@@ -370,6 +372,7 @@ __all__ = [
     "CorrelatedGroup",
     "DamperStudy",
     "DelayMargin",
+    "DigitalLoop",
     "DiscreteFilter",
     "Dispersion",
     "ErrorCoefficients",

@@ -170,6 +170,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="dispersed modal-data cases per time (frequencies, damping, slopes)",
     )
     p.add_argument("--seed", type=seed, default=0, help="dispersion seed (a whole number >= 0)")
+    p.add_argument(
+        "--sample-rate",
+        type=finite(0.1, 1e5),
+        metavar="HZ",
+        help="analyse the sampled (digital) loop at this flight-computer rate, Hz",
+    )
     _common(p, plot=True)
     p.set_defaults(run="commands_flight:_cmd_flight")
 

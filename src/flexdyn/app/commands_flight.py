@@ -45,10 +45,16 @@ def _times(args: argparse.Namespace, v: Any) -> list[float] | None:
 def _cmd_flight(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     v = _launch(args)
     result = flight_stability(
-        v.launch, times_s=_times(args, v), dispersions=args.dispersions, seed=args.seed
+        v.launch,
+        times_s=_times(args, v),
+        dispersions=args.dispersions,
+        seed=args.seed,
+        sample_rate_hz=args.sample_rate,
     )
     d = result.to_dict()
-    lines = [f"{v.title}: {len(result.nominal)} frozen times, {len(result.verdicts)} cases"]
+    rate = args.sample_rate or v.launch.law.sample_rate_hz
+    how = f"sampled at {rate:g} Hz" if rate else "continuous"
+    lines = [f"{v.title}: {len(result.nominal)} frozen times, {len(result.verdicts)} cases ({how})"]
     for n in result.nominal:
         lines.append(
             f"t = {n.time_s:>6.4g} s  {'stable' if n.stable else 'UNSTABLE':8s} rigid GM "

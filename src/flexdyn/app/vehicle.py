@@ -587,7 +587,11 @@ def parse_stations(
     values: Sequence[str], *, where: str, dimension: str = "[length]"
 ) -> tuple[float, ...]:
     """Parse CLI station options (``"19.3"``, ``"63.3ft"``) to metres (or times to seconds)."""
-    what = "a time must be a finite number (s" if dimension == "[time]" else "a station must be a finite number (m"
+    what = (
+        "a time must be a finite number (s"
+        if dimension == "[time]"
+        else "a station must be a finite number (m"
+    )
     out = []
     for v in values:
         try:

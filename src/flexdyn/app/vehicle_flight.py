@@ -194,6 +194,9 @@ class _FlightReader:
                 blend=bool(self.get(t, s, "blend", True)),
                 filter=BendingFilter(tuple(sections)),
                 delay_s=self.qty(t, s, "delay", "[time]", default=0.0, nonnegative=True),
+                sample_rate_hz=self.qty(
+                    t, s, "sample_rate", "1/[time]", default=None, positive=True
+                ),
                 actuator_rate_limit_rad_s=self.qty(
                     act, a, "rate_limit", "1/[time]", default=None, positive=True
                 ),

@@ -71,6 +71,9 @@ class FlightControlLaw:
     filter : BendingFilter
     delay_s : float
         Computation delay (Pade approximant of order 4).
+    sample_rate_hz : float or None
+        The flight computer's rate: the loop is then analysed sampled, in the z-domain
+        (:class:`~flexdyn.control.launch_digital.DigitalLoop`); None: continuous.
     """
 
     times_s: tuple[float, ...]
@@ -85,6 +88,7 @@ class FlightControlLaw:
     delay_s: float = 0.0
     actuator_rate_limit_rad_s: float | None = None
     actuator_position_limit_rad: float | None = None
+    sample_rate_hz: float | None = None
 
     def __post_init__(self) -> None:
         n = len(self.times_s)
@@ -94,6 +98,10 @@ class FlightControlLaw:
             raise InputError("the control law needs at least one gyro")
         if not (np.isfinite(self.delay_s) and self.delay_s >= 0):
             raise InputError(f"delay_s = {self.delay_s}: must be a number >= 0")
+        if self.sample_rate_hz is not None and not (
+            np.isfinite(self.sample_rate_hz) and self.sample_rate_hz > 0
+        ):
+            raise InputError(f"sample_rate_hz = {self.sample_rate_hz}: must be a number > 0")
 
     def gains_at(self, time_s: float) -> tuple[float, float]:
         """``(K_theta, K_R)`` at ``time_s``."""
@@ -230,7 +238,8 @@ class LaunchVehicle:
         filter: BendingFilter | None = None,
         dispersion: Dispersion | None = None,
     ) -> LaunchLoop:
-        """The loop at ``point``: weights from the nominal data, the plant from the dispersed."""
+        """The loop at ``point``: weights from the nominal data, the plant from the dispersed
+        (a :class:`~flexdyn.control.launch_digital.DigitalLoop` when the law has a sample rate)."""
         w = self.weights(point) if weights is None else np.asarray(weights, dtype=float)
         actual = point
         if dispersion is not None and point.modes is not None:
@@ -243,6 +252,10 @@ class LaunchVehicle:
         ss = plant.state_space(self.law.actuator(), sensors, delay_s=self.law.delay_s)
         kt, kr = self.law.gains_at(point.time_s)
         f = self.law.filter if filter is None else filter
+        if self.law.sample_rate_hz is not None:
+            from flexdyn.control.launch_digital import DigitalLoop
+
+            return DigitalLoop(ss, list(w), kt, kr, 1.0 / self.law.sample_rate_hz, filter=f)  # type: ignore[return-value]
         return LaunchLoop(ss, list(w), kt, kr, filter=f.to_control() if f.sections else None)
 
 
@@ -333,6 +346,7 @@ def flight_stability(
     seed: int = 0,
     requirements: StabilityRequirements | None = None,
     filter: BendingFilter | None = None,
+    sample_rate_hz: float | None = None,
 ) -> FlightStability:
     """The stability criteria at every frozen time, nominal and ``dispersions`` dispersed cases.
 
@@ -346,12 +360,17 @@ def flight_stability(
     requirements : StabilityRequirements, optional
     filter : BendingFilter, optional
         In place of the control law's.
+    sample_rate_hz : float, optional
+        Analyse the sampled loop at this rate (in place of the law's own).
 
     Returns
     -------
     FlightStability
     """
     from flexdyn.control.launch_schedule import frozen_points
+
+    if sample_rate_hz is not None:
+        vehicle = replace(vehicle, law=replace(vehicle.law, sample_rate_hz=sample_rate_hz))
 
     points = frozen_points(vehicle.schedule, times_s)
     disp = _dispersions(points, dispersions, seed)

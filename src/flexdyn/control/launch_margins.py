@@ -130,6 +130,19 @@ class LaunchLoop:
         w = np.asarray(omega_rad_s, dtype=float)
         return ss_frequency_response(sys.A, sys.B[:, 0], sys.C[0], float(sys.D[0, 0]), w)
 
+    @property
+    def max_frequency_rad_s(self) -> float:
+        """The highest frequency the response is defined at: unbounded for a continuous loop."""
+        return float("inf")
+
+    def frequency_poles(self) -> ComplexArray:
+        """The open loop's poles in ``s`` (where the frequency grid needs points)."""
+        return np.linalg.eigvals(np.asarray(self.open_loop.A, dtype=float)).astype(complex)
+
+    def is_stable(self) -> bool:
+        """Every closed-loop root in the open left half-plane."""
+        return bool(np.all(self.closed_loop_poles().real < 0))
+
     def closed_loop_poles(self) -> ComplexArray:
         """Roots of ``1 + L(s) = 0`` (negative feedback)."""
         sys = self.open_loop
@@ -293,7 +306,7 @@ class StabilityVerdict(Displayable):
 
 
 def assess_stability(
-    loop: LaunchLoop,
+    loop: Any,
     flexible: Sequence[tuple[str, str, float]],
     *,
     time_s: float = 0.0,
@@ -306,7 +319,9 @@ def assess_stability(
 
     Parameters
     ----------
-    loop : LaunchLoop
+    loop : LaunchLoop or DigitalLoop
+        Anything with ``response(w)``, ``frequency_poles()``, ``is_stable()`` and
+        ``max_frequency_rad_s``.
     flexible : sequence of (name, kind, frequency_rad_s)
         The flexible modes (``kind`` "bending" or "slosh") and their open-loop
         frequencies; each is judged over ``[(1 - band) w, (1 + band) w]``.
@@ -328,11 +343,11 @@ def assess_stability(
     if [float(f) for _, _, f in flexible] != freqs:
         raise InputError("flexible: list the modes in increasing frequency")
     top = w_max if w_max is not None else 5.0 * max([*freqs, 10.0])
-    sys = loop.open_loop
-    poles = np.linalg.eigvals(np.asarray(sys.A, dtype=float))
+    poles = loop.frequency_poles()
+    top = min(top, loop.max_frequency_rad_s)
     grid = frequency_grid(poles, w_min=w_min, w_max=top)
     margins = loop_margins(loop.response, grid)
-    stable = bool(np.all(loop.closed_loop_poles().real < 0))
+    stable = loop.is_stable()
     return verdict_from(
         margins,
         lambda lo, hi: _peak(loop, lo, hi, grid),

@@ -1,0 +1,62 @@
+"""The sampled autopilot: z-domain margins, the continuous loop as their limit."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from flexdyn import DigitalLoop, InputError, assess_stability, flight_stability, load_vehicle
+
+control = pytest.importorskip("control")
+
+
+@pytest.fixture(scope="module")
+def setup():
+    v = load_vehicle("booster_flight").launch
+    p = v.schedule.at(80.0)
+    return v, p, v.loop(p)
+
+
+def digital(setup, dt):
+    v, _, loop = setup
+    return DigitalLoop(loop.plant, loop.weights, loop.attitude_gain, loop.rate_ratio_s, dt, v.law.filter)
+
+
+def test_the_response_is_python_controls_of_the_sampled_system(setup):
+    d = digital(setup, 0.02)
+    w = np.array([0.3, 1.0, 5.0, 40.0, 150.0])
+    ref = np.squeeze(control.frequency_response(d.open_loop, w).complex)
+    np.testing.assert_allclose(d.response(w), ref, rtol=1e-9)
+    assert d.open_loop.dt == 0.02
+
+
+def test_the_continuous_loop_is_the_limit(setup):
+    v, p, loop = setup
+    cont = assess_stability(loop, v.flexible(p))
+    pm = {}
+    for dt in (0.0005, 0.01, 0.02):
+        dv = assess_stability(digital(setup, dt), v.flexible(p))
+        assert dv.stable
+        pm[dt] = dv.rigid_phase_margin_deg
+        for a, b in zip(dv.modes, cont.modes, strict=True):
+            assert a.stabilisation == b.stabilisation
+    assert pm[0.0005] == pytest.approx(cont.rigid_phase_margin_deg, abs=0.05)
+    # the hold and the backward difference lag the loop by a phase proportional to T
+    lost_10, lost_20 = cont.rigid_phase_margin_deg - pm[0.01], cont.rigid_phase_margin_deg - pm[0.02]
+    assert 0 < lost_10 < lost_20 and lost_20 / lost_10 == pytest.approx(2.0, rel=0.1)
+
+
+def test_a_slow_computer_destabilises_the_loop(setup):
+    v, p, _ = setup
+    with pytest.raises(InputError, match="above the Nyquist frequency"):
+        digital(setup, 0.5).open_loop  # noqa: B018 - 2 Hz: the 17.5 rad/s filter cannot be sampled
+    _, _, loop = setup
+    def at(dt):
+        return DigitalLoop(loop.plant, loop.weights, loop.attitude_gain, loop.rate_ratio_s, dt)
+
+    # no filter: stable down to 1 Hz, unstable at 0.67 Hz (the hold's lag at crossover)
+    assert at(1.0).is_stable() and not at(1.5).is_stable()
+    r = flight_stability(v, times_s=[80.0], sample_rate_hz=50.0)
+    assert r.nominal[0].stable
+    with pytest.raises(InputError, match="sampling period"):
+        digital(setup, 0.0)
