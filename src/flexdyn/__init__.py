@@ -44,7 +44,8 @@ Control
     ``Dispersion``, ``disperse``, ``flight_stability``, ``FlightStability``,
     ``flight_cases``, ``BendingFilter``, ``FilterSection``, ``LoopCase``,
     ``design_filter``, ``design_flight_filter``, ``FilterDesign``,
-    ``compare_blending_filtering``, ``BlendingComparison``, ``DigitalLoop``
+    ``compare_blending_filtering``, ``BlendingComparison``, ``DigitalLoop``,
+    ``batch_flight_margins``, ``BatchMargins``
 Time domain
     ``ExtractionComparison``, ``compare_extraction``, ``ModalPlant``,
     ``SimulationResult``, ``SimulationSettings``, ``simulate``, ``Experiment``,
@@ -72,6 +73,8 @@ from flexdyn._version import __version__
 #: (and the command line's ``--help`` and ``--version``) do not pay for python-control
 #: and SciPy's signal module until an analysis needs them.
 _WHERE = {
+    "BatchMargins": "flexdyn.control.launch_batch",
+    "batch_flight_margins": "flexdyn.control.launch_batch",
     "DigitalLoop": "flexdyn.control.launch_digital",
     "describe_margin": "flexdyn.control.launch_margins",
     "BlendingComparison": "flexdyn.control.launch_compare",
@@ -235,6 +238,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         LaunchSensor,
         SloshTank,
     )
+    from flexdyn.control.launch_batch import BatchMargins, batch_flight_margins
     from flexdyn.control.launch_compare import BlendingComparison, compare_blending_filtering
     from flexdyn.control.launch_digital import DigitalLoop
     from flexdyn.control.launch_filter import (
@@ -357,6 +361,7 @@ __all__ = [
     "Appendage",
     "AttitudeLoop",
     "AttitudeParameters",
+    "BatchMargins",
     "BatchStability",
     "Beam",
     "BeamModes",
@@ -440,6 +445,7 @@ __all__ = [
     "__version__",
     "accelerometer_matrix",
     "assess_stability",
+    "batch_flight_margins",
     "batch_stability",
     "bending_branches",
     "compare_blending_filtering",

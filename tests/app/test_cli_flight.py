@@ -37,8 +37,15 @@ def test_flight_json_per_time_and_worst(capsys, tmp_path):
 def test_design_filter_writes_a_filter_table_the_vehicle_file_reads(capsys, tmp_path):
     out_file = tmp_path / "filter.toml"
     code, out, err = run(
-        capsys, "design-filter", "--json", "--maxiter", "2", "--dispersions", "0",
-        "--out", out_file,
+        capsys,
+        "design-filter",
+        "--json",
+        "--maxiter",
+        "2",
+        "--dispersions",
+        "0",
+        "--out",
+        out_file,
     )
     assert code == 0, err
     d = json.loads(out)
@@ -62,8 +69,15 @@ def test_design_filter_writes_a_filter_table_the_vehicle_file_reads(capsys, tmp_
 
 def test_design_filter_compare(capsys):
     code, out, err = run(
-        capsys, "design-filter", "--compare", "--times", "80", "--maxiter", "1",
-        "--dispersions", "1",
+        capsys,
+        "design-filter",
+        "--compare",
+        "--times",
+        "80",
+        "--maxiter",
+        "1",
+        "--dispersions",
+        "1",
     )
     assert code == 0, err
     assert "one gyro + low-pass and notch" in out and "blended gyros + low-pass" in out

@@ -19,7 +19,9 @@ def setup():
 
 def digital(setup, dt):
     v, _, loop = setup
-    return DigitalLoop(loop.plant, loop.weights, loop.attitude_gain, loop.rate_ratio_s, dt, v.law.filter)
+    return DigitalLoop(
+        loop.plant, loop.weights, loop.attitude_gain, loop.rate_ratio_s, dt, v.law.filter
+    )
 
 
 def test_the_response_is_python_controls_of_the_sampled_system(setup):
@@ -42,7 +44,10 @@ def test_the_continuous_loop_is_the_limit(setup):
             assert a.stabilisation == b.stabilisation
     assert pm[0.0005] == pytest.approx(cont.rigid_phase_margin_deg, abs=0.05)
     # the hold and the backward difference lag the loop by a phase proportional to T
-    lost_10, lost_20 = cont.rigid_phase_margin_deg - pm[0.01], cont.rigid_phase_margin_deg - pm[0.02]
+    lost_10, lost_20 = (
+        cont.rigid_phase_margin_deg - pm[0.01],
+        cont.rigid_phase_margin_deg - pm[0.02],
+    )
     assert 0 < lost_10 < lost_20 and lost_20 / lost_10 == pytest.approx(2.0, rel=0.1)
 
 
@@ -51,6 +56,7 @@ def test_a_slow_computer_destabilises_the_loop(setup):
     with pytest.raises(InputError, match="above the Nyquist frequency"):
         digital(setup, 0.5).open_loop  # noqa: B018 - 2 Hz: the 17.5 rad/s filter cannot be sampled
     _, _, loop = setup
+
     def at(dt):
         return DigitalLoop(loop.plant, loop.weights, loop.attitude_gain, loop.rate_ratio_s, dt)
 

@@ -81,3 +81,33 @@ def test_blending_keeps_the_bending_out_of_the_feedback(launch):
     assert blended["error_coefficient_max"] < 0.2 * single["error_coefficient_median"]
     assert [s.kind for s in c.designs[1].filter.sections] == ["lowpass"]
     assert c.cases == 3 and "worst surplus" in repr(c)
+
+
+def test_batched_margins_equal_the_per_case_evaluation(launch):
+    """The batch (one solve for all cases, dispersed slopes as an update) against per-case loops."""
+    from dataclasses import replace
+
+    import control
+
+    from flexdyn.control.launch_batch import _criteria, batch_flight_margins
+    from flexdyn.control.launch_flight import _dispersed, _dispersions
+
+    times = [65.0, 95.0]
+    points = [launch.schedule.at(t) for t in times]
+    disp = _dispersions(points, 3, 4)
+    w = np.geomspace(0.05, 60.0, 400)
+    batch = batch_flight_margins(launch, times, disp, omega_rad_s=w)
+    for i, p in enumerate(points):
+        for j, d in enumerate(disp):
+            loop = launch.loop(p, dispersion=d)
+            lw = np.squeeze(control.frequency_response(loop.open_loop, w).complex)[None, :]
+            true = replace(p, modes=_dispersed(p.modes, d))
+            flex = np.sort([f for _, _, f in launch.flexible(true)])[None, :]
+            pm, gm, att = _criteria(lw, w, flex, 0.25)
+            assert batch.rigid_phase_margin_deg[i, j] == pytest.approx(pm[0], abs=1e-8)
+            assert batch.rigid_gain_margin_db[i, j] == pytest.approx(gm[0], abs=1e-8)
+            assert batch.attenuation_db[i, j] == pytest.approx(att[0], abs=1e-8)
+    exact = assess_stability(launch.loop(points[0]), launch.flexible(points[0]))
+    assert batch.rigid_phase_margin_deg[0, 0] == pytest.approx(
+        exact.rigid_phase_margin_deg, abs=0.05
+    )

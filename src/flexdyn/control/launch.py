@@ -439,6 +439,38 @@ class LaunchPlant:
             )
         return so
 
+    def gimbal_slope_derivatives(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``dK, db0, db2`` per unit change of each mode's slope at the gimbal.
+
+        The equations are affine in the slopes at the gimbal ``sigma_g`` (the thrust's
+        follower terms and the engine's inertia); these are the coefficients, one
+        ``(n, n)`` / ``(n,)`` slice per mode (shapes ``(N, n, n)``, ``(N, n)``, ``(N, n)``),
+        so that a dispersed slope is an update of :attr:`second_order`, not a new assembly.
+        Only for the physical model with drift (not :meth:`from_pitch_loop`).
+        """
+        if self._given is not None or not self.drift:
+            raise InputError("slope derivatives are for the physical model with drift")
+        p, e = self.point, self.point.engine
+        modes = p.modes if self.bending else None
+        nm = 0 if modes is None else modes.n_modes
+        n = len(self.second_order.names)
+        lc = p.cg_station_m - e.gimbal_station_m
+        mr, lr, ir = (
+            (e.mass_kg, e.cg_aft_of_gimbal_m, e.inertia_kg_m2) if self.engine_inertia else (0, 0, 0)
+        )
+        phi_g, _ = self._at(modes, e.gimbal_station_m)
+        acc = p.axial_acceleration_m_s2
+        dk = np.zeros((nm, n, n))
+        db0 = np.zeros((nm, n))
+        db2 = np.zeros((nm, n))
+        for j in range(nm):  # the sigma_g terms of second_order, differentiated
+            dk[j, 0, 2 + j] = e.thrust_n
+            dk[j, 1, 2 + j] = e.thrust_n * lc
+            dk[j, 2 : 2 + nm, 2 + j] = e.thrust_n * phi_g
+            db0[j, 2 + j] = mr * acc * lr
+            db2[j, 2 + j] = mr * lr * lr + ir
+        return dk, db0, db2
+
     @staticmethod
     def _at(modes: ModalModel | None, x: float) -> tuple[FloatArray, FloatArray]:
         if modes is None:
