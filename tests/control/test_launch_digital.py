@@ -52,7 +52,7 @@ def test_the_continuous_loop_is_the_limit(setup):
 
 
 def test_a_slow_computer_destabilises_the_loop(setup):
-    v, p, _ = setup
+    v, _, _ = setup
     with pytest.raises(InputError, match="above the Nyquist frequency"):
         digital(setup, 0.5).open_loop  # noqa: B018 - 2 Hz: the 17.5 rad/s filter cannot be sampled
     _, _, loop = setup

@@ -192,7 +192,9 @@ def _criteria(
     mid = np.sqrt(modes[:, 1:] * modes[:, :-1])  # cut at the geometric mean with a neighbour
     lo[:, 1:] = np.maximum(lo[:, 1:], mid)
     hi[:, :-1] = np.minimum(hi[:, :-1], mid)
-    inband = ((w[None, :, None] >= lo[:, None, :]) & (w[None, :, None] <= hi[:, None, :])).any(-1)
+    inband = np.asarray(
+        ((w[None, :, None] >= lo[:, None, :]) & (w[None, :, None] <= hi[:, None, :])).any(-1)
+    )
     im = lw.imag
     pc = (np.sign(im[:, :-1]) * np.sign(im[:, 1:]) < 0) & (lw.real[:, :-1] < 0) & ~inband[:, :-1]
     g = im[:, :-1] / (im[:, :-1] - im[:, 1:])
