@@ -94,12 +94,12 @@ _WHERE = {
     "design_flight_filter": "flexdyn.control.launch_flight",
     "flight_cases": "flexdyn.control.launch_flight",
     "flight_stability": "flexdyn.control.launch_flight",
-    "Aerodynamics": "flexdyn.control.launch",
-    "FrozenPoint": "flexdyn.control.launch",
-    "GimballedEngine": "flexdyn.control.launch",
+    "Aerodynamics": "flexdyn.control.launch_parts",
+    "FrozenPoint": "flexdyn.control.launch_parts",
+    "GimballedEngine": "flexdyn.control.launch_parts",
     "LaunchPlant": "flexdyn.control.launch",
-    "LaunchSensor": "flexdyn.control.launch",
-    "SloshTank": "flexdyn.control.launch",
+    "LaunchSensor": "flexdyn.control.launch_parts",
+    "SloshTank": "flexdyn.control.launch_parts",
     "LaunchLoop": "flexdyn.control.launch_margins",
     "ModeStability": "flexdyn.control.launch_margins",
     "StabilityRequirements": "flexdyn.control.launch_margins",
@@ -230,14 +230,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
     from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
     from flexdyn.control.filters import Butterworth, DiscreteFilter
     from flexdyn.control.frequency import FrequencyResponse, Margins, frequency_grid, loop_margins
-    from flexdyn.control.launch import (
-        Aerodynamics,
-        FrozenPoint,
-        GimballedEngine,
-        LaunchPlant,
-        LaunchSensor,
-        SloshTank,
-    )
+    from flexdyn.control.launch import LaunchPlant
     from flexdyn.control.launch_batch import BatchMargins, batch_flight_margins
     from flexdyn.control.launch_compare import BlendingComparison, compare_blending_filtering
     from flexdyn.control.launch_digital import DigitalLoop
@@ -266,6 +259,13 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         assess_stability,
         describe_margin,
         disk_margin,
+    )
+    from flexdyn.control.launch_parts import (
+        Aerodynamics,
+        FrozenPoint,
+        GimballedEngine,
+        LaunchSensor,
+        SloshTank,
     )
     from flexdyn.control.launch_schedule import FlightSchedule, mac_matrix
     from flexdyn.control.modification import (

@@ -8,12 +8,15 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Sequence
 from functools import cache
 from typing import Any
 
+import numpy as np
+
 from flexdyn.exceptions import InputError
 
-__all__ = ["quantity_to_si", "registry"]
+__all__ = ["parse_stations", "quantity_to_si", "registry"]
 
 _NUMBER = r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d{1,3})?"
 _TOKEN = re.compile(
@@ -153,3 +156,24 @@ def quantity_to_si(value: Any, dimension: str, *, where: str) -> float:
     if not math.isfinite(mag):
         raise InputError(f"{where}: {value!r} is not a finite quantity")
     return mag
+
+
+def parse_stations(
+    values: Sequence[str], *, where: str, dimension: str = "[length]"
+) -> tuple[float, ...]:
+    """Parse CLI station options (``"19.3"``, ``"63.3ft"``) to metres (or times to seconds)."""
+    what = (
+        "a time must be a finite number (s"
+        if dimension == "[time]"
+        else "a station must be a finite number (m"
+    )
+    out = []
+    for v in values:
+        try:
+            x = float(v)
+        except ValueError:
+            x = quantity_to_si(v, dimension, where=where)
+        if not np.isfinite(x):
+            raise InputError(f"{where} {v!r}: {what}, or with a unit)")
+        out.append(x)
+    return tuple(out)

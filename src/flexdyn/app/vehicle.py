@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
@@ -30,7 +30,7 @@ from flexdyn import (
 from flexdyn.app.files import parse_toml, read_text
 from flexdyn.app.settings_spec import SETTING_RANGES, SETTINGS
 from flexdyn.app.tracked import refuse_unread, track
-from flexdyn.app.units import quantity_to_si
+from flexdyn.app.units import parse_stations, quantity_to_si
 from flexdyn.app.vehicle_flight import _FlightReader
 from flexdyn.app.vehicle_nastran import _NastranReader
 from flexdyn.app.vehicle_structures import _StructureReaders
@@ -42,6 +42,7 @@ __all__ = [
     "Vehicle",
     "embedded_path",
     "load_vehicle",
+    "parse_stations",
 ]
 
 #: Analyses a vehicle file may ask for in ``[vehicle] analyses``.
@@ -581,24 +582,3 @@ class _Reader(_StructureReaders, _NastranReader, _FlightReader):
             attitude_gain=self.qty(t, a, "attitude_gain", "", positive=True),
             rate_ratio_s=self.qty(t, a, "rate_ratio", "[time]", nonnegative=True),
         )
-
-
-def parse_stations(
-    values: Sequence[str], *, where: str, dimension: str = "[length]"
-) -> tuple[float, ...]:
-    """Parse CLI station options (``"19.3"``, ``"63.3ft"``) to metres (or times to seconds)."""
-    what = (
-        "a time must be a finite number (s"
-        if dimension == "[time]"
-        else "a station must be a finite number (m"
-    )
-    out = []
-    for v in values:
-        try:
-            x = float(v)
-        except ValueError:
-            x = quantity_to_si(v, dimension, where=where)
-        if not np.isfinite(x):
-            raise InputError(f"{where} {v!r}: {what}, or with a unit)")
-        out.append(x)
-    return tuple(out)

@@ -36,7 +36,7 @@ class DigitalLoop:
     Parameters
     ----------
     plant : control.StateSpace
-        Continuous, from the command to the sensors (:meth:`LaunchPlant.state_space`).
+        Continuous, from the command to the sensors (:meth:`~flexdyn.control.launch.LaunchPlant.state_space`).
     weights : sequence of float
     attitude_gain, rate_ratio_s : float
     dt_s : float

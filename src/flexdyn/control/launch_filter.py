@@ -476,7 +476,7 @@ def design_filter(
     cases : sequence of LoopCase
         Frozen times and dispersions, each loop without a filter.
     start : BendingFilter, optional
-        The sections to tune (default :func:`rule_of_thumb`); their kinds stay, their
+        The sections to tune (default ``rule_of_thumb``); their kinds stay, their
         parameters move within bounds (frequencies x/÷ 2.5).
     requirements : StabilityRequirements, optional
     keep_bandwidth : float

@@ -264,7 +264,7 @@ def flight_cases(
     points: Sequence[FrozenPoint],
     dispersions: Sequence[Dispersion],
 ) -> list[LoopCase]:
-    """Every (time, dispersion) loop without its filter, for :func:`design_filter`."""
+    """Every (time, dispersion) loop without its filter, for :func:`~flexdyn.control.launch_filter.design_filter`."""
     cases = []
     for p in points:
         w = vehicle.weights(p)
@@ -402,7 +402,7 @@ def design_flight_filter(
 ) -> FilterDesign:
     """The bending filter for every frozen time and ``dispersions`` dispersed cases per time.
 
-    Starts from :func:`~flexdyn.control.launch_filter.rule_of_thumb` on the cases; the
+    Starts from ``launch_filter.rule_of_thumb`` on the cases; the
     verdicts before are those without any filter. See
     :func:`~flexdyn.control.launch_filter.design_filter`.
     """

@@ -78,7 +78,7 @@ class LaunchLoop:
     Parameters
     ----------
     plant : control.StateSpace
-        From the command to the sensors (:meth:`LaunchPlant.state_space`).
+        From the command to the sensors (:meth:`~flexdyn.control.launch.LaunchPlant.state_space`).
     weights : sequence of float
         One per sensor output: the blended feedback ``sum w_i y_i``.
     attitude_gain, rate_ratio_s : float
