@@ -112,6 +112,12 @@ def test_installed_wheel_runs_the_report_outside_the_repository(wheel, tmp_path)
     out = run(str(env_dir / "bin" / "flexdyn"), "report", "--out", "report", "--quiet")
     assert out == ""
     pages = sorted(p.name for p in (work / "report").glob("*.html"))
-    assert pages == ["booster.html", "hermes.html", "index.html", "saturn_class.html"]
+    assert pages == [
+        "booster.html",
+        "booster_flight.html",
+        "hermes.html",
+        "index.html",
+        "saturn_class.html",
+    ]
     page = (work / "report" / "hermes.html").read_text()
     assert "Vehicle file: <code>embedded</code>" in page and "This analysis failed" not in page

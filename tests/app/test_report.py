@@ -36,7 +36,15 @@ def test_report_writes_index_and_pages(built):
         "autopilot",
         "sweeps",
     }
-    assert {p["name"] for p in summary["pages"]} == {"booster", "saturn_class", "hermes"}
+    assert {p["name"] for p in summary["pages"]} == {
+        "booster",
+        "saturn_class",
+        "hermes",
+        "booster_flight",
+    }
+    flight = (out / "booster_flight.html").read_text()
+    assert "Flight control across the flight" in flight and "exclusion zone" in flight
+    assert "Blending against filtering" in flight and flight.count("<svg") >= 2
 
 
 def test_report_polish(built):
