@@ -218,7 +218,7 @@ class FilterDesign(Displayable):
     def binding(self, filtered: bool = True) -> tuple[str, tuple[str, float, float, str]]:
         """``(case label, (what, margin, required, unit))`` of the smallest surplus."""
         vs = self.verdicts if filtered else self.verdicts_unfiltered
-        k = int(np.argmin([_surplus(v) for v in vs]))
+        k = int(np.argmin([v.surplus for v in vs]))
         return self.labels[k], vs[k].worst
 
     def to_dict(self) -> dict[str, object]:
@@ -252,15 +252,10 @@ class FilterDesign(Displayable):
     def _table(self) -> dict[str, object]:
         return {
             "case": list(self.labels),
-            "surplus_before": [_surplus(v) for v in self.verdicts_unfiltered],
-            "surplus_after": [_surplus(v) for v in self.verdicts],
+            "surplus_before": [v.surplus for v in self.verdicts_unfiltered],
+            "surplus_after": [v.surplus for v in self.verdicts],
             "stable_after": [v.stable for v in self.verdicts],
         }
-
-
-def _surplus(v: StabilityVerdict) -> float:
-    _, margin, required, _ = v.worst
-    return -1.0 if not v.stable else float(margin / required - 1.0)
 
 
 def rule_of_thumb(cases: Sequence[LoopCase]) -> BendingFilter:
@@ -545,7 +540,7 @@ def design_filter(
         verdicts=exact,
         verdicts_unfiltered=before,
         labels=tuple(c.label for c in cases),
-        worst_surplus=min(_surplus(v) for v in exact),
+        worst_surplus=min(v.surplus for v in exact),
         evaluations=ev.count,
         seed=seed,
     )

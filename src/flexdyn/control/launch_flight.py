@@ -289,12 +289,7 @@ class FlightStability(Displayable):
     @property
     def binding(self) -> tuple[str, StabilityVerdict]:
         """The case (label, verdict) with the smallest margin surplus."""
-
-        def surplus(v: StabilityVerdict) -> float:
-            _, margin, required, _ = v.worst
-            return -1.0 if not v.stable else margin / required - 1.0
-
-        k = int(np.argmin([surplus(v) for v in self.verdicts]))
+        k = int(np.argmin([v.surplus for v in self.verdicts]))
         return self.labels[k], self.verdicts[k]
 
     @property

@@ -247,6 +247,12 @@ class StabilityVerdict(Displayable):
         return self.stable and self.rigid_met and all(m.met for m in self.modes)
 
     @property
+    def surplus(self) -> float:
+        """The smallest ``margin / required - 1`` (-1 for an unstable closed loop)."""
+        _, margin, required, _ = self.worst
+        return -1.0 if not self.stable else float(margin / required - 1.0)
+
+    @property
     def worst(self) -> tuple[str, float, float, str]:
         """``(what, margin, required, unit)`` of the smallest surplus (an unstable closed loop
         first: ``("closed loop unstable", 0, 1, "")``)."""
