@@ -130,6 +130,12 @@ class _FlightReader:
         law = self._law(t, s, times, gyros)
         return LaunchVehicle(schedule, law, name)
 
+    def _flag(self, t: Mapping[str, Any], s: str, key: str, default: bool) -> bool:
+        v = self.get(t, s, key, default)
+        if not isinstance(v, bool):
+            raise InputError(f"{self.where(s, key)} = {v!r}: must be true or false")
+        return v
+
     def _matrix(
         self, t: Mapping[str, Any], s: str, key: str, dim: str, n: int, m: int
     ) -> list[tuple[float, ...]]:
@@ -191,7 +197,7 @@ class _FlightReader:
                 actuator_bandwidth_rad_s=self.qty(act, a, "bandwidth", "1/[time]", positive=True),
                 actuator_damping=self.qty(act, a, "damping", "", default=0.7, positive=True),
                 gyro_stations_m=gyros,
-                blend=bool(self.get(t, s, "blend", True)),
+                blend=self._flag(t, s, "blend", True),
                 filter=BendingFilter(tuple(sections)),
                 delay_s=self.qty(t, s, "delay", "[time]", default=0.0, nonnegative=True),
                 sample_rate_hz=self.qty(

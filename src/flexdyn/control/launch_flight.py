@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from flexdyn.control.launch import FrozenPoint, LaunchPlant, LaunchSensor
+from flexdyn.control.launch_digital import DigitalLoop
 from flexdyn.control.launch_filter import BendingFilter, FilterDesign, LoopCase
 from flexdyn.control.launch_margins import (
     LaunchLoop,
@@ -237,7 +238,7 @@ class LaunchVehicle:
         weights: FloatArray | None = None,
         filter: BendingFilter | None = None,
         dispersion: Dispersion | None = None,
-    ) -> LaunchLoop:
+    ) -> LaunchLoop | DigitalLoop:
         """The loop at ``point``: weights from the nominal data, the plant from the dispersed
         (a :class:`~flexdyn.control.launch_digital.DigitalLoop` when the law has a sample rate)."""
         w = self.weights(point) if weights is None else np.asarray(weights, dtype=float)
@@ -253,9 +254,7 @@ class LaunchVehicle:
         kt, kr = self.law.gains_at(point.time_s)
         f = self.law.filter if filter is None else filter
         if self.law.sample_rate_hz is not None:
-            from flexdyn.control.launch_digital import DigitalLoop
-
-            return DigitalLoop(ss, list(w), kt, kr, 1.0 / self.law.sample_rate_hz, filter=f)  # type: ignore[return-value]
+            return DigitalLoop(ss, list(w), kt, kr, 1.0 / self.law.sample_rate_hz, filter=f)
         return LaunchLoop(ss, list(w), kt, kr, filter=f.to_control() if f.sections else None)
 
 
@@ -264,12 +263,16 @@ def flight_cases(
     points: Sequence[FrozenPoint],
     dispersions: Sequence[Dispersion],
 ) -> list[LoopCase]:
-    """Every (time, dispersion) loop without its filter, for :func:`~flexdyn.control.launch_filter.design_filter`."""
+    """Every (time, dispersion) loop without its filter, for
+    :func:`~flexdyn.control.launch_filter.design_filter`: continuous, whatever the law's
+    sample rate (a design is made on the continuous loop, then checked sampled)."""
+    vehicle = replace(vehicle, law=replace(vehicle.law, sample_rate_hz=None))
     cases = []
     for p in points:
         w = vehicle.weights(p)
         for d in dispersions:
             loop = vehicle.loop(p, weights=w, filter=BendingFilter(), dispersion=d)
+            assert isinstance(loop, LaunchLoop)  # the law made continuous above
             flex = vehicle.flexible(
                 p if p.modes is None else replace(p, modes=_dispersed(p.modes, d))
             )
