@@ -44,7 +44,7 @@ def test_report_writes_index_and_pages(built):
     }
     flight = (out / "booster_flight.html").read_text()
     assert "Flight control across the flight" in flight and "exclusion zone" in flight
-    assert "Blending against filtering" in flight and flight.count("<svg") >= 2
+    assert "Blending against filtering" in flight and flight.count("<svg") >= 3
 
 
 def test_report_polish(built):

@@ -23,9 +23,11 @@ blend) and ``F`` the bending filter. :func:`assess_stability` says, as numbers:
 * whether the closed loop is stable, and the binding (smallest surplus) margin.
 
 The defaults, 6 dB and 30 deg for the rigid body and 6 dB attenuation or 30 deg
-phase for each flexible mode, are the values NASA SP-8036 works with and that the
-Ares I bending-filter designs (Jang et al., AIAA 2008) used as their constraints;
-set a program's own with :class:`StabilityRequirements`.
+phase for each flexible mode, are the margins most often quoted from the practice
+NASA SP-8036 (1970) describes for launch vehicles (the criteria themselves, gain-
+against phase-stabilisation, are SP-8036's; the Ares I bending-filter work of Jang
+et al., AIAA 2008, optimised filters against such constraints). They are defaults,
+not requirements: set a program's own with :class:`StabilityRequirements`.
 """
 
 from __future__ import annotations

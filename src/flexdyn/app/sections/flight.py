@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from flexdyn import compare_blending_filtering, describe_margin, flight_stability
@@ -110,6 +112,27 @@ def flight_section(v: Vehicle) -> str:
     if "illustrative" in v.source.lower() or "illustrative" in v.title.lower():
         parts.append(note("Illustrative data beyond the report's 80 s tables: not flight data."))
     return "\n".join(parts)
+
+
+def _filters(v: Vehicle, cmp: Any):
+    """Bode magnitude and phase of the vehicle file's filter and of each designed one."""
+    import matplotlib.pyplot as plt
+
+    assert v.launch is not None
+    fig, (am, ap) = plt.subplots(2, 1, figsize=(6.4, 5.2), layout="constrained", sharex=True)
+    w = np.geomspace(0.1, 200.0, 800)
+    filters = [("vehicle file", v.launch.law.filter)] + [
+        (name, d.filter) for name, d in zip(cmp.names, cmp.designs, strict=True)
+    ]
+    for name, f in filters:
+        h = f.response(w)
+        am.semilogx(w, 20 * np.log10(np.abs(h)), label=f"{name}: {f._summary()}")
+        ap.semilogx(w, np.rad2deg(np.unwrap(np.angle(h))))
+    am.set_ylabel("|F| (dB)")
+    ap.set_ylabel("phase (deg)")
+    ap.set_xlabel("frequency (rad/s)")
+    am.legend(fontsize="x-small")
+    return fig
 
 
 def _nichols(v: Vehicle):
