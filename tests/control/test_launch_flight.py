@@ -111,3 +111,31 @@ def test_batched_margins_equal_the_per_case_evaluation(launch):
     assert batch.rigid_phase_margin_deg[0, 0] == pytest.approx(
         exact.rigid_phase_margin_deg, abs=0.05
     )
+
+
+def test_a_mode_table_per_time_is_matched_across_times(tmp_path):
+    """modes_csv per time: at 100 s the table lists the modes in the other order, sign flipped;
+    the schedule puts them back (MAC) so each mode keeps its frequency history."""
+    from flexdyn import ModalModel
+    from flexdyn.app.vehicle import embedded_path
+
+    folder = embedded_path("booster").parent
+    table = ModalModel.from_csv(folder / "booster_t80_modes.csv")
+    (tmp_path / "t80.csv").write_text(table.to_csv())
+    swapped = ModalModel.from_arrays(
+        table.x_m, shapes=-table.shapes[:, ::-1], slopes=-table.slopes[:, ::-1]
+    )
+    (tmp_path / "t100.csv").write_text(swapped.to_csv())
+    (tmp_path / "booster_t80_modes.csv").write_text((folder / "booster_t80_modes.csv").read_text())
+    text = (folder / "booster_flight.toml").read_text().replace(
+        "[flight]\ntimes", '[flight]\nmodes_csv = ["t80.csv", "t80.csv", "t100.csv"]\ntimes'
+    )
+    text = text.replace(
+        '["5.6 rad/s", "13.1 rad/s"]]', '["13.1 rad/s", "5.6 rad/s"]]'
+    ).replace('["2.1e5 kg", "2.4e5 kg"]]', '["2.4e5 kg", "2.1e5 kg"]]')
+    (tmp_path / "v.toml").write_text(text)
+    launch = load_vehicle(tmp_path / "v.toml").launch
+    pts, mac = launch.schedule.matched
+    np.testing.assert_allclose(pts[2].modes.omega_rad_s, [5.6, 13.1])
+    np.testing.assert_allclose(pts[2].modes.shapes, table.shapes, atol=1e-12)
+    assert mac.min() > 0.999

@@ -32,6 +32,7 @@ class _FlightReader:
     """The ``[flight]`` table."""
 
     label: str
+    folder: Any
     qty: Any
     qtys: Any
     text: Any
@@ -83,6 +84,7 @@ class _FlightReader:
             cp = self.per_time(t, s, "center_of_pressure", "[length]", n)
             vel = self.per_time(t, s, "velocity", "[length]/[time]", n, positive=True)
         drag = self.per_time(t, s, "axial_force", "[force]", n, **nn)
+        tables = self._tables(t, s, n, modes)
         freqs = self._matrix(t, s, "frequencies", "1/[time]", n, modes.n_modes)
         gms = self._matrix(t, s, "generalized_mass", "[mass]", n, modes.n_modes)
         zeta = self.per_time(t, s, "damping_ratio", "", n, nonnegative=True, default=0.0)
@@ -101,9 +103,9 @@ class _FlightReader:
         try:
             for k in range(n):
                 md = ModalModel.from_arrays(
-                    modes.x_m,
-                    shapes=modes.shapes,
-                    slopes=modes.slopes,
+                    tables[k].x_m,
+                    shapes=tables[k].shapes,
+                    slopes=tables[k].slopes,
                     omega_rad_s=freqs[k],
                     generalized_mass_kg=gms[k],
                     damping_ratio=zeta[k],
@@ -129,6 +131,34 @@ class _FlightReader:
             raise InputError(f"{self.label}: [flight] {exc}") from exc
         law = self._law(t, s, times, gyros)
         return LaunchVehicle(schedule, law, name)
+
+    def _tables(self, t: Mapping[str, Any], s: str, n: int, modes: ModalModel) -> list[ModalModel]:
+        """``modes_csv``: one mode table per time (relative to the file), else ``modes`` at all."""
+        names = self.get(t, s, "modes_csv", None)
+        if names is None:
+            return [modes] * n
+        if (
+            not isinstance(names, list)
+            or len(names) != n
+            or not all(isinstance(x, str) for x in names)
+        ):
+            raise InputError(
+                f"{self.where(s, 'modes_csv')} must list {n} file names (one per time)"
+            )
+        out = []
+        for k, name in enumerate(names):
+            path = self.folder / name
+            try:
+                table = ModalModel.from_csv(path)
+            except InputError as exc:
+                raise InputError(f"{self.where(s, f'modes_csv[{k}]')}: {exc}") from exc
+            if table.n_modes != modes.n_modes:
+                raise InputError(
+                    f"{self.where(s, f'modes_csv[{k}]')}: {table.n_modes} modes, the [structure] "
+                    f"table has {modes.n_modes}"
+                )
+            out.append(table)
+        return out
 
     def _flag(self, t: Mapping[str, Any], s: str, key: str, default: bool) -> bool:
         v = self.get(t, s, key, default)
