@@ -122,10 +122,20 @@ OPTIONS = [
     (["flight", "--json"], "--times", "times"),
     (["flight", "--json", "--times", "80"], "--dispersions", "dispersions"),
     (["flight", "--json", "--times", "80", "--dispersions", "1"], "--seed", "seed"),
+]
+
+#: The options of the filter design: each valid value runs an optimisation (seconds), so they
+#: get a tenth of the examples.
+DESIGN_OPTIONS = [
     (["design-filter", "--json", "--times", "80", "--dispersions", "0"], "--maxiter", "maxiter"),
     (["design-filter", "--json", "--times", "80", "--maxiter", "1"], "--dispersions", "dispersions"),
     (["design-filter", "--json", "--dispersions", "0", "--maxiter", "1"], "--times", "times"),
 ]
+SLOW = settings(
+    max_examples=max(5, int(os.environ.get("FLEXDYN_EXAMPLES", "150")) // 10),
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
 
 
 def _cheap(base: list[str], option: str, value: str) -> bool:
@@ -175,6 +185,16 @@ def test_every_option_keeps_the_contract(base, option, names, value, tmp_path):
     if base[0] == "sweep":
         argv += ["--out", str(tmp_path / "sweep")]
     assert_contract(argv, names, value)
+
+
+@pytest.mark.parametrize(
+    ("base", "option", "names"), DESIGN_OPTIONS, ids=[o[1] + "-" + o[0][0] for o in DESIGN_OPTIONS]
+)
+@SLOW
+@given(value=NUMBERS)
+def test_every_design_option_keeps_the_contract(base, option, names, value):
+    if _cheap(base, option, value):
+        assert_contract([*base, f"{option}={value}"], names, value)
 
 
 # ---------------------------------------------------------------- readers
