@@ -141,3 +141,16 @@ def test_vehicle_file_nastran_errors_name_the_key(tmp_path):
         p.write_text(body)
         with pytest.raises(InputError, match=message):
             load_vehicle(p)
+
+
+def test_rigid_below_in_a_vehicle_file_is_a_frequency(tmp_path):
+    folder = tmp_path / "rod"
+    shutil.copytree(DATA, folder)
+    text = (folder / "rod_nastran.toml").read_text()
+    # 500 Hz puts the 457 Hz pair below the threshold: 3141.6 rad/s read as Hz would not
+    p = folder / "high.toml"
+    p.write_text(text.replace("modes = [1, 3]", 'modes = [3]\nrigid_below = "500 Hz"'))
+    v = load_vehicle(p)
+    assert [m.rigid for m in v.nastran.modes][:3] == [True, True, False]
+    p.write_text(text.replace("modes = [1, 3]", 'modes = [3]\nrigid_below = "400 Hz"'))
+    assert not load_vehicle(p).nastran.modes[0].rigid

@@ -66,3 +66,17 @@ def test_a_slow_computer_destabilises_the_loop(setup):
     assert r.nominal[0].stable
     with pytest.raises(InputError, match="sampling period"):
         digital(setup, 0.0)
+
+
+def test_the_vehicle_files_sample_period(tmp_path):
+    from flexdyn.app.vehicle import embedded_path
+
+    folder = embedded_path("booster").parent
+    (tmp_path / "booster_t80_modes.csv").write_text((folder / "booster_t80_modes.csv").read_text())
+    text = (folder / "booster_flight.toml").read_text()
+    (tmp_path / "v.toml").write_text(
+        text.replace("[flight]\ntimes", '[flight]\nsample_period = "20 ms"\ntimes')
+    )
+    launch = load_vehicle(tmp_path / "v.toml").launch
+    assert launch.law.sample_rate_hz == pytest.approx(50.0)
+    assert isinstance(launch.loop(launch.schedule.at(80.0)), DigitalLoop)

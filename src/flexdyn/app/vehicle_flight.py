@@ -219,6 +219,8 @@ class _FlightReader:
                 )
             except InputError as exc:
                 raise InputError(f"{self.label}: [{w}] {exc}") from exc
+        # the flight computer's period (a rate in "Hz" would read as an angular frequency)
+        period = self.qty(t, s, "sample_period", "[time]", default=None, positive=True)
         try:
             return FlightControlLaw(
                 times_s=times,
@@ -230,9 +232,7 @@ class _FlightReader:
                 blend=self._flag(t, s, "blend", True),
                 filter=BendingFilter(tuple(sections)),
                 delay_s=self.qty(t, s, "delay", "[time]", default=0.0, nonnegative=True),
-                sample_rate_hz=self.qty(
-                    t, s, "sample_rate", "1/[time]", default=None, positive=True
-                ),
+                sample_rate_hz=None if period is None else 1.0 / period,
                 actuator_rate_limit_rad_s=self.qty(
                     act, a, "rate_limit", "1/[time]", default=None, positive=True
                 ),

@@ -20,6 +20,7 @@ A mixin of :class:`flexdyn.app.vehicle._Reader`. The keys (``docs/nastran.md``):
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Mapping
 from pathlib import Path
@@ -90,7 +91,10 @@ class _NastranReader:
         if modes is not None:
             modes = parse_grids(modes, where=self.where(s, "modes"))
         units = self.text(t, s, "units")
-        rigid = self.qty(t, s, "rigid_below", "1/[time]", default=0.01, nonnegative=True)
+        # a frequency: the file's units convert it to rad/s ("0.01 Hz" is 0.0628 rad/s)
+        rigid = self.qty(t, s, "rigid_below", "1/[time]", default="0.01 Hz", nonnegative=True) / (
+            2 * math.pi
+        )
         try:
             return import_nastran(
                 run,
