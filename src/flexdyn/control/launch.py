@@ -121,7 +121,6 @@ class LaunchPlant:
     bending: bool = True
     drift: bool = True
     _given: SecondOrder | None = field(default=None, repr=False)
-    _sensor_rows: Any = field(default=None, repr=False)
 
     @classmethod
     def from_pitch_loop(
