@@ -18,7 +18,9 @@ Structures
     ``ModalModel``, ``Beam``, ``LumpedMass``, ``Spring``, ``BeamModes``, ``CASES``,
     ``MembraneArray``, ``Appendage``, ``Spacecraft``, ``SpacecraftDescription``,
     ``ModeSet``, ``NastranRun``, ``NastranImport``, ``ImportedMode``,
-    ``UNIT_SYSTEMS``, ``read_nastran``, ``import_nastran``, ``list_nastran_modes``
+    ``UNIT_SYSTEMS``, ``read_nastran``, ``import_nastran``, ``list_nastran_modes``;
+    six-degree-of-freedom appendage ports: ``RigidPort``, ``ModalPort``, ``TwistPort``,
+    ``Placement``, ``PortAssembly``, ``spatial_inertia``
 Sensing
     ``Blender``, ``ProcessingFunctions``, ``accelerometer_matrix``,
     ``gyro_processing``, ``processing_functions``, ``slope_matrix``,
@@ -73,6 +75,12 @@ from flexdyn._version import __version__
 #: (and the command line's ``--help`` and ``--version``) do not pay for python-control
 #: and SciPy's signal module until an analysis needs them.
 _WHERE = {
+    "ModalPort": "flexdyn.structures.ports",
+    "Placement": "flexdyn.structures.ports",
+    "PortAssembly": "flexdyn.structures.ports",
+    "RigidPort": "flexdyn.structures.ports",
+    "TwistPort": "flexdyn.structures.ports",
+    "spatial_inertia": "flexdyn.structures.ports",
     "BatchMargins": "flexdyn.control.launch_batch",
     "batch_flight_margins": "flexdyn.control.launch_batch",
     "DigitalLoop": "flexdyn.control.launch_digital",
@@ -330,6 +338,14 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
     from flexdyn.structures.nastran import import_nastran, list_nastran_modes, read_nastran
     from flexdyn.structures.nastran_result import ImportedMode, NastranImport
     from flexdyn.structures.nastran_run import UNIT_SYSTEMS, NastranRun
+    from flexdyn.structures.ports import (
+        ModalPort,
+        Placement,
+        PortAssembly,
+        RigidPort,
+        TwistPort,
+        spatial_inertia,
+    )
     from flexdyn.structures.spacecraft import Appendage, Spacecraft
     from flexdyn.sweep.evaluators import PitchLoopEvaluator
     from flexdyn.sweep.run import SweepResult, load_results, run_sweep
@@ -408,6 +424,7 @@ __all__ = [
     "MembraneArray",
     "ModalModel",
     "ModalPlant",
+    "ModalPort",
     "ModalSchedule",
     "ModeSet",
     "ModeStability",
@@ -420,9 +437,12 @@ __all__ = [
     "PitchLoop",
     "PitchLoopEvaluator",
     "PitchLoopParameters",
+    "Placement",
     "PlacementResult",
+    "PortAssembly",
     "ProcessingFunctions",
     "RhpCount",
+    "RigidPort",
     "RootLocus",
     "RootTrack",
     "SignCase",
@@ -440,6 +460,7 @@ __all__ = [
     "SustainedOscillation",
     "SweepResult",
     "SweepSummary",
+    "TwistPort",
     "Vehicle",
     "WorstCase",
     "__version__",
@@ -489,6 +510,7 @@ __all__ = [
     "slope_bias",
     "slope_groups",
     "slope_matrix",
+    "spatial_inertia",
     "summarize",
     "track_modes",
     "worst_case",

@@ -1,0 +1,339 @@
+"""Appendage port models in six degrees of freedom, placed on a hub and assembled (Garg, eq. 2.20).
+
+Each appendage gives its **dynamic mass** at its attachment: the 6x6 matrix of
+the forces and moments the hub applies to it (equal and opposite to those it
+exerts on the hub) per unit acceleration of the attachment, ``F = M(s) a`` with ``a = [a_x, a_y, a_z, alpha_x, alpha_y, alpha_z]`` in the
+appendage's own axes, as an analytic function of ``s``, with its derivative:
+
+* :class:`RigidPort`: a rigid body (mass, centre, inertia): the spatial inertia at
+  the attachment, constant in ``s``;
+* :class:`ModalPort`: any appendage known by its fixed-base modes, with its rigid mass
+  so that the static limit is exact:
+  ``M(s) = M0 - sum_j G_j G_j^T s^2 / (m_j (s^2 + 2 zeta_j w_j s + w_j^2))``;
+* :class:`TwistPort`: an appendage's exact twist about its own axis (the membrane
+  array's closed form, or anything with the :class:`~flexdyn.structures.spacecraft.Appendage`
+  protocol), alone in the 6x6.
+
+A :class:`Placement` puts a port at ``offset`` (hub axes, from the hub's reference
+point) with its axes rotated by ``rotation`` (columns: the port's axes in hub
+axes). The hub's acceleration maps to the attachment's as ``a_p = Phi a_hub``,
+``Phi = [[R^T, -R^T [r]x], [0, R^T]]``, and the port's reaction back as
+``Phi^T F``, so its dynamic mass in hub axes is ``Phi^T M(s) Phi``.
+:class:`PortAssembly` adds the hub's rigid 6x6 and every placed port: the
+whole spacecraft's dynamic mass, and its inverse, the transfer from hub forces
+and torques to hub accelerations.
+
+Still to come (issue 12): the exact beam ports (Euler-Bernoulli, Timoshenko) and the
+membrane's transverse motion; certified modes of the assembly; rational reductions;
+the three-axis loop.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from flexdyn.exceptions import InputError
+
+__all__ = [
+    "ModalPort",
+    "Placement",
+    "Port",
+    "PortAssembly",
+    "RigidPort",
+    "TwistPort",
+    "placement_map",
+    "spatial_inertia",
+]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+
+class Port(Protocol):
+    """An appendage seen from its attachment."""
+
+    def dynamic_mass(self, s: ArrayLike) -> ComplexArray:
+        """``M(s)``, shape ``s.shape + (6, 6)``: kg, kg m and kg m^2 blocks."""
+        ...
+
+    def dynamic_mass_derivative(self, s: ArrayLike) -> ComplexArray:
+        """``dM/ds``, same shape."""
+        ...
+
+
+def _skew(r: FloatArray) -> FloatArray:
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+def spatial_inertia(mass_kg: float, center_m: ArrayLike, inertia_kg_m2: ArrayLike) -> FloatArray:
+    """The 6x6 rigid-body mass matrix at a point, the body's centre at ``center_m`` from it.
+
+    ``[[m I, -m [c]x], [m [c]x, J_c - m [c]x [c]x]]`` for accelerations ``[a; alpha]``
+    of the point and forces ``[F; M]`` about it (``J_c``: the inertia about the centre).
+
+    Examples
+    --------
+    >>> m = spatial_inertia(2.0, [0.0, 0.0, 1.0], np.zeros((3, 3)))
+    >>> m[3, 3], m[5, 5]  # 2 kg at 1 m along z: m r^2 about x, nothing about z
+    (2.0, 0.0)
+    """
+    c = np.asarray(center_m, dtype=float)
+    j = np.asarray(inertia_kg_m2, dtype=float)
+    if c.shape != (3,) or j.shape != (3, 3):
+        raise InputError(f"centre must be 3 numbers and inertia 3 x 3, got {c.shape}, {j.shape}")
+    if not (np.isfinite(mass_kg) and mass_kg >= 0) or not np.all(np.isfinite(j)):
+        raise InputError("rigid body: mass must be >= 0 and the inertia finite")
+    if np.abs(j - j.T).max() > 1e-9 * max(1.0, np.abs(j).max()):
+        raise InputError("rigid body: the inertia matrix must be symmetric")
+    k = _skew(c)
+    out = np.zeros((6, 6))
+    out[:3, :3] = mass_kg * np.eye(3)
+    out[:3, 3:] = -mass_kg * k
+    out[3:, :3] = mass_kg * k
+    out[3:, 3:] = j - mass_kg * k @ k
+    return out
+
+
+def placement_map(rotation: ArrayLike, offset_m: ArrayLike) -> FloatArray:
+    """``Phi``: hub acceleration (at the hub's reference, hub axes) to the attachment's (port axes)."""
+    rot = np.asarray(rotation, dtype=float)
+    r = np.asarray(offset_m, dtype=float)
+    if rot.shape != (3, 3) or r.shape != (3,):
+        raise InputError(f"rotation must be 3 x 3 and offset 3 numbers, got {rot.shape}, {r.shape}")
+    if np.abs(rot.T @ rot - np.eye(3)).max() > 1e-9 or np.linalg.det(rot) < 0:
+        raise InputError("rotation must be a proper rotation matrix (orthonormal, det +1)")
+    phi = np.zeros((6, 6))
+    phi[:3, :3] = rot.T
+    phi[:3, 3:] = -rot.T @ _skew(r)
+    phi[3:, 3:] = rot.T
+    return phi
+
+
+def _broadcast(s: ArrayLike, m: FloatArray) -> ComplexArray:
+    sv = np.asarray(s, dtype=complex)
+    return np.broadcast_to(m.astype(complex), (*sv.shape, 6, 6)).copy()
+
+
+@dataclass(frozen=True)
+class RigidPort:
+    """A rigid body: its mass, its centre (port axes, from the attachment) and inertia about it."""
+
+    mass_kg: float
+    center_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    inertia_kg_m2: Any = field(default_factory=lambda: np.zeros((3, 3)))
+
+    def matrix(self) -> FloatArray:
+        """The constant 6x6 mass matrix at the attachment."""
+        return spatial_inertia(self.mass_kg, self.center_m, self.inertia_kg_m2)
+
+    def dynamic_mass(self, s: ArrayLike) -> ComplexArray:
+        return _broadcast(s, self.matrix())
+
+    def dynamic_mass_derivative(self, s: ArrayLike) -> ComplexArray:
+        return _broadcast(s, np.zeros((6, 6)))
+
+
+@dataclass(frozen=True, eq=False)
+class ModalPort:
+    """An appendage by its fixed-base (cantilever) modes and its rigid mass.
+
+    Attributes
+    ----------
+    rigid_mass : ndarray, shape (6, 6)
+        ``M0``, the appendage's whole mass at the attachment (the static limit).
+    participation : ndarray, shape (n_modes, 6)
+        ``G_j = phi_j^T M D``: each mode's participation in the six rigid motions of the base.
+    modal_mass : ndarray, shape (n_modes,)
+        ``m_j = phi_j^T M phi_j``.
+    omega_rad_s, damping_ratio : ndarray, shape (n_modes,)
+    """
+
+    rigid_mass: FloatArray
+    participation: FloatArray
+    modal_mass: FloatArray
+    omega_rad_s: FloatArray
+    damping_ratio: FloatArray
+
+    def __post_init__(self) -> None:
+        m0 = np.asarray(self.rigid_mass, dtype=float)
+        g = np.atleast_2d(np.asarray(self.participation, dtype=float))
+        n = g.shape[0]
+        if m0.shape != (6, 6) or g.shape != (n, 6):
+            raise InputError(
+                f"rigid mass 6 x 6 and participation (n, 6), got {m0.shape}, {g.shape}"
+            )
+        for name in ("modal_mass", "omega_rad_s", "damping_ratio"):
+            v = np.asarray(getattr(self, name), dtype=float).reshape(-1)
+            if v.shape != (n,) or not np.all(np.isfinite(v)):
+                raise InputError(f"{name}: {n} finite values needed")
+            low = np.any(v < 0) if name == "damping_ratio" else np.any(v <= 0)
+            if low:
+                raise InputError(f"{name} must be {'>= 0' if name == 'damping_ratio' else '> 0'}")
+            object.__setattr__(self, name, v)
+        object.__setattr__(self, "rigid_mass", m0)
+        object.__setattr__(self, "participation", g)
+
+    @classmethod
+    def from_matrices(
+        cls,
+        stiffness: ArrayLike,
+        mass: ArrayLike,
+        rigid: ArrayLike,
+        *,
+        base: Sequence[int],
+        n_modes: int | None = None,
+        damping_ratio: float = 0.0,
+    ) -> ModalPort:
+        """From an appendage's finite-element matrices and its six rigid-body vectors.
+
+        Parameters
+        ----------
+        stiffness, mass : array_like, shape (n, n)
+            Of the free appendage (base DOFs included).
+        rigid : array_like, shape (n, 6)
+            The DOFs' motion for each unit rigid motion of the base (translations,
+            rotations about the attachment, in the port's axes).
+        base : sequence of int
+            The DOFs held by the hub (the cantilever's root).
+        n_modes : int, optional
+            Keep the lowest ``n_modes`` fixed-base modes (default: all).
+        """
+        from scipy.linalg import eigh
+
+        k = np.asarray(stiffness, dtype=float)
+        m = np.asarray(mass, dtype=float)
+        d = np.asarray(rigid, dtype=float)
+        free = np.setdiff1d(np.arange(k.shape[0]), np.asarray(base, dtype=int))
+        w2, phi_f = eigh(k[np.ix_(free, free)], m[np.ix_(free, free)])
+        keep = slice(None) if n_modes is None else slice(0, n_modes)
+        w2, phi_f = w2[keep], phi_f[:, keep]
+        phi = np.zeros((k.shape[0], phi_f.shape[1]))
+        phi[free] = phi_f
+        return cls(
+            rigid_mass=d.T @ m @ d,
+            participation=(phi.T @ m @ d),
+            modal_mass=np.einsum("ij,ik,kj->j", phi, m, phi),
+            omega_rad_s=np.sqrt(np.maximum(w2, 0.0)),
+            damping_ratio=np.full(w2.size, float(damping_ratio)),
+        )
+
+    def _h(self, s: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
+        w, z = self.omega_rad_s, self.damping_ratio
+        den = s[..., None] ** 2 + 2 * z * w * s[..., None] + w**2
+        h = s[..., None] ** 2 / den
+        dh = (2 * z * w * s[..., None] ** 2 + 2 * w**2 * s[..., None]) / den**2
+        return h, dh
+
+    def dynamic_mass(self, s: ArrayLike) -> ComplexArray:
+        sv = np.asarray(s, dtype=complex)
+        h, _ = self._h(sv)
+        g = self.participation
+        outer = np.einsum("ja,jb->jab", g, g) / self.modal_mass[:, None, None]
+        return self.rigid_mass - np.einsum("...j,jab->...ab", h, outer)
+
+    def dynamic_mass_derivative(self, s: ArrayLike) -> ComplexArray:
+        sv = np.asarray(s, dtype=complex)
+        _, dh = self._h(sv)
+        g = self.participation
+        outer = np.einsum("ja,jb->jab", g, g) / self.modal_mass[:, None, None]
+        return -np.einsum("...j,jab->...ab", dh, outer)
+
+    @property
+    def residual_mass(self) -> FloatArray:
+        """``M0 - sum G_j G_j^T / m_j``: what stays rigid far above every kept mode."""
+        return np.asarray(
+            self.rigid_mass
+            - np.einsum("ja,jb,j->ab", self.participation, self.participation, 1 / self.modal_mass)
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class TwistPort:
+    """An appendage's exact twist about the port's ``axis`` (0, 1, 2: x, y, z) and nothing else.
+
+    ``appendage`` has the :class:`~flexdyn.structures.spacecraft.Appendage` protocol
+    (a :class:`~flexdyn.structures.membrane.MembraneArray` in symmetric twist): its
+    ``inertance(s)`` is the 6x6's rotational entry about ``axis``; the derivative is a
+    central difference with step ``1e-6 max(1, |s|)`` (about 1e-9 relative).
+    """
+
+    appendage: Any
+    axis: int = 0
+
+    def __post_init__(self) -> None:
+        if self.axis not in (0, 1, 2):
+            raise InputError(f"axis {self.axis!r}: 0, 1 or 2 (x, y, z)")
+
+    def dynamic_mass(self, s: ArrayLike) -> ComplexArray:
+        sv = np.asarray(s, dtype=complex)
+        out = np.zeros((*sv.shape, 6, 6), dtype=complex)
+        out[..., 3 + self.axis, 3 + self.axis] = self.appendage.inertance(sv)
+        return out
+
+    def dynamic_mass_derivative(self, s: ArrayLike) -> ComplexArray:
+        sv = np.asarray(s, dtype=complex)
+        h = 1e-6 * np.maximum(1.0, np.abs(sv))
+        d = (self.appendage.inertance(sv + h) - self.appendage.inertance(sv - h)) / (2 * h)
+        out = np.zeros((*sv.shape, 6, 6), dtype=complex)
+        out[..., 3 + self.axis, 3 + self.axis] = d
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class Placement:
+    """A port at ``offset_m`` (hub axes) with its axes ``rotation`` (columns, in hub axes)."""
+
+    port: Any
+    rotation: Any = field(default_factory=lambda: np.eye(3))
+    offset_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    name: str = ""
+
+    @property
+    def map(self) -> FloatArray:
+        return placement_map(self.rotation, self.offset_m)
+
+    def dynamic_mass(self, s: ArrayLike) -> ComplexArray:
+        """The port's dynamic mass in hub axes at the hub's reference point."""
+        phi = self.map
+        return np.einsum("ia,...ij,jb->...ab", phi, self.port.dynamic_mass(s), phi)
+
+    def dynamic_mass_derivative(self, s: ArrayLike) -> ComplexArray:
+        phi = self.map
+        return np.einsum("ia,...ij,jb->...ab", phi, self.port.dynamic_mass_derivative(s), phi)
+
+
+@dataclass(frozen=True, eq=False)
+class PortAssembly:
+    """A rigid hub (its 6x6 at the reference point) and the placed appendages (eq. 2.20)."""
+
+    hub: FloatArray
+    placements: tuple[Placement, ...]
+
+    def __post_init__(self) -> None:
+        hub = np.asarray(self.hub, dtype=float)
+        if hub.shape != (6, 6):
+            raise InputError(f"the hub's mass matrix must be 6 x 6, got {hub.shape}")
+        object.__setattr__(self, "hub", hub)
+        object.__setattr__(self, "placements", tuple(self.placements))
+
+    def dynamic_mass(self, s: ArrayLike) -> ComplexArray:
+        """The whole spacecraft's 6x6 dynamic mass at the hub's reference point."""
+        sv = np.asarray(s, dtype=complex)
+        total = _broadcast(sv, self.hub)
+        for p in self.placements:
+            total = total + p.dynamic_mass(sv)
+        return total
+
+    def accelerance(self, s: ArrayLike) -> ComplexArray:
+        """Hub accelerations per unit hub force and torque: ``M(s)^-1``."""
+        return np.asarray(np.linalg.inv(self.dynamic_mass(s)))
+
+    @property
+    def rigid_mass(self) -> FloatArray:
+        """``M(0)``: the whole spacecraft as a rigid body at the reference point."""
+        return np.asarray(self.dynamic_mass(0.0).real)
