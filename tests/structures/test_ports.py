@@ -132,3 +132,28 @@ def test_bad_inputs():
         spatial_inertia(1.0, [0, 0, 0], [[1, 2, 0], [0, 1, 0], [0, 0, 1]])
     with pytest.raises(InputError, match="axis"):
         TwistPort(None, axis=5)
+
+
+def test_the_state_space_of_rigid_and_modal_ports_is_exact():
+    """Hub + a rigid body + a placed modal appendage: the python-control model's response is
+    ``accelerance(s)`` at every s (a rational model with no approximation)."""
+    import control
+
+    k, m, d = _cantilever()
+    port = ModalPort.from_matrices(k, m, d, base=[0, 1], n_modes=4, damping_ratio=0.02)
+    tilt = np.array(
+        [[1.0, 0.0, 0.0], [0.0, np.cos(0.4), -np.sin(0.4)], [0.0, np.sin(0.4), np.cos(0.4)]]
+    )
+    asm = PortAssembly(
+        spatial_inertia(80.0, [0.0, 0.0, 0.1], np.diag([20.0, 25.0, 30.0])),
+        (
+            Placement(RigidPort(5.0, (0.2, 0.0, 0.0), np.eye(3)), np.eye(3), (0.5, 0.5, 0.0)),
+            Placement(port, tilt, (0.0, 0.8, 0.2)),
+        ),
+    )
+    sys = asm.state_space()
+    for s in S:
+        got = np.asarray(control.evalfr(sys, s))[:6]
+        np.testing.assert_allclose(got, asm.accelerance(s), rtol=1e-9, atol=1e-12)
+    with pytest.raises(InputError, match="finite state space"):
+        PortAssembly(np.eye(6), (Placement(TwistPort(hermes().appendages[0][0])),)).state_space()

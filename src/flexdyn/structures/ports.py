@@ -21,7 +21,8 @@ axes). The hub's acceleration maps to the attachment's as ``a_p = Phi a_hub``,
 ``Phi^T F``, so its dynamic mass in hub axes is ``Phi^T M(s) Phi``.
 :class:`PortAssembly` adds the hub's rigid 6x6 and every placed port: the
 whole spacecraft's dynamic mass, and its inverse, the transfer from hub forces
-and torques to hub accelerations.
+and torques to hub accelerations; with rigid and modal ports only, also as an
+exact python-control ``StateSpace`` (:meth:`PortAssembly.state_space`).
 
 Still to come (issue 12): the exact beam ports (Euler-Bernoulli, Timoshenko) and the
 membrane's transverse motion; certified modes of the assembly; rational reductions;
@@ -337,3 +338,58 @@ class PortAssembly:
     def rigid_mass(self) -> FloatArray:
         """``M(0)``: the whole spacecraft as a rigid body at the reference point."""
         return np.asarray(self.dynamic_mass(0.0).real)
+
+    def state_space(self) -> Any:
+        """The assembly as a python-control ``StateSpace`` (rigid and modal ports only).
+
+        The hub's motion ``x`` (six DOFs at the reference point) and every modal port's
+        coordinates ``eta`` (mode ``j`` of port ``p``, placed by ``Phi_p``)::
+
+            (M_hub + sum Phi^T M0 Phi) x'' + sum Phi^T G^T eta'' = F
+            G Phi x'' + m eta'' + c eta' + k eta = 0
+
+        Inputs: the six hub forces and torques; outputs: the six hub accelerations
+        (``accelerance(s)`` exactly), then the six positions. States: ``x, eta`` and
+        their rates. The hub with its rigid ports must have a positive-definite mass.
+        """
+        import control
+
+        m_xx = self.hub.copy()
+        blocks: list[tuple[FloatArray, ModalPort]] = []
+        for p in self.placements:
+            phi = p.map
+            if isinstance(p.port, RigidPort):
+                m_xx = m_xx + phi.T @ p.port.matrix() @ phi
+            elif isinstance(p.port, ModalPort):
+                m_xx = m_xx + phi.T @ p.port.rigid_mass @ phi
+                blocks.append((p.port.participation @ phi, p.port))
+            else:
+                raise InputError(
+                    f"{type(p.port).__name__}: only rigid and modal ports have a finite state space"
+                )
+        g = np.vstack([b for b, _ in blocks]) if blocks else np.zeros((0, 6))
+        mm = np.concatenate([pt.modal_mass for _, pt in blocks]) if blocks else np.zeros(0)
+        w = np.concatenate([pt.omega_rad_s for _, pt in blocks]) if blocks else np.zeros(0)
+        z = np.concatenate([pt.damping_ratio for _, pt in blocks]) if blocks else np.zeros(0)
+        n = 6 + mm.size
+        mass = np.zeros((n, n))
+        mass[:6, :6], mass[:6, 6:], mass[6:, :6] = m_xx, g.T, g
+        mass[6:, 6:] = np.diag(mm)
+        damp = np.zeros((n, n))
+        stiff = np.zeros((n, n))
+        damp[6:, 6:] = np.diag(2 * z * w * mm)
+        stiff[6:, 6:] = np.diag(w**2 * mm)
+        try:
+            minv = np.linalg.inv(mass)
+        except np.linalg.LinAlgError as exc:
+            raise InputError("the assembly's mass matrix is singular") from exc
+        a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ stiff, -minv @ damp]])
+        b = np.vstack([np.zeros((n, 6)), minv[:, :6]])
+        acc = np.hstack([-minv[:6] @ stiff, -minv[:6] @ damp])
+        pos = np.hstack([np.eye(n)[:6], np.zeros((6, n))])
+        c = np.vstack([acc, pos])
+        d = np.vstack([minv[:6, :6], np.zeros((6, 6))])
+        names = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+        outs = [f"a{k}" for k in ("x", "y", "z")] + [f"alpha{k}" for k in ("x", "y", "z")]
+        outs += ["x", "y", "z", "rx", "ry", "rz"]
+        return control.ss(a, b, c, d, inputs=names, outputs=outs)
