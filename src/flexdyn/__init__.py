@@ -20,7 +20,7 @@ Structures
     ``ModeSet``, ``NastranRun``, ``NastranImport``, ``ImportedMode``,
     ``UNIT_SYSTEMS``, ``read_nastran``, ``import_nastran``, ``list_nastran_modes``;
     six-degree-of-freedom appendage ports: ``RigidPort``, ``ModalPort``, ``TwistPort``,
-    ``Placement``, ``PortAssembly``, ``spatial_inertia``
+    ``Placement``, ``PortAssembly``, ``spatial_inertia``, ``modal_port_from_run``
 Sensing
     ``Blender``, ``ProcessingFunctions``, ``accelerometer_matrix``,
     ``gyro_processing``, ``processing_functions``, ``slope_matrix``,
@@ -75,6 +75,7 @@ from flexdyn._version import __version__
 #: (and the command line's ``--help`` and ``--version``) do not pay for python-control
 #: and SciPy's signal module until an analysis needs them.
 _WHERE = {
+    "modal_port_from_run": "flexdyn.structures.ports",
     "ModalPort": "flexdyn.structures.ports",
     "Placement": "flexdyn.structures.ports",
     "PortAssembly": "flexdyn.structures.ports",
@@ -344,6 +345,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         PortAssembly,
         RigidPort,
         TwistPort,
+        modal_port_from_run,
         spatial_inertia,
     )
     from flexdyn.structures.spacecraft import Appendage, Spacecraft
@@ -494,6 +496,7 @@ __all__ = [
     "load_vehicle",
     "loop_margins",
     "mac_matrix",
+    "modal_port_from_run",
     "monte_carlo",
     "one_mode_comparison",
     "parse_slope_errors",

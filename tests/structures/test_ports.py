@@ -157,3 +157,33 @@ def test_the_state_space_of_rigid_and_modal_ports_is_exact():
         np.testing.assert_allclose(got, asm.accelerance(s), rtol=1e-9, atol=1e-12)
     with pytest.raises(InputError, match="finite state space"):
         PortAssembly(np.eye(6), (Placement(TwistPort(hermes().appendages[0][0])),)).state_space()
+
+
+def test_a_nastran_run_is_a_modal_port_with_the_runs_own_rigid_mass():
+    """The rod's run + its mass matrix (rebuilt from the bulk data, tests/structures/
+    test_nastran_import.py) as a port at grid 1: its rigid mass is the F06's grid-point
+    weight generator (printed about grid 1, in lbf s^2/in and lbf s^2 in)."""
+    from pathlib import Path
+
+    from test_nastran_import import rod_mass_matrix
+
+    from flexdyn import read_nastran
+    from flexdyn.structures.ports import modal_port_from_run
+
+    data = Path(__file__).resolve().parents[1] / "data" / "nastran"
+    run = read_nastran(data / "beam_modes.f06")
+    port = modal_port_from_run(run, rod_mass_matrix(), 1, units="in-lbf-s")
+    slinch, inch = 4.4482216152605 / 0.0254, 0.0254
+    gpwg = np.zeros((6, 6))  # the F06's "M O" matrix
+    gpwg[:3, :3] = 2.610514e-02 * np.eye(3)
+    gpwg[1, 5] = gpwg[5, 1] = 1.434757e-01
+    gpwg[2, 4] = gpwg[4, 2] = -1.434757e-01
+    gpwg[3, 3], gpwg[4, 4], gpwg[5, 5] = 3.765757e-03, 1.049347, 1.049347
+    unit = np.array([1, 1, 1, inch, inch, inch])
+    np.testing.assert_allclose(
+        port.rigid_mass, gpwg * slinch * np.outer(unit, unit), rtol=1e-6, atol=1e-9
+    )
+    np.testing.assert_allclose(port.omega_rad_s / (2 * np.pi), run.cycles, rtol=1e-6)
+    # the lateral effective masses of the ten modes stay below the mass they can move
+    eff = port.participation[:, 2] ** 2 / port.modal_mass
+    assert eff.sum() < port.rigid_mass[2, 2] and eff[0] > 0.5 * port.rigid_mass[2, 2] * 0.5

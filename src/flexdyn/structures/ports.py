@@ -47,6 +47,7 @@ __all__ = [
     "PortAssembly",
     "RigidPort",
     "TwistPort",
+    "modal_port_from_run",
     "placement_map",
     "spatial_inertia",
 ]
@@ -251,6 +252,70 @@ class ModalPort:
             self.rigid_mass
             - np.einsum("ja,jb,j->ab", self.participation, self.participation, 1 / self.modal_mass)
         )
+
+
+def modal_port_from_run(
+    run: Any,
+    mass_matrix: Any,
+    base_grid: int,
+    *,
+    units: str = "si",
+    n_modes: int | None = None,
+    damping_ratio: float = 0.0,
+) -> ModalPort:
+    """A :class:`ModalPort` from a Nastran run of an appendage clamped at one grid, in SI.
+
+    Parameters
+    ----------
+    run : NastranRun
+        A SOL 103 run of the appendage held at ``base_grid`` (its elastic modes).
+    mass_matrix : array_like or path-like
+        The run's g-set mass matrix (see
+        :func:`~flexdyn.structures.nastran_mass.load_mass_matrix`).
+    base_grid : int
+        The attachment: the port's origin, basic axes.
+    units : str
+        The run's unit system (:data:`~flexdyn.structures.nastran_run.UNIT_SYSTEMS`).
+    n_modes : int, optional
+        The lowest modes kept (all by default); the rigid mass keeps the static limit exact.
+    damping_ratio : float
+
+    Returns
+    -------
+    ModalPort
+        ``G_j = phi_j^T M D`` and ``m_j = phi_j^T M phi_j`` with ``D`` the rigid motions of
+        the base (translations, rotations about the base grid), ``M0 = D^T M D``.
+    """
+    from flexdyn.structures.nastran_mass import dof_vectors, load_mass_matrix
+    from flexdyn.structures.nastran_run import unit_system
+
+    u = unit_system(units)
+    if run.coordinates is None:
+        raise InputError(f"{run.source}: holds no grid coordinates for the rigid motions")
+    phi = dof_vectors(run.vectors, run.point_types)  # (n_dof, n_modes)
+    mass = load_mass_matrix(mass_matrix, phi.shape[0])
+    base = np.asarray(run.coordinates[run.grids[run.grid_index(base_grid)]], dtype=float)
+    rigid = np.zeros((run.grids.size, 6, 6))
+    for i, g in enumerate(run.grids):
+        r = np.asarray(run.coordinates.get(int(g), base), dtype=float) - base
+        rigid[i, :3, :3] = np.eye(3)
+        rigid[i, :3, 3:] = -_skew(r)  # a point's translation: t + alpha x r
+        rigid[i, 3:, 3:] = np.eye(3)
+    d = dof_vectors(np.transpose(rigid, (2, 0, 1)), run.point_types)  # (n_dof, 6)
+    keep = slice(None) if n_modes is None else slice(0, n_modes)
+    phi = phi[:, keep]
+    lam = np.asarray(run.eigenvalues[keep], dtype=float)
+    if np.any(lam <= 0):
+        raise InputError(f"{run.source}: a clamped appendage has no rigid-body modes")
+    # run units to SI: a column of D for a rotation carries a length; q is in run length
+    scale = np.array([1, 1, 1, u.length_m, u.length_m, u.length_m])
+    return ModalPort(
+        rigid_mass=(d.T @ mass @ d) * u.mass_kg * np.outer(scale, scale),
+        participation=(phi.T @ mass @ d) * u.mass_kg * scale,
+        modal_mass=np.einsum("ij,ik,kj->j", phi, mass, phi) * u.mass_kg,
+        omega_rad_s=np.sqrt(lam) / u.time_s,
+        damping_ratio=np.full(lam.size, float(damping_ratio)),
+    )
 
 
 @dataclass(frozen=True, eq=False)
