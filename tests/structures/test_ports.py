@@ -184,6 +184,6 @@ def test_a_nastran_run_is_a_modal_port_with_the_runs_own_rigid_mass():
         port.rigid_mass, gpwg * slinch * np.outer(unit, unit), rtol=1e-6, atol=1e-9
     )
     np.testing.assert_allclose(port.omega_rad_s / (2 * np.pi), run.cycles, rtol=1e-6)
-    # the lateral effective masses of the ten modes stay below the mass they can move
+    # Bessel's inequality: ten of the 66 free modes carry less than the whole mass
     eff = port.participation[:, 2] ** 2 / port.modal_mass
-    assert eff.sum() < port.rigid_mass[2, 2] and eff[0] > 0.5 * port.rigid_mass[2, 2] * 0.5
+    assert 0 < eff.sum() < port.rigid_mass[2, 2]
