@@ -270,8 +270,8 @@ def modal_port_from_run(
     run : NastranRun
         A SOL 103 run of the appendage held at ``base_grid`` (its elastic modes).
     mass_matrix : array_like or path-like
-        The run's g-set mass matrix (see
-        :func:`~flexdyn.structures.nastran_mass.load_mass_matrix`).
+        The run's g-set mass matrix: an array, an ``.npy``, or an ``.op4`` (the
+        ``nastran`` extra).
     base_grid : int
         The attachment: the port's origin, basic axes.
     units : str
