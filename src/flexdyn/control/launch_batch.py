@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 
 from flexdyn.control.launch import LaunchPlant
 from flexdyn.control.launch_flight import Dispersion, LaunchVehicle
-from flexdyn.control.launch_margins import StabilityRequirements
+from flexdyn.control.launch_margins import StabilityRequirements, mode_bands
 from flexdyn.exceptions import InputError
 
 __all__ = ["BatchMargins", "batch_flight_margins"]
@@ -188,10 +188,7 @@ def _criteria(
     a0, a1 = ang[np.arange(nd), first], ang[np.arange(nd), first + 1]
     pm = np.rad2deg(np.angle(np.exp(1j * (a0 + f * np.angle(np.exp(1j * (a1 - a0)))))))
     pm = np.where(has, pm, np.inf)
-    lo, hi = (1 - band) * modes, (1 + band) * modes  # (nd, nm), ascending per row
-    mid = np.sqrt(modes[:, 1:] * modes[:, :-1])  # cut at the geometric mean with a neighbour
-    lo[:, 1:] = np.maximum(lo[:, 1:], mid)
-    hi[:, :-1] = np.minimum(hi[:, :-1], mid)
+    lo, hi = mode_bands(modes, band)  # (nd, nm), ascending per row
     inband = np.asarray(
         ((w[None, :, None] >= lo[:, None, :]) & (w[None, :, None] <= hi[:, None, :])).any(-1)
     )

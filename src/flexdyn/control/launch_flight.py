@@ -241,6 +241,17 @@ class LaunchVehicle:
     ) -> LaunchLoop | DigitalLoop:
         """The loop at ``point``: weights from the nominal data, the plant from the dispersed
         (a :class:`~flexdyn.control.launch_digital.DigitalLoop` when the law has a sample rate)."""
+        return self.case(point, weights=weights, filter=filter, dispersion=dispersion)[0]
+
+    def case(
+        self,
+        point: FrozenPoint,
+        *,
+        weights: FloatArray | None = None,
+        filter: BendingFilter | None = None,
+        dispersion: Dispersion | None = None,
+    ) -> tuple[LaunchLoop | DigitalLoop, tuple[tuple[str, str, float], ...]]:
+        """The loop of :meth:`loop` and the flexible modes of the (dispersed) vehicle it flies."""
         w = self.weights(point) if weights is None else np.asarray(weights, dtype=float)
         actual = point
         if dispersion is not None and point.modes is not None:
@@ -253,9 +264,12 @@ class LaunchVehicle:
         ss = plant.state_space(self.law.actuator(), sensors, delay_s=self.law.delay_s)
         kt, kr = self.law.gains_at(point.time_s)
         f = self.law.filter if filter is None else filter
+        loop: LaunchLoop | DigitalLoop
         if self.law.sample_rate_hz is not None:
-            return DigitalLoop(ss, list(w), kt, kr, 1.0 / self.law.sample_rate_hz, filter=f)
-        return LaunchLoop(ss, list(w), kt, kr, filter=f.to_control() if f.sections else None)
+            loop = DigitalLoop(ss, list(w), kt, kr, 1.0 / self.law.sample_rate_hz, filter=f)
+        else:
+            loop = LaunchLoop(ss, list(w), kt, kr, filter=f.to_control() if f.sections else None)
+        return loop, self.flexible(actual)
 
 
 def flight_cases(
@@ -271,11 +285,8 @@ def flight_cases(
     for p in points:
         w = vehicle.weights(p)
         for d in dispersions:
-            loop = vehicle.loop(p, weights=w, filter=BendingFilter(), dispersion=d)
+            loop, flex = vehicle.case(p, weights=w, filter=BendingFilter(), dispersion=d)
             assert isinstance(loop, LaunchLoop)  # the law made continuous above
-            flex = vehicle.flexible(
-                p if p.modes is None else replace(p, modes=_dispersed(p.modes, d))
-            )
             cases.append(LoopCase(f"t = {p.time_s:g} s, {d.label}", loop, flex, p.time_s))
     return cases
 
@@ -376,10 +387,7 @@ def flight_stability(
     for p in points:
         w = vehicle.weights(p)
         for d in disp:
-            loop = vehicle.loop(p, weights=w, filter=filter, dispersion=d)
-            flex = vehicle.flexible(
-                p if p.modes is None else replace(p, modes=_dispersed(p.modes, d))
-            )
+            loop, flex = vehicle.case(p, weights=w, filter=filter, dispersion=d)
             v = assess_stability(loop, flex, time_s=p.time_s, requirements=requirements)
             labels.append(f"t = {p.time_s:g} s, {d.label}")
             verdicts.append(v)

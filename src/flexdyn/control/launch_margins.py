@@ -56,6 +56,7 @@ __all__ = [
     "describe_margin",
     "disk_margin",
     "grid_margins",
+    "mode_bands",
     "verdict_from",
 ]
 
@@ -368,6 +369,23 @@ def assess_stability(
     )
 
 
+def mode_bands(freqs: FloatArray, band: float) -> tuple[FloatArray, FloatArray]:
+    """Each mode's band ``[(1 - band) f, (1 + band) f]``, cut at the geometric mean with a
+    closer neighbour; ``freqs`` ascending along the last axis (any leading shape).
+
+    Examples
+    --------
+    >>> lo, hi = mode_bands(np.array([4.0, 4.4, 12.0]), 0.25)
+    >>> [round(float(v), 3) for v in lo], [round(float(v), 3) for v in hi]
+    ([3.0, 4.195, 9.0], [4.195, 5.5, 15.0])
+    """
+    lo, hi = (1 - band) * freqs, (1 + band) * freqs
+    mid = np.sqrt(freqs[..., 1:] * freqs[..., :-1])
+    lo[..., 1:] = np.maximum(lo[..., 1:], mid)
+    hi[..., :-1] = np.minimum(hi[..., :-1], mid)
+    return lo, hi
+
+
 def verdict_from(
     margins: Margins,
     peak: Callable[[float, float], float],
@@ -384,14 +402,8 @@ def verdict_from(
     req = requirements
     freqs = [float(f) for _, _, f in flexible]
     # each mode's band, cut at the geometric mean with a neighbour closer than the band
-    bands = []
-    for j, f in enumerate(freqs):
-        lo, hi = (1 - band) * f, (1 + band) * f
-        if j > 0:
-            lo = max(lo, float(np.sqrt(freqs[j - 1] * f)))
-        if j + 1 < len(freqs):
-            hi = min(hi, float(np.sqrt(f * freqs[j + 1])))
-        bands.append((lo, hi))
+    lows, highs = mode_bands(np.asarray(freqs, dtype=float), band)
+    bands = [(float(a), float(b)) for a, b in zip(lows, highs, strict=True)]
 
     def modal(w: FloatArray) -> NDArray[np.bool_]:
         out = np.zeros(w.shape, dtype=bool)
