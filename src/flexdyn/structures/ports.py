@@ -139,6 +139,10 @@ class RigidPort:
     def dynamic_mass_derivative(self, s: ArrayLike) -> ComplexArray:
         return _broadcast(s, np.zeros((6, 6)))
 
+    def constrained_count(self, omega_rad_s: ArrayLike) -> NDArray[np.int64]:
+        """A rigid body has no modes of its own."""
+        return np.zeros(np.shape(omega_rad_s), dtype=np.int64)
+
 
 @dataclass(frozen=True, eq=False)
 class ModalPort:
@@ -244,6 +248,20 @@ class ModalPort:
         g = self.participation
         outer = np.einsum("ja,jb->jab", g, g) / self.modal_mass[:, None, None]
         return -np.einsum("...j,jab->...ab", dh, outer)
+
+    def constrained_count(self, omega_rad_s: ArrayLike) -> NDArray[np.int64]:
+        """Fixed-base modes below ``omega`` (exact for a modal model)."""
+        w = np.asarray(omega_rad_s, dtype=float)
+        return np.asarray((self.omega_rad_s < w[..., None]).sum(axis=-1), dtype=np.int64)
+
+    @property
+    def undamped(self) -> bool:
+        return not np.any(self.damping_ratio)
+
+    @property
+    def time_scale_s(self) -> float:
+        """``pi / omega_1``: about the period's half of the lowest kept mode, s."""
+        return float(np.pi / self.omega_rad_s.min()) if self.omega_rad_s.size else 1.0
 
     @property
     def residual_mass(self) -> FloatArray:
@@ -371,6 +389,10 @@ class Placement:
     def dynamic_mass_derivative(self, s: ArrayLike) -> ComplexArray:
         phi = self.map
         return np.einsum("ia,...ij,jb->...ab", phi, self.port.dynamic_mass_derivative(s), phi)
+
+    def constrained_count(self, omega_rad_s: ArrayLike) -> NDArray[np.int64]:
+        """The port's own count (a placement moves no frequency)."""
+        return np.asarray(self.port.constrained_count(omega_rad_s), dtype=np.int64)
 
 
 @dataclass(frozen=True, eq=False)

@@ -109,8 +109,10 @@ class Spacecraft:
     def inertance(self, s: ArrayLike) -> ComplexArray:
         """Whole-vehicle dynamic inertia ``I_e(s)``, kg m^2, same shape as ``s``."""
         sv = np.asarray(s, dtype=complex)
-        if sv.size and not np.any(sv.real) and all(
-            isinstance(a, MembraneArray) for a, _ in self.appendages
+        if (
+            sv.size
+            and not np.any(sv.real)
+            and all(isinstance(a, MembraneArray) for a, _ in self.appendages)
         ):  # the frequency axis: each array's real-trigonometry form, summed before widening
             w = sv.imag
             total: Any = self.hub_inertia_kg_m2

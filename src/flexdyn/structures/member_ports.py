@@ -1,0 +1,393 @@
+"""Exact appendage ports built from uniform members: beams cantilevered on the hub, membrane arrays.
+
+A :class:`FieldPort` is one :class:`~flexdyn.structures.member.Field` between two end
+nodes. Each end carries a lumped body (mass on the member's end displacements) and a
+spring and damper to the hub acting on the motion relative to the hub's rigid motion;
+an infinite spring clamps that displacement to the hub. Its dynamic mass in the field's
+rigid amplitudes ``rho`` (translation, rotation at the attachment) is
+
+    M(s) = sum_clamped E_c^T ((D_cf + K^g_cf) d + Q_c + M_c E_c) - sum_free E_f^T (K_f + s C_f) d,
+    (D_ff + K^g_ff + s^2 M_f + s C_f + K_f) d = -(Q_f + M_f E_f),
+
+with ``D``, ``Q`` the member's exact end matrices (``flexdyn.structures.member``) and
+``E`` the rigid motion of each end, ``K^g`` an optional constant stiffness between the
+ends (a strut's P-delta) (``d`` here is the relative displacement per unit
+``s^2 rho``): no modal truncation, exact at ``s = 0`` and overflow-free for large ``|s|``.
+The number of its constrained modes (hub held) below ``omega`` is the Wittrick-Williams
+count ``J0 + N(D_ff + ...)``.
+
+Built on it, in the port's own axes (x, y, z; rotations about them):
+
+* :class:`BeamPort`: a uniform beam along ``+x`` from the attachment (axial rod, torsion,
+  bending in both planes, Euler-Bernoulli or Timoshenko) with a tip body;
+* :class:`MembranePort`: a :class:`~flexdyn.structures.membrane.MembraneArray` along
+  ``+y`` (chord along ``x``, blanket normal ``z``) in all its motions: twist about ``y``
+  (the closed form's motion), the blanket's out-of-plane translation and flap (about
+  ``x``) under the same wave operator, and the in-plane motions, rigid.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from flexdyn.exceptions import InputError
+from flexdyn.structures.member import Field, member_matrices
+from flexdyn.structures.ports import spatial_inertia
+
+__all__ = ["BeamPort", "End", "FieldPort", "MembranePort", "derivative"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+IntArray = NDArray[np.int64]
+
+
+def derivative(func: Any, s: ArrayLike, scale: float) -> ComplexArray:
+    """``d func / ds`` of a matrix function (``s.shape + (k, k)``) by the fourth-order central difference, step ``1e-3 max(|s|, scale)``.
+
+    About 1e-12 relative where ``func`` is smooth on the scale of ``|s|`` (away from poles).
+    """
+    sv = np.asarray(s, dtype=complex)
+    h = 1e-3 * np.maximum(np.abs(sv), scale)
+    hh = h[..., None, None]
+    f1, f2 = func(sv + h), func(sv - h)
+    g1, g2 = func(sv + 2 * h), func(sv - 2 * h)
+    return np.asarray((8 * (f1 - f2) - (g1 - g2)) / (12 * hh))
+
+
+@dataclass(frozen=True)
+class End:
+    """What sits at one end of a member (per end displacement; ``inf`` spring: clamped)."""
+
+    mass: tuple[float, ...] = ()
+    spring: tuple[float, ...] = ()
+    damper: tuple[float, ...] = ()
+
+    def arrays(self, n: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        out = []
+        for name, v, default in (
+            ("mass", self.mass, 0.0),
+            ("spring", self.spring, 0.0),
+            ("damper", self.damper, 0.0),
+        ):
+            a = np.full(n, default) if not v else np.asarray(v, dtype=float).reshape(-1)
+            if a.shape != (n,):
+                raise InputError(f"end {name}: {n} values needed, got {len(v)}")
+            if np.any(np.isnan(a)) or np.any(a < 0) or (name != "spring" and np.any(np.isinf(a))):
+                raise InputError(
+                    f"end {name} must be >= 0 and finite (a spring may be inf), got {v}"
+                )
+            out.append(a)
+        return out[0], out[1], out[2]
+
+
+@dataclass(frozen=True, eq=False)
+class FieldPort:
+    """One member between two ends, seen from the hub in the field's rigid amplitudes."""
+
+    member: Field
+    base: End = field(default_factory=End)
+    tip: End = field(default_factory=End)
+    coupling: Any = None
+    """A constant stiffness ``(2n, 2n)`` between the end displacements (a strut's P-delta)."""
+
+    @cached_property
+    def _layout(self) -> dict[str, Any]:
+        n = self.member.n
+        mb, kb, cb = self.base.arrays(n)
+        mt, kt, ct = self.tip.arrays(n)
+        mass, spring, damper = np.r_[mb, mt], np.r_[kb, kt], np.r_[cb, ct]
+        ends = np.stack([self.member.e0, self.member.e0 + self.member.length_m * self.member.e1])
+        e = ends.reshape(2 * n, self.member.m)  # rigid motion of each end displacement
+        clamped = np.isinf(spring)
+        if np.any(clamped & (damper > 0)):
+            raise InputError("a clamped end displacement cannot also have a damper")
+        kc = np.zeros((2 * n, 2 * n)) if self.coupling is None else np.asarray(self.coupling, float)
+        if kc.shape != (2 * n, 2 * n) or np.abs(kc - kc.T).max() > 0:
+            raise InputError(f"end coupling must be a symmetric {2 * n} x {2 * n} matrix")
+        return {
+            "coupling": kc,
+            "mass": mass,
+            "spring": np.where(clamped, 0.0, spring),
+            "damper": damper,
+            "e": e,
+            "clamped": np.flatnonzero(clamped),
+            "free": np.flatnonzero(~clamped),
+        }
+
+    def _solve(self, s: ComplexArray, *, mass: bool = True) -> tuple[ComplexArray, IntArray]:
+        lay = self._layout
+        mm = member_matrices(self.member, s)
+        c, f = lay["clamped"], lay["free"]
+        e, lumped, k, cd = lay["e"], lay["mass"], lay["spring"], lay["damper"]
+        kc = lay["coupling"]
+        sv = s[..., None]
+        z = (mm.d[..., f[:, None], f[None, :]] + kc[np.ix_(f, f)]) + np.eye(f.size) * (
+            sv**2 * lumped[f] + sv * cd[f] + k[f]
+        )[..., None, :]
+        count = mm.clamped_count
+        if f.size:
+            count = count + (np.linalg.eigvalsh(z.real) < 0).sum(axis=-1)
+        if not mass:
+            return np.zeros((0,), dtype=complex), np.asarray(count, dtype=np.int64)
+        rhs = -(mm.q[..., f, :] + (lumped[f, None] * e[f]))
+        d = _solve_or_inf(z, rhs)
+        out = -np.einsum("fa,...f,...fb->...ab", e[f], k[f] + sv * cd[f], d)
+        if c.size:  # the member's end force, its lumped mass, the strut's force, all on the hub
+            react = (mm.d[..., c[:, None], f[None, :]] + kc[np.ix_(c, f)]) @ d
+            react = react + mm.q[..., c, :] + lumped[c, None] * e[c]
+            out = out + np.einsum("ca,...cb->...ab", e[c], react)
+        return out, np.asarray(count, dtype=np.int64)
+
+    def dynamic_mass(self, s: ArrayLike) -> ComplexArray:
+        """``M(s)``, shape ``s.shape + (m, m)``, in the field's rigid amplitudes."""
+        return self._solve(np.asarray(s, dtype=complex))[0]
+
+    def constrained_count(self, omega_rad_s: ArrayLike) -> IntArray:
+        """Constrained modes (hub held) below ``omega`` (undamped ends), the WW count."""
+        w = np.asarray(omega_rad_s, dtype=float)
+        return self._solve(1j * w, mass=False)[1]
+
+
+def _solve_or_inf(z: ComplexArray, rhs: ComplexArray) -> ComplexArray:
+    """``z^-1 rhs``; where ``z`` is exactly singular (a pole hit on the dot), ``inf``."""
+    if z.shape[-1] == 0:
+        return np.zeros((*z.shape[:-1], rhs.shape[-1]), dtype=complex)
+    try:
+        return np.asarray(np.linalg.solve(z, rhs))
+    except np.linalg.LinAlgError:
+        flat_z = z.reshape(-1, *z.shape[-2:])
+        flat_r = rhs.reshape(-1, *rhs.shape[-2:])
+        out = np.full(flat_r.shape, np.inf + 0j)
+        for i in range(flat_z.shape[0]):
+            with contextlib.suppress(np.linalg.LinAlgError):
+                out[i] = np.linalg.solve(flat_z[i], flat_r[i])
+        return out.reshape(rhs.shape)
+
+
+def _combine(
+    parts: list[tuple[FieldPort, FloatArray]], rigid: FloatArray, s: ComplexArray, mass: bool = True
+) -> tuple[ComplexArray, IntArray]:
+    out = np.broadcast_to(rigid.astype(complex), (*s.shape, 6, 6)).copy() if mass else rigid
+    count = np.zeros(s.shape, dtype=np.int64)
+    for fp, sel in parts:
+        m, c = fp._solve(s, mass=mass)
+        if mass:
+            out = out + np.einsum("ai,...ab,bj->...ij", sel, m, sel)
+        count = count + c
+    return np.asarray(out), count
+
+
+class _Assembled:
+    """Shared port behaviour: parts (field ports with their 6-DOF selection) plus a rigid 6x6."""
+
+    def _parts(self) -> tuple[list[tuple[FieldPort, FloatArray]], FloatArray]:
+        raise NotImplementedError
+
+    @property
+    def time_scale_s(self) -> float:
+        raise NotImplementedError
+
+    def dynamic_mass(self, s: ArrayLike) -> ComplexArray:
+        """``M(s)``: the 6x6 of forces and moments per unit attachment acceleration (port axes)."""
+        parts, rigid = self._parts()
+        return _combine(parts, rigid, np.asarray(s, dtype=complex))[0]
+
+    def dynamic_mass_derivative(self, s: ArrayLike) -> ComplexArray:
+        """``dM/ds`` (fourth-order difference, about 1e-12 relative away from poles)."""
+        return derivative(self.dynamic_mass, s, 1.0 / self.time_scale_s)
+
+    def constrained_count(self, omega_rad_s: ArrayLike) -> IntArray:
+        """Modes with the hub held below ``omega`` (Wittrick-Williams; undamped)."""
+        parts, rigid = self._parts()
+        return _combine(parts, rigid, 1j * np.asarray(omega_rad_s, dtype=float), False)[1]
+
+    @property
+    def rigid_mass(self) -> FloatArray:
+        """``M(0)``: the whole appendage as a rigid body at the attachment."""
+        return np.asarray(self.dynamic_mass(0.0).real)
+
+    @property
+    def undamped(self) -> bool:
+        parts, _ = self._parts()
+        return all(not np.any(p._layout["damper"]) for p, _ in parts)
+
+
+def _sel(*rows: tuple[int, float]) -> FloatArray:
+    out = np.zeros((len(rows), 6))
+    for i, (j, v) in enumerate(rows):
+        out[i, j] = v
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class BeamPort(_Assembled):
+    """A uniform beam cantilevered on the hub along the port's ``+x``, with a tip body.
+
+    Attributes
+    ----------
+    length_m, mass_per_length_kg_m : float
+    ea_n, gj_n_m2 : float
+        Axial and torsional stiffness (``inf``: rigid in that motion).
+    ei_y_n_m2, ei_z_n_m2 : float
+        Bending stiffness for deflection along ``y`` (about ``z``) and along ``z`` (about ``y``).
+    polar_inertia_kg_m : float
+        Torsional inertia per length ``rho J`` (default: none, rigid-body only when ``gj`` is inf).
+    rotary_inertia_kg_m : tuple of 2 floats
+        ``rho I`` for the two bending planes (Rayleigh); ``(0, 0)``: Euler-Bernoulli.
+    kga_n : tuple of 2 floats
+        Shear stiffness ``k G A`` per plane (Timoshenko); ``inf``: none.
+    tip_mass_kg : float
+    tip_inertia_kg_m2 : tuple of 3 floats
+        The tip body's principal inertia about the tip (x, y, z).
+    """
+
+    length_m: float
+    mass_per_length_kg_m: float
+    ei_y_n_m2: float
+    ei_z_n_m2: float
+    ea_n: float = math.inf
+    gj_n_m2: float = math.inf
+    polar_inertia_kg_m: float = 0.0
+    rotary_inertia_kg_m: tuple[float, float] = (0.0, 0.0)
+    kga_n: tuple[float, float] = (math.inf, math.inf)
+    tip_mass_kg: float = 0.0
+    tip_inertia_kg_m2: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    @cached_property
+    def _built(self) -> tuple[list[tuple[FieldPort, FloatArray]], FloatArray]:
+        L, mu, mt = self.length_m, self.mass_per_length_kg_m, float(self.tip_mass_kg)
+        jx, jy, jz = (float(v) for v in self.tip_inertia_kg_m2)
+        if min(mt, jx, jy, jz) < 0 or not all(map(math.isfinite, (mt, jx, jy, jz))):
+            raise InputError("tip mass and inertia must be finite and >= 0")
+        clamp = End(spring=(math.inf,))
+        clamp2 = End(spring=(math.inf, math.inf))
+        parts: list[tuple[FieldPort, FloatArray]] = []
+        rigid = np.zeros((6, 6))
+        # bending along y (rotation about z): rho = [a_y, alpha_z], v' = alpha_z
+        for plane, ei, sel, jt in (
+            (0, self.ei_y_n_m2, _sel((1, 1.0), (5, 1.0)), jz),
+            (1, self.ei_z_n_m2, _sel((2, 1.0), (4, -1.0)), jy),
+        ):
+            fld = Field.beam(
+                ei,
+                mu,
+                L,
+                rotary_inertia_kg_m=self.rotary_inertia_kg_m[plane],
+                kga_n=self.kga_n[plane],
+            )
+            parts.append((FieldPort(fld, clamp2, End(mass=(mt, jt))), sel))
+        m_beam = mu * L
+        if math.isinf(self.ea_n):
+            rigid[0, 0] += m_beam + mt
+        else:
+            fld = Field.shaft(self.ea_n, mu, L, "axial rod")
+            parts.append((FieldPort(fld, clamp, End(mass=(mt,))), _sel((0, 1.0))))
+        if math.isinf(self.gj_n_m2):
+            rigid[3, 3] += self.polar_inertia_kg_m * L + jx
+        else:
+            fld = Field.shaft(self.gj_n_m2, self.polar_inertia_kg_m, L, "torsion")
+            parts.append((FieldPort(fld, clamp, End(mass=(jx,))), _sel((3, 1.0))))
+        return parts, rigid
+
+    def _parts(self) -> tuple[list[tuple[FieldPort, FloatArray]], FloatArray]:
+        return self._built
+
+    @property
+    def time_scale_s(self) -> float:
+        ei = min(self.ei_y_n_m2, self.ei_z_n_m2)
+        return float(self.length_m**2 * math.sqrt(self.mass_per_length_kg_m / ei))
+
+
+@dataclass(frozen=True, eq=False)
+class MembranePort(_Assembled):
+    """A membrane array in all its motions, along the port's ``+y`` from the attachment.
+
+    Twist about ``y`` uses the array's torsional root and tip elements (its closed form's
+    motion, :meth:`~flexdyn.structures.membrane.MembraneArray.inertance`); the blanket's
+    out-of-plane translation ``z`` and flap about ``x`` obey the same wave operator with
+    translational elements: the boom's lateral spring and damper at the tip, the
+    elevation arms' at the root (``inf``: a rigid root). The boom carries the blanket's
+    tension as a strut along the chord from root to tip: its compression's P-delta
+    (``-P/l`` between the end deflections) is included, so that a rigid rotation of blanket
+    and boom together loads nothing, and the tip's static lateral stiffness is the boom's
+    spring (which must therefore be positive). In-plane (``x``, ``y``, about
+    ``z``) the array is rigid. With a rigid root the root piece is part of the port, a
+    rigid bar at the attachment (the pitch-only :class:`~flexdyn.structures.spacecraft.Spacecraft`
+    counts it in the hub instead).
+    """
+
+    array: Any
+    transverse_tip_spring_n_m: float
+    transverse_tip_damper_ns_m: float = 0.0
+    transverse_root_spring_n_m: float = math.inf
+    transverse_root_damper_ns_m: float = 0.0
+
+    @cached_property
+    def _built(self) -> tuple[list[tuple[FieldPort, FloatArray]], FloatArray]:
+        arr = self.array
+        p, sig, w, L = arr.tension_n, arr.area_density_kg_m2, arr.width_m, arr.length_m
+        mt, mr = arr.tip_mass_kg, arr.root_mass_kg
+        norm = w**2 / 12.0
+        twist = Field.shaft(p * norm, sig * w * norm, L, "membrane twist")
+        if arr.rigid_root:
+            tb = End(spring=(math.inf,), mass=(mr * norm,))
+        else:
+            tb = End(
+                mass=(mr * norm,),
+                spring=(arr.root_spring_nm_rad,),
+                damper=(arr.root_damper_nms_rad,),
+            )
+        tt = End(
+            mass=(mt * norm,), spring=(arr.tip_spring_nm_rad,), damper=(arr.tip_damper_nms_rad,)
+        )
+        kr = float(self.transverse_root_spring_n_m)
+        if math.isinf(kr):
+            if self.transverse_root_damper_ns_m:
+                raise InputError("a rigid root (transverse_root_spring_n_m = inf) has no damper")
+            vb = End(spring=(math.inf,), mass=(mr,))
+        else:
+            vb = End(mass=(mr,), spring=(kr,), damper=(self.transverse_root_damper_ns_m,))
+        if not self.transverse_tip_spring_n_m > 0:
+            raise InputError(
+                "transverse_tip_spring_n_m must be > 0 (the boom's lateral stiffness): the boom "
+                "carries the tension as a strut, and without bending stiffness the tip swings freely"
+            )
+        vt = End(
+            mass=(mt,),
+            spring=(self.transverse_tip_spring_n_m,),
+            damper=(self.transverse_tip_damper_ns_m,),
+        )
+        string = Field.string(p, sig * w, L)
+        strut = -(p / L) * np.array([[1.0, -1.0], [-1.0, 1.0]])  # the boom's compression, P-delta
+        parts = [
+            (FieldPort(twist, tb, tt), _sel((4, 1.0))),
+            (FieldPort(string, vb, vt, strut), _sel((2, 1.0), (3, 1.0))),
+        ]
+        mb = sig * w * L
+        rigid = (
+            spatial_inertia(
+                mb,
+                [0.0, L / 2, 0.0],
+                np.diag([mb * L**2 / 12, mb * w**2 / 12, mb * (w**2 + L**2) / 12]),
+            )
+            + spatial_inertia(mt, [0.0, L, 0.0], np.diag([0.0, mt * norm, mt * norm]))
+            + spatial_inertia(mr, [0.0, 0.0, 0.0], np.diag([0.0, mr * norm, mr * norm]))
+        )
+        inplane = np.zeros((6, 6))
+        keep = np.array([0, 1, 5])
+        inplane[np.ix_(keep, keep)] = rigid[np.ix_(keep, keep)]
+        return parts, inplane
+
+    def _parts(self) -> tuple[list[tuple[FieldPort, FloatArray]], FloatArray]:
+        return self._built
+
+    @property
+    def time_scale_s(self) -> float:
+        return float(self.array.transit_time_s)

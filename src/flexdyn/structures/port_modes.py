@@ -1,0 +1,345 @@
+"""Certified modes of a hub with appendages: the Wittrick-Williams count on the 6x6 assembly.
+
+For an undamped assembly (:class:`~flexdyn.structures.ports.PortAssembly`) the number of
+natural frequencies below ``omega`` is
+
+    J(omega) = sum_p J_p(omega) + N(-omega^2 M(j omega)),
+
+``J_p`` the count of port ``p``'s own modes with the hub held (its constrained modes: a
+member's clamped-clamped count plus the sign count of its end nodes, or a modal port's
+frequencies) and ``N`` the number of negative eigenvalues of the assembled 6x6 dynamic
+stiffness, i.e. the positive eigenvalues of the real symmetric dynamic mass ``M(j omega)``.
+``J`` is exact and integer-valued, so bisection on it finds *every* frequency, none
+missed and none doubled, to round-off: that is the certificate. The six rigid-body
+modes are the count at ``0+``.
+
+Residues come from a contour integral of the exact functions on a small circle about each
+frequency (no derivative, no modal expansion): the free modes' 6x6 residues of the hub
+accelerance ``M(s)^-1`` (modal gains per axis, and the hub's mode shape), and the
+constrained modes' effective masses (residues of each port's ``M_p(s)``), whose sum with
+the hub and the directly attached masses is the spacecraft's mass and inertia.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import partial
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from flexdyn.exceptions import InputError
+
+__all__ = [
+    "AssemblyModes",
+    "assembly_count",
+    "assembly_modes",
+    "certified_frequencies",
+    "constrained_count",
+]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+IntArray = NDArray[np.int64]
+
+_EPS = np.finfo(float).eps
+_CIRCLE = 32
+
+
+def _port_count(port: Any, omega: FloatArray) -> IntArray:
+    fn = getattr(port, "constrained_count", None)
+    if fn is None:
+        raise InputError(
+            f"{type(port).__name__} has no certified count of its constrained modes: "
+            "use a MembranePort, BeamPort, ModalPort or RigidPort"
+        )
+    return np.asarray(fn(omega), dtype=np.int64)
+
+
+def constrained_count(assembly: Any, omega_rad_s: ArrayLike) -> IntArray:
+    """Modes of the assembly with the hub held, below each ``omega``."""
+    w = np.asarray(omega_rad_s, dtype=float)
+    total = np.zeros(w.shape, dtype=np.int64)
+    for p in assembly.placements:
+        total = total + _port_count(p.port, w)
+    return total
+
+
+def _free_state(assembly: Any, w: FloatArray) -> tuple[IntArray, IntArray, FloatArray]:
+    """The free count, the constrained count and the signed smallest eigenvalue of ``M``
+    (``sign(det M) min |lambda|``: continuous between poles, zero at a free mode)."""
+    m = assembly.dynamic_mass(1j * w).real
+    m = 0.5 * (m + np.swapaxes(m, -1, -2))
+    with np.errstate(invalid="ignore"):
+        lam = np.linalg.eigvalsh(np.where(np.isfinite(m), m, 0.0))
+    con = constrained_count(assembly, w)
+    g = np.prod(np.sign(lam), axis=-1) * np.abs(lam).min(axis=-1)
+    return con + (lam > 0).sum(axis=-1), con, g
+
+
+def assembly_count(assembly: Any, omega_rad_s: ArrayLike) -> IntArray:
+    """Natural frequencies of the free assembly below each ``omega`` (rigid modes included)."""
+    return _free_state(assembly, np.asarray(omega_rad_s, dtype=float))[0]
+
+
+def certified_frequencies(
+    count: Callable[[FloatArray], IntArray],
+    n_first: int,
+    n_last: int,
+    omega_hint: float,
+) -> FloatArray:
+    """The ``n_first``-th to ``n_last - 1``-th eigenvalues (0-based) of a counting function.
+
+    ``count(omega)`` is the number of eigenvalues below ``omega`` (vectorised). Each is
+    bracketed by bisection on the count to ``4 eps`` relative; ``omega_hint`` sets the
+    first upper bound tried (doubled until it holds enough).
+    """
+    k = np.arange(n_first, n_last)
+    if k.size == 0:
+        return np.zeros(0)
+    hi = float(omega_hint)
+    for _ in range(200):
+        if int(count(np.array([hi]))[0]) >= n_last:
+            break
+        hi *= 2.0
+    else:
+        raise InputError(f"fewer than {n_last} modes below {hi:.3g} rad/s")
+    lo = np.zeros(k.size)
+    up = np.full(k.size, hi)
+    for _ in range(1100):
+        open_ = up - lo > 4 * _EPS * up
+        if not np.any(open_):
+            break
+        mid = 0.5 * (lo + up)
+        c = np.asarray(count(mid[open_]))
+        above = c > k[open_]
+        idx = np.flatnonzero(open_)
+        up[idx[above]] = mid[open_][above]
+        lo[idx[~above]] = mid[open_][~above]
+    return 0.5 * (lo + up)
+
+
+def _free_frequencies(assembly: Any, n_first: int, n_last: int, hint: float) -> FloatArray:
+    """Free modes ``n_first .. n_last - 1``: bisection on the count until each bracket holds
+    one mode and no pole, then regula falsi (Illinois) on the signed eigenvalue."""
+    k = np.arange(n_first, n_last)
+    if k.size == 0:
+        return np.zeros(0)
+    hi = float(hint)
+    for _ in range(200):
+        tot, con_hi, _ = _free_state(assembly, np.array([hi]))
+        if int(tot[0]) >= n_last:
+            break
+        hi *= 2.0
+    else:
+        raise InputError(f"fewer than {n_last} modes below {hi:.3g} rad/s")
+    lo, up = np.zeros(k.size), np.full(k.size, hi)
+    n_lo, n_up = np.zeros(k.size, np.int64), np.full(k.size, int(tot[0]))
+    c_lo, c_up = np.zeros(k.size, np.int64), np.full(k.size, int(con_hi[0]))
+    g_lo, g_up = np.full(k.size, np.nan), np.full(k.size, np.nan)
+    for _ in range(1100):
+        ready = (n_lo == k) & (n_up == k + 1) & (c_lo == c_up) & np.isfinite(g_lo * g_up)
+        open_ = (up - lo > 4 * _EPS * up) & ~ready
+        if not np.any(open_):
+            break
+        idx = np.flatnonzero(open_)
+        mid = 0.5 * (lo[idx] + up[idx])
+        n_mid, c_mid, g_mid = _free_state(assembly, mid)
+        above = n_mid > k[idx]
+        a, b = idx[above], idx[~above]
+        up[a], n_up[a], c_up[a], g_up[a] = mid[above], n_mid[above], c_mid[above], g_mid[above]
+        lo[b], n_lo[b], c_lo[b], g_lo[b] = mid[~above], n_mid[~above], c_mid[~above], g_mid[~above]
+    ready = (n_lo == k) & (n_up == k + 1) & (c_lo == c_up) & np.isfinite(g_lo * g_up)
+    idx = np.flatnonzero(ready & (g_lo * g_up < 0))
+    side = np.zeros(k.size, np.int64)
+    x = 0.5 * (lo + up)
+    for _ in range(100):
+        if not idx.size:
+            break
+        xn = (lo[idx] * g_up[idx] - up[idx] * g_lo[idx]) / (g_up[idx] - g_lo[idx])
+        xn = np.clip(xn, lo[idx], up[idx])
+        _, _, gn = _free_state(assembly, xn)
+        done = (np.abs(xn - x[idx]) <= 2 * _EPS * xn) | (gn == 0)
+        x[idx] = xn
+        left = np.sign(gn) == np.sign(g_lo[idx])
+        a, b = idx[left], idx[~left]
+        lo[a], g_lo[a] = xn[left], gn[left]
+        up[b], g_up[b] = xn[~left], gn[~left]
+        g_up[a[side[a] == 1]] *= 0.5  # Illinois: the end kept twice is halved
+        g_lo[b[side[b] == -1]] *= 0.5
+        side[a], side[b] = 1, -1
+        idx = idx[~done & (up[idx] - lo[idx] > 4 * _EPS * up[idx])]
+    return x
+
+
+def _circle_residue(
+    func: Callable[[ComplexArray], ComplexArray], centre: FloatArray, radius: FloatArray
+) -> ComplexArray:
+    """``(1 / 2 pi j) oint func ds`` on circles about ``j centre`` (trapezoid: spectral)."""
+    theta = 2 * np.pi * (np.arange(_CIRCLE) + 0.5) / _CIRCLE
+    ring = radius[:, None] * np.exp(1j * theta)[None, :]
+    vals = func(1j * centre[:, None] + ring)  # (k, N, 6, 6)
+    return np.asarray((vals * ring[..., None, None]).mean(axis=1))
+
+
+def _groups(omega: FloatArray) -> tuple[list[NDArray[np.int64]], FloatArray, FloatArray]:
+    """Coincident frequencies (within 1e-9 relative) grouped; each group's centre and the
+    radius of its circle: a quarter of the distance to the nearest other group (or zero)."""
+    out: list[list[int]] = []
+    for i, w in enumerate(omega):
+        if out and abs(w - omega[out[-1][-1]]) <= 1e-9 * w:
+            out[-1].append(i)
+        else:
+            out.append([i])
+    centre = np.array([omega[g].mean() for g in out]) if out else np.zeros(0)
+    radius = np.empty(centre.size)
+    for i, c in enumerate(centre):
+        others = np.abs(np.delete(centre, i) - c)
+        radius[i] = 0.25 * min(others.min() if others.size else np.inf, c)
+    return [np.asarray(g, dtype=np.int64) for g in out], centre, radius
+
+
+@dataclass(frozen=True, eq=False)
+class AssemblyModes:
+    """Certified modes of an assembly.
+
+    Attributes
+    ----------
+    kind : {"free", "constrained"}
+        Free: the spacecraft's own modes (the zeros of ``det M(s)``, the report's U-modes);
+        constrained: the hub held (the poles of ``M(s)``, C-modes).
+    omega_rad_s : ndarray, shape (n,)
+        Natural frequencies, ascending (rigid-body modes excluded).
+    count_check : ndarray of int, shape (n,)
+        The WW count just above each frequency minus the count just below: the multiplicity.
+    residues : ndarray, shape (n, 6, 6)
+        Free: ``lim (s^2 + omega^2) M(s)^-1`` (1/kg, 1/(kg m), 1/(kg m^2)): the modal gains;
+        per coincident group the group's sum is on its first member, zeros on the others.
+        Constrained: the effective masses ``lim (s^2 + omega^2) M(s) / omega^2`` in hub axes
+        at the hub's reference (kg, kg m, kg m^2).
+    port : ndarray of int, shape (n,)
+        Constrained modes: which placement each belongs to (-1 for free modes).
+    """
+
+    kind: Literal["free", "constrained"]
+    omega_rad_s: FloatArray
+    count_check: IntArray
+    residues: FloatArray
+    port: IntArray
+    total_mass: FloatArray
+    hub_mass: FloatArray
+
+    @property
+    def frequency_hz(self) -> FloatArray:
+        return np.asarray(self.omega_rad_s / (2 * np.pi))
+
+    @property
+    def certified(self) -> NDArray[np.bool_]:
+        """Each frequency brackets a jump of the exact count (always true once found)."""
+        return np.asarray(self.count_check >= 1)
+
+    @property
+    def hub_shapes(self) -> FloatArray:
+        """Free modes: the hub's six motions per mode, scaled so ``residue = phi phi^T``."""
+        out = np.zeros((self.omega_rad_s.size, 6))
+        for i, r in enumerate(self.residues):
+            lam, vec = np.linalg.eigh(0.5 * (r + r.T))
+            j = int(np.argmax(np.abs(lam)))
+            v = vec[:, j] * np.sqrt(abs(lam[j]))
+            out[i] = v * (1.0 if v[np.argmax(np.abs(v))] >= 0 else -1.0)
+        return out
+
+    @property
+    def effective_mass(self) -> FloatArray:
+        """Per mode and axis: the diagonal of each residue (the modal gains of free modes)."""
+        return np.asarray(np.diagonal(self.residues, axis1=1, axis2=2))
+
+    @property
+    def effective_mass_residual(self) -> FloatArray:
+        """Constrained modes: the 6 axes' total minus the hub and every kept mode.
+
+        What is left is the directly attached mass (moving with the hub at any frequency)
+        plus the modes not kept; with all modes it tends to the direct mass alone.
+        """
+        return np.asarray(np.diagonal(self.total_mass - self.hub_mass - self.residues.sum(axis=0)))
+
+
+def _hub_scale(assembly: Any) -> float:
+    scales = [float(getattr(p.port, "time_scale_s", 0.0) or 0.0) for p in assembly.placements]
+    scales = [s for s in scales if s > 0]
+    return min(scales) if scales else 1.0
+
+
+def assembly_modes(
+    assembly: Any,
+    n_modes: int,
+    *,
+    kind: Literal["free", "constrained"] = "free",
+) -> AssemblyModes:
+    """The lowest ``n_modes`` certified natural frequencies of an undamped assembly.
+
+    Parameters
+    ----------
+    assembly : PortAssembly
+        Every port must be undamped and give its constrained count (membrane, beam, modal
+        or rigid ports).
+    n_modes : int
+        Elastic modes wanted (the six rigid-body modes of the free assembly are not counted).
+    kind : {"free", "constrained"}
+        The free spacecraft, or the hub held.
+
+    Returns
+    -------
+    AssemblyModes
+    """
+    if not (isinstance(n_modes, int | np.integer) and n_modes >= 0):
+        raise InputError(f"n_modes must be a whole number >= 0, got {n_modes!r}")
+    for p in assembly.placements:
+        if not getattr(p.port, "undamped", True):
+            raise InputError(
+                f"placement {p.name or type(p.port).__name__}: damped ports have complex "
+                "modes; the Wittrick-Williams count needs an undamped assembly"
+            )
+    hint = np.pi / _hub_scale(assembly)
+    total = assembly.rigid_mass
+    if kind == "free":
+        base = int(assembly_count(assembly, np.array([1e-9 * hint]))[0])
+        omega = _free_frequencies(assembly, base, base + n_modes, hint)
+        resid = np.zeros((omega.size, 6, 6))
+        if omega.size:
+            groups, centre, rad = _groups(omega)
+
+            def acc(s: ComplexArray) -> ComplexArray:
+                return np.asarray(np.linalg.inv(assembly.dynamic_mass(s)))
+
+            res = (_circle_residue(acc, centre, rad) * (2j * centre)[:, None, None]).real
+            for g, r in zip(groups, res, strict=True):  # a group's sum on its first member
+                resid[g[0]] = r
+        ports = np.full(omega.size, -1, dtype=np.int64)
+        check = _multiplicity(lambda w: assembly_count(assembly, w), omega)
+        return AssemblyModes("free", omega, check, resid, ports, total, assembly.hub)
+    if kind != "constrained":
+        raise InputError(f"kind must be 'free' or 'constrained', got {kind!r}")
+    omega = certified_frequencies(lambda w: constrained_count(assembly, w), 0, n_modes, hint)
+    owner = np.full(omega.size, -1, dtype=np.int64)
+    resid = np.zeros((omega.size, 6, 6))
+    groups, centre, rad = _groups(omega)
+    first = np.array([g[0] for g in groups], dtype=np.int64)
+    for ip, p in enumerate(assembly.placements):
+        own = _multiplicity(partial(_port_count, p.port), centre)
+        mine = np.flatnonzero(own > 0)
+        if not mine.size:
+            continue
+        owner[np.concatenate([groups[i] for i in mine])] = ip
+        res = _circle_residue(p.dynamic_mass, centre[mine], rad[mine])
+        resid[first[mine]] += (2j * res / centre[mine][:, None, None]).real
+    check = _multiplicity(lambda w: constrained_count(assembly, w), omega)
+    return AssemblyModes("constrained", omega, check, resid, owner, total, assembly.hub)
+
+
+def _multiplicity(count: Callable[[FloatArray], IntArray], omega: FloatArray) -> IntArray:
+    if omega.size == 0:
+        return np.zeros(0, dtype=np.int64)
+    return np.asarray(count(omega * (1 + 1e-10)) - count(omega * (1 - 1e-10)), dtype=np.int64)
