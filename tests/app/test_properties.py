@@ -128,7 +128,11 @@ OPTIONS = [
 #: get a tenth of the examples.
 DESIGN_OPTIONS = [
     (["design-filter", "--json", "--times", "80", "--dispersions", "0"], "--maxiter", "maxiter"),
-    (["design-filter", "--json", "--times", "80", "--maxiter", "1"], "--dispersions", "dispersions"),
+    (
+        ["design-filter", "--json", "--times", "80", "--maxiter", "1"],
+        "--dispersions",
+        "dispersions",
+    ),
     (["design-filter", "--json", "--dispersions", "0", "--maxiter", "1"], "--times", "times"),
 ]
 SLOW = settings(
@@ -354,7 +358,11 @@ def test_unit_strings(text):
 
 # ---------------------------------------------------------------- the same, many more examples
 @FAST
-@given(shell=st.one_of(st.sampled_from(["bash", "zsh", "fish", "tcsh", "", "BASH"]), st.text(max_size=12)))
+@given(
+    shell=st.one_of(
+        st.sampled_from(["bash", "zsh", "fish", "tcsh", "", "BASH"]), st.text(max_size=12)
+    )
+)
 def test_completion_shell_argument(shell):
     assert_contract(["completion", shell], "shell", shell)
     code, out, _ = run(["completion", shell])

@@ -127,12 +127,16 @@ def test_a_mode_table_per_time_is_matched_across_times(tmp_path):
     )
     (tmp_path / "t100.csv").write_text(swapped.to_csv())
     (tmp_path / "booster_t80_modes.csv").write_text((folder / "booster_t80_modes.csv").read_text())
-    text = (folder / "booster_flight.toml").read_text().replace(
-        "[flight]\ntimes", '[flight]\nmodes_csv = ["t80.csv", "t80.csv", "t100.csv"]\ntimes'
+    text = (
+        (folder / "booster_flight.toml")
+        .read_text()
+        .replace(
+            "[flight]\ntimes", '[flight]\nmodes_csv = ["t80.csv", "t80.csv", "t100.csv"]\ntimes'
+        )
     )
-    text = text.replace(
-        '["5.6 rad/s", "13.1 rad/s"]]', '["13.1 rad/s", "5.6 rad/s"]]'
-    ).replace('["2.1e5 kg", "2.4e5 kg"]]', '["2.4e5 kg", "2.1e5 kg"]]')
+    text = text.replace('["5.6 rad/s", "13.1 rad/s"]]', '["13.1 rad/s", "5.6 rad/s"]]').replace(
+        '["2.1e5 kg", "2.4e5 kg"]]', '["2.4e5 kg", "2.1e5 kg"]]'
+    )
     (tmp_path / "v.toml").write_text(text)
     launch = load_vehicle(tmp_path / "v.toml").launch
     pts, mac = launch.schedule.matched

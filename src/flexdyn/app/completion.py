@@ -51,9 +51,12 @@ def completion_script(parser: argparse.ArgumentParser, shell: str) -> str:
         return _fish(prog, parser, commands)
     script = _bash(prog, parser, commands)
     if shell == "zsh":
-        head = f"# {prog} completion for zsh: add  eval \"$({prog} completion zsh)\"  to ~/.zshrc\n"
+        head = f'# {prog} completion for zsh: add  eval "$({prog} completion zsh)"  to ~/.zshrc\n'
         return head + "autoload -U +X bashcompinit && bashcompinit\n" + script
-    return f"# {prog} completion for bash: add  eval \"$({prog} completion bash)\"  to ~/.bashrc\n" + script
+    return (
+        f'# {prog} completion for bash: add  eval "$({prog} completion bash)"  to ~/.bashrc\n'
+        + script
+    )
 
 
 def _bash(
@@ -82,7 +85,7 @@ def _bash(
             '    cur="${COMP_WORDS[COMP_CWORD]}"',
             '    prev="${COMP_WORDS[COMP_CWORD-1]}"',
             '    cmd="${COMP_WORDS[1]}"',
-            "    if [ \"$COMP_CWORD\" -eq 1 ]; then",
+            '    if [ "$COMP_CWORD" -eq 1 ]; then',
             f'        COMPREPLY=( $(compgen -W {shlex.quote(top)} -- "$cur") ); return',
             "    fi",
             '    case "$cmd $prev" in',

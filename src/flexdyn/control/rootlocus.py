@@ -131,8 +131,11 @@ class RootLocus(Displayable):
 
     def _summary(self) -> str:
         unstable = self.first_unstable_gain()
-        onset = "stable throughout" if not np.isfinite(unstable) else (
-            f"first unstable at gain x{unstable:.4g}")
+        onset = (
+            "stable throughout"
+            if not np.isfinite(unstable)
+            else (f"first unstable at gain x{unstable:.4g}")
+        )
         return (
             f"{len(self.labels)} branches over {self.gains.size} gains"
             f" x{self.gains[0]:g}..x{self.gains[-1]:g}; {onset}"
@@ -314,9 +317,7 @@ def _track(eig: ComplexArray) -> ComplexArray:
     return np.take_along_axis(eig, idx, axis=1)
 
 
-def _move_ratio(
-    e0: ComplexArray, e1: ComplexArray, fraction: float, scale: float
-) -> FloatArray:
+def _move_ratio(e0: ComplexArray, e1: ComplexArray, fraction: float, scale: float) -> FloatArray:
     """For each interval, how many times too far its roots move to be tracked safely.
 
     A root may move at most ``fraction`` of its distance to the nearest other root

@@ -385,8 +385,9 @@ class GroupedTable(Displayable):
         )
 
     def _table(self) -> dict[str, object]:
-        g, lv = np.meshgrid(np.arange(len(self.groups)), np.arange(self.levels_percent.size),
-                            indexing="ij")
+        g, lv = np.meshgrid(
+            np.arange(len(self.groups)), np.arange(self.levels_percent.size), indexing="ij"
+        )
         table: dict[str, object] = {
             "group": [self.groups[k].label for k in g.ravel()],
             "level_percent": self.levels_percent[lv.ravel()],

@@ -359,7 +359,11 @@ def simulate(
     theta_ring = [0.0] * (sens_whole + 2)
     n_acc, n_th = len(acc_ring), len(theta_ring)
     c_theta, c_acc, d_acc = c[0], c[1], float(d[1])
-    gain_s, kbar, g_milli = params.sensor_gain, settings.ground_gain_bits_per_mg, settings.g_milli_m_s2
+    gain_s, kbar, g_milli = (
+        params.sensor_gain,
+        settings.ground_gain_bits_per_mg,
+        settings.g_milli_m_s2,
+    )
     u_max = params.pwm_max_bits
     kt_avg = params.wheel_gain_nm_per_v * params.pwm_gain_v_per_bit
     tq_on = params.wheel_gain_nm_per_v * volt_max

@@ -197,7 +197,12 @@ class ModalPlant:
         one_minus = (-np.expm1(-sig * h) - sig * e_s + 2.0 * np.exp(-sig * h) * half * half).real
         for j in range(self.n_modes):
             r = 2 + 2 * j
-            phi[r, r], phi[r, r + 1], phi[r + 1, r], phi[r + 1, r + 1] = p11[j], p12[j], p21[j], p22[j]
+            phi[r, r], phi[r, r + 1], phi[r + 1, r], phi[r + 1, r + 1] = (
+                p11[j],
+                p12[j],
+                p21[j],
+                p22[j],
+            )
             b2 = self.gain_k[j] / i
             gam[r], gam[r + 1] = b2 * one_minus[j] / (w[j] * w[j]), b2 * p12[j]
         return phi, gam

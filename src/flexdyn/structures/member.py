@@ -225,7 +225,7 @@ def _segment(fld: Field, s: ComplexArray, h: float) -> tuple[Array, Array, Array
     tdd, tdf = t[:, :n, :n], t[:, :n, n : 2 * n]
     tfd, tff = t[:, n : 2 * n, :n], t[:, n : 2 * n, n : 2 * n]
     tdp, tfp = t[:, :n, 2 * n :], t[:, n : 2 * n, 2 * n :]
-    inv = np.linalg.inv(tdf)
+    inv = _inverse(tdf)
     d = np.empty((s.size, 2 * n, 2 * n), dtype=t.dtype)
     d[:, :n, :n] = inv @ tdd
     d[:, :n, n:] = -inv
@@ -236,11 +236,26 @@ def _segment(fld: Field, s: ComplexArray, h: float) -> tuple[Array, Array, Array
     return d, q[:, :, :m], q[:, :, m:]
 
 
+def _inverse(p: Array) -> Array:
+    """Batched inverse; 1x1 and 2x2 by formula, so an exactly singular one gives inf/nan
+    for that point alone (the caller moves it off the eigenvalue)."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        if p.shape[-1] == 1:
+            return np.asarray(1.0 / p)
+        if p.shape[-1] == 2:
+            det = p[..., 0, 0] * p[..., 1, 1] - p[..., 0, 1] * p[..., 1, 0]
+            adj = np.empty_like(p)
+            adj[..., 0, 0], adj[..., 1, 1] = p[..., 1, 1], p[..., 0, 0]
+            adj[..., 0, 1], adj[..., 1, 0] = -p[..., 0, 1], -p[..., 1, 0]
+            return np.asarray(adj / det[..., None, None])
+    return np.asarray(np.linalg.inv(p))
+
+
 def _join(d: Array, ql: Array, qr: Array, n: int) -> tuple[Array, Array, Array]:
     """Two identical pieces joined; returns ``D'``, the joined load, and the pivot."""
     daa, dab, dba, dbb = d[:, :n, :n], d[:, :n, n:], d[:, n:, :n], d[:, n:, n:]
     piv = dbb + daa
-    pinv = np.linalg.inv(piv)
+    pinv = _inverse(piv)
     out = np.empty_like(d)
     out[:, :n, :n] = daa - dab @ pinv @ dba
     out[:, :n, n:] = -dab @ pinv @ dab
@@ -262,6 +277,23 @@ def _negatives(piv: Array) -> IntArray:
         tr = p[..., 0, 0] + p[..., 1, 1]
         return np.asarray(np.where(det < 0, 1, np.where(tr < 0, 2, 0)), dtype=np.int64)
     return np.asarray((np.linalg.eigvalsh(p) < 0).sum(axis=-1), dtype=np.int64)
+
+
+def _whole(fld: Field, s: ComplexArray, k: int) -> tuple[Array, Array, IntArray]:
+    """The member from ``2^k`` segments: ``D``, ``Q`` and the clamped-clamped count."""
+    n, m = fld.n, fld.m
+    h = fld.length_m / 2.0**k
+    d, q1, q2 = _segment(fld, s, h)
+    count = np.zeros(s.size, dtype=np.int64)
+    with np.errstate(invalid="ignore", over="ignore"):
+        for _ in range(k):  # both load columns (Q1, Q2) joined in one pass
+            d, qn, piv = _join(
+                d, np.concatenate([q1, q2], -1), np.concatenate([q1 + h * q2, q2], -1), n
+            )
+            q1, q2 = qn[..., :m], qn[..., m:]
+            count = 2 * count + _negatives(piv)
+            h = 2 * h
+    return d, q1, count
 
 
 def member_matrices(fld: Field, s: ArrayLike) -> MemberMatrices:
@@ -289,29 +321,23 @@ def member_matrices(fld: Field, s: ArrayLike) -> MemberMatrices:
     sv = np.asarray(s, dtype=complex)
     flat = sv.reshape(-1)
     n, m = fld.n, fld.m
+    if not np.all(np.isfinite(flat)):
+        raise InputError("s must be finite")
     real = not np.any((flat**2).imag)
     kind = float if real else complex
     d_out = np.zeros((flat.size, 2 * n, 2 * n), dtype=kind)
     q_out = np.zeros((flat.size, 2 * n, m), dtype=kind)
     c_out = np.zeros(flat.size, dtype=np.int64)
-    if not np.all(np.isfinite(flat)):
-        raise InputError("s must be finite")
     kappa = fld.wavenumber(flat) * fld.length_m
     doublings = np.maximum(0, np.ceil(np.log2(np.maximum(kappa, 1e-300) / SEGMENT_WAVENUMBER)))
     doublings = doublings.astype(np.int64)
     for k in np.unique(doublings):
         pick = np.flatnonzero(doublings == k)
-        h = fld.length_m / 2.0 ** int(k)
-        d, q1, q2 = _segment(fld, flat[pick], h)
-        count = np.zeros(pick.size, dtype=np.int64)
-        for _ in range(int(k)):  # both load columns (Q1, Q2) joined in one pass
-            d, qn, piv = _join(
-                d, np.concatenate([q1, q2], -1), np.concatenate([q1 + h * q2, q2], -1), n
-            )
-            q1, q2 = qn[..., :m], qn[..., m:]
-            count = 2 * count + _negatives(piv)
-            h = 2 * h
-        d_out[pick], q_out[pick], c_out[pick] = d, q1, count
+        d, q, count = _whole(fld, flat[pick], int(k))
+        bad = ~(np.isfinite(d).all(axis=(-1, -2)) & np.isfinite(q).all(axis=(-1, -2)))
+        if np.any(bad):  # a point exactly on a sub-member's eigenvalue: step off it
+            d[bad], q[bad], count[bad] = _whole(fld, flat[pick][bad] * (1 + 2.0**-40), int(k))
+        d_out[pick], q_out[pick], c_out[pick] = d, q, count
     return MemberMatrices(
         d_out.reshape(*sv.shape, 2 * n, 2 * n),
         q_out.reshape(*sv.shape, 2 * n, m),

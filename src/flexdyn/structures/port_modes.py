@@ -70,10 +70,14 @@ def constrained_count(assembly: Any, omega_rad_s: ArrayLike) -> IntArray:
 def _free_state(assembly: Any, w: FloatArray) -> tuple[IntArray, IntArray, FloatArray]:
     """The free count, the constrained count and the signed smallest eigenvalue of ``M``
     (``sign(det M) min |lambda|``: continuous between poles, zero at a free mode)."""
-    m = assembly.dynamic_mass(1j * w).real
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        m = assembly.dynamic_mass(1j * w).real
+        bad = ~np.isfinite(m).all(axis=(-1, -2))
+        if np.any(bad):  # exactly on a port's pole: step off it (the count is flat there)
+            w = np.where(bad, w * (1 + 2.0**-40), w)
+            m = assembly.dynamic_mass(1j * w).real
     m = 0.5 * (m + np.swapaxes(m, -1, -2))
-    with np.errstate(invalid="ignore"):
-        lam = np.linalg.eigvalsh(np.where(np.isfinite(m), m, 0.0))
+    lam = np.linalg.eigvalsh(m)
     con = constrained_count(assembly, w)
     g = np.prod(np.sign(lam), axis=-1) * np.abs(lam).min(axis=-1)
     return con + (lam > 0).sum(axis=-1), con, g
