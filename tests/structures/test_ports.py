@@ -187,3 +187,34 @@ def test_a_nastran_run_is_a_modal_port_with_the_runs_own_rigid_mass():
     # Bessel's inequality: ten of the 66 free modes carry less than the whole mass
     eff = port.participation[:, 2] ** 2 / port.modal_mass
     assert 0 < eff.sum() < port.rigid_mass[2, 2]
+
+
+def test_a_modal_model_with_every_mode_is_its_lumped_cantilever():
+    from flexdyn.structures.modal import ModalModel
+    from flexdyn.structures.ports import modal_port_from_model
+
+    rng = np.random.default_rng(5)
+    n = 6
+    x = np.linspace(0.5, 3.0, n)
+    m = rng.uniform(0.5, 2.0, n)
+    a = rng.normal(size=(n, n))
+    k = a @ a.T + n * np.eye(n)  # any stiffness on the lumped deflections
+    from scipy.linalg import eigh
+
+    w2, phi = eigh(k, np.diag(m))
+    model = ModalModel.from_arrays(
+        x, shapes=phi, slopes=np.zeros_like(phi), omega_rad_s=np.sqrt(w2)
+    )
+    port = modal_port_from_model(model, m)
+    # the same cantilever as FE matrices: lumped masses riding on the base's rigid motion
+    d = np.zeros((n, 6))
+    d[:, 2], d[:, 4] = 1.0, -x
+    s = np.array([0.4j, 1.7 + 0.3j])
+    for sv in s:
+        z = k + sv**2 * np.diag(m)
+        resp = -np.linalg.solve(z, np.diag(m) @ d)  # relative deflection per s^2 rho
+        ref = (d.T @ np.diag(m) @ (d + sv**2 * resp))[[2, 4]][:, [2, 4]]
+        np.testing.assert_allclose(port.dynamic_mass(sv)[[2, 4]][:, [2, 4]], ref, rtol=1e-10)
+    np.testing.assert_allclose(port.dynamic_mass(0.0), port.rigid_mass, atol=1e-12)
+    with pytest.raises(InputError, match="station_mass_kg"):
+        modal_port_from_model(model, m[:-1])

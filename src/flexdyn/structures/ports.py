@@ -24,9 +24,8 @@ whole spacecraft's dynamic mass, and its inverse, the transfer from hub forces
 and torques to hub accelerations; with rigid and modal ports only, also as an
 exact python-control ``StateSpace`` (:meth:`PortAssembly.state_space`).
 
-Still to come (issue 12): the exact beam ports (Euler-Bernoulli, Timoshenko) and the
-membrane's transverse motion; certified modes of the assembly; rational reductions;
-the three-axis loop.
+The exact beam and membrane ports are in :mod:`flexdyn.structures.member_ports`, the
+certified modes of an assembly in :mod:`flexdyn.structures.port_modes`.
 """
 
 from __future__ import annotations
@@ -47,6 +46,7 @@ __all__ = [
     "PortAssembly",
     "RigidPort",
     "TwistPort",
+    "modal_port_from_model",
     "modal_port_from_run",
     "placement_map",
     "spatial_inertia",
@@ -270,6 +270,64 @@ class ModalPort:
             self.rigid_mass
             - np.einsum("ja,jb,j->ab", self.participation, self.participation, 1 / self.modal_mass)
         )
+
+
+def modal_port_from_model(
+    model: Any,
+    station_mass_kg: ArrayLike,
+    *,
+    plane: str = "xz",
+    rotary_inertia_kg_m2: ArrayLike | None = None,
+) -> ModalPort:
+    """A :class:`ModalPort` from a :class:`~flexdyn.structures.modal.ModalModel` of a cantilever.
+
+    The model's stations are the port's ``x`` (the attachment at ``x = 0``); its modes
+    deflect along ``z`` (``plane="xz"``) or ``y`` (``"xy"``). ``station_mass_kg`` lumps the
+    appendage's mass at the stations (and ``rotary_inertia_kg_m2`` its section inertia),
+    so that ``M0`` is the whole appendage's rigid mass (the static limit exact whatever
+    modes are kept) and ``G_j = sum_i m_i phi_ij D_i`` its participations. Generalised
+    masses are the model's where it has them, ``sum m phi^2`` otherwise.
+    """
+    x = np.asarray(model.x_m, dtype=float)
+    m = np.asarray(station_mass_kg, dtype=float).reshape(-1)
+    if m.shape != x.shape or np.any(m < 0) or not np.all(np.isfinite(m)):
+        raise InputError(f"station_mass_kg: {x.size} finite masses >= 0 needed (one per station)")
+    j = (
+        np.zeros_like(m)
+        if rotary_inertia_kg_m2 is None
+        else np.asarray(rotary_inertia_kg_m2, dtype=float).reshape(-1)
+    )
+    if j.shape != x.shape or np.any(j < 0):
+        raise InputError(f"rotary_inertia_kg_m2: {x.size} values >= 0 needed")
+    if model.omega_rad_s is None:
+        raise InputError("the modal model has no frequencies (omega_rad_s)")
+    if plane not in ("xz", "xy"):
+        raise InputError(f"plane must be 'xz' or 'xy', got {plane!r}")
+    trans = np.zeros((x.size, 6))
+    rot = np.zeros((x.size, 6))
+    if plane == "xz":  # w along z: rigid w = a_z - x alpha_y; the section turns by alpha_y
+        trans[:, 2], trans[:, 4], rot[:, 4] = 1.0, -x, 1.0
+        theta = np.asarray(model.slopes, dtype=float)  # sigma = -dw/dx = rotation about y
+    else:  # v along y: rigid v = a_y + x alpha_z; the section turns by alpha_z = dv/dx
+        trans[:, 1], trans[:, 5], rot[:, 5] = 1.0, x, 1.0
+        theta = -np.asarray(model.slopes, dtype=float)
+    phi = np.asarray(model.shapes, dtype=float)
+    g = phi.T @ (m[:, None] * trans) + theta.T @ (j[:, None] * rot)
+    mm = (
+        np.asarray(model.generalized_mass_kg, dtype=float)
+        if model.generalized_mass_kg is not None
+        else (m[:, None] * phi**2 + j[:, None] * theta**2).sum(axis=0)
+    )
+    m0 = sum(
+        (
+            spatial_inertia(float(mi), [float(xi), 0.0, 0.0], np.zeros((3, 3)))
+            for mi, xi in zip(m, x, strict=True)
+        ),
+        np.zeros((6, 6)),
+    )
+    m0 = m0 + np.einsum("i,ia,ib->ab", j, rot, rot)
+    zeta = model.damping_ratio if model.damping_ratio is not None else np.zeros(mm.size)
+    return ModalPort(m0, g, mm, np.asarray(model.omega_rad_s, dtype=float), zeta)
 
 
 def modal_port_from_run(
