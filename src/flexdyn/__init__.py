@@ -20,7 +20,9 @@ Structures
     ``ModeSet``, ``NastranRun``, ``NastranImport``, ``ImportedMode``,
     ``UNIT_SYSTEMS``, ``read_nastran``, ``import_nastran``, ``list_nastran_modes``;
     six-degree-of-freedom appendage ports: ``RigidPort``, ``ModalPort``, ``TwistPort``,
-    ``Placement``, ``PortAssembly``, ``spatial_inertia``, ``modal_port_from_run``
+    ``BeamPort``, ``MembranePort``, ``Placement``, ``PortAssembly``, ``spatial_inertia``,
+    ``modal_port_from_run``, ``modal_port_from_model``; their certified modes and FE check:
+    ``assembly_modes``, ``AssemblyModes``, ``assembly_fe``, ``AssemblyFE``
 Sensing
     ``Blender``, ``ProcessingFunctions``, ``accelerometer_matrix``,
     ``gyro_processing``, ``processing_functions``, ``slope_matrix``,
@@ -47,7 +49,9 @@ Control
     ``flight_cases``, ``BendingFilter``, ``FilterSection``, ``LoopCase``,
     ``design_filter``, ``design_flight_filter``, ``FilterDesign``,
     ``compare_blending_filtering``, ``BlendingComparison``, ``DigitalLoop``,
-    ``batch_flight_margins``, ``BatchMargins``
+    ``batch_flight_margins``, ``BatchMargins``; the six-DOF spacecraft: ``exact_frd``,
+    ``modal_truncation``, ``vector_fit``, ``truncation_errors``, ``RationalModel``,
+    ``ThreeAxisLoop``, ``ThreeAxisPoles``, ``study_spacecraft``, ``SpacecraftStudy``
 Time domain
     ``ExtractionComparison``, ``compare_extraction``, ``ModalPlant``,
     ``SimulationResult``, ``SimulationSettings``, ``simulate``, ``Experiment``,
@@ -75,6 +79,22 @@ from flexdyn._version import __version__
 #: (and the command line's ``--help`` and ``--version``) do not pay for python-control
 #: and SciPy's signal module until an analysis needs them.
 _WHERE = {
+    "SpacecraftStudy": "flexdyn.control.spacecraft_study",
+    "study_spacecraft": "flexdyn.control.spacecraft_study",
+    "BeamPort": "flexdyn.structures.member_ports",
+    "MembranePort": "flexdyn.structures.member_ports",
+    "AssemblyModes": "flexdyn.structures.port_modes",
+    "assembly_modes": "flexdyn.structures.port_modes",
+    "AssemblyFE": "flexdyn.structures.port_fe",
+    "assembly_fe": "flexdyn.structures.port_fe",
+    "modal_port_from_model": "flexdyn.structures.ports",
+    "RationalModel": "flexdyn.control.rational",
+    "exact_frd": "flexdyn.control.rational",
+    "modal_truncation": "flexdyn.control.rational",
+    "vector_fit": "flexdyn.control.rational",
+    "truncation_errors": "flexdyn.control.rational",
+    "ThreeAxisLoop": "flexdyn.control.attitude3",
+    "ThreeAxisPoles": "flexdyn.control.attitude3",
     "modal_port_from_run": "flexdyn.structures.ports",
     "ModalPort": "flexdyn.structures.ports",
     "Placement": "flexdyn.structures.ports",
@@ -227,6 +247,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
     from flexdyn.app.study_file import load_study
     from flexdyn.app.vehicle import EMBEDDED_VEHICLES, Vehicle, load_vehicle
     from flexdyn.control.attitude import AttitudeLoop, AttitudeParameters, LoopPoles
+    from flexdyn.control.attitude3 import ThreeAxisLoop, ThreeAxisPoles
     from flexdyn.control.autopilot import PitchLoop, PitchLoopParameters
     from flexdyn.control.bending_stability import (
         BatchStability,
@@ -288,7 +309,15 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         track_modes,
     )
     from flexdyn.control.passive import DamperStudy, damper_study
+    from flexdyn.control.rational import (
+        RationalModel,
+        exact_frd,
+        modal_truncation,
+        truncation_errors,
+        vector_fit,
+    )
     from flexdyn.control.rootlocus import BranchCrossing, RootLocus, root_locus
+    from flexdyn.control.spacecraft_study import SpacecraftStudy, study_spacecraft
     from flexdyn.exceptions import (
         ContourError,
         ConvergenceError,
@@ -333,18 +362,22 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
     from flexdyn.structures.beam import Beam, LumpedMass, Spring
     from flexdyn.structures.beam_modes import BeamModes
     from flexdyn.structures.description import SpacecraftDescription
+    from flexdyn.structures.member_ports import BeamPort, MembranePort
     from flexdyn.structures.membrane import CASES, MembraneArray
     from flexdyn.structures.modal import ModalModel
     from flexdyn.structures.modes import ModeSet
     from flexdyn.structures.nastran import import_nastran, list_nastran_modes, read_nastran
     from flexdyn.structures.nastran_result import ImportedMode, NastranImport
     from flexdyn.structures.nastran_run import UNIT_SYSTEMS, NastranRun
+    from flexdyn.structures.port_fe import AssemblyFE, assembly_fe
+    from flexdyn.structures.port_modes import AssemblyModes, assembly_modes
     from flexdyn.structures.ports import (
         ModalPort,
         Placement,
         PortAssembly,
         RigidPort,
         TwistPort,
+        modal_port_from_model,
         modal_port_from_run,
         spatial_inertia,
     )
@@ -377,12 +410,15 @@ __all__ = [
     "Accelerometer",
     "Aerodynamics",
     "Appendage",
+    "AssemblyFE",
+    "AssemblyModes",
     "AttitudeLoop",
     "AttitudeParameters",
     "BatchMargins",
     "BatchStability",
     "Beam",
     "BeamModes",
+    "BeamPort",
     "BendingBranch",
     "BendingFilter",
     "BiasResult",
@@ -424,6 +460,7 @@ __all__ = [
     "LumpedMass",
     "Margins",
     "MembraneArray",
+    "MembranePort",
     "ModalModel",
     "ModalPlant",
     "ModalPort",
@@ -443,6 +480,7 @@ __all__ = [
     "PlacementResult",
     "PortAssembly",
     "ProcessingFunctions",
+    "RationalModel",
     "RhpCount",
     "RigidPort",
     "RootLocus",
@@ -455,6 +493,7 @@ __all__ = [
     "SloshTank",
     "Spacecraft",
     "SpacecraftDescription",
+    "SpacecraftStudy",
     "Spring",
     "StabilityRequirements",
     "StabilityVerdict",
@@ -462,11 +501,15 @@ __all__ = [
     "SustainedOscillation",
     "SweepResult",
     "SweepSummary",
+    "ThreeAxisLoop",
+    "ThreeAxisPoles",
     "TwistPort",
     "Vehicle",
     "WorstCase",
     "__version__",
     "accelerometer_matrix",
+    "assembly_fe",
+    "assembly_modes",
     "assess_stability",
     "batch_flight_margins",
     "batch_stability",
@@ -482,6 +525,7 @@ __all__ = [
     "disk_margin",
     "disperse",
     "error_coefficients",
+    "exact_frd",
     "flight_cases",
     "flight_stability",
     "frequency_grid",
@@ -496,7 +540,9 @@ __all__ = [
     "load_vehicle",
     "loop_margins",
     "mac_matrix",
+    "modal_port_from_model",
     "modal_port_from_run",
+    "modal_truncation",
     "monte_carlo",
     "one_mode_comparison",
     "parse_slope_errors",
@@ -514,7 +560,10 @@ __all__ = [
     "slope_groups",
     "slope_matrix",
     "spatial_inertia",
+    "study_spacecraft",
     "summarize",
     "track_modes",
+    "truncation_errors",
+    "vector_fit",
     "worst_case",
 ]

@@ -339,6 +339,33 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run="commands_spacecraft:_cmd_array_modes")
 
     p = sub.add_parser(
+        "spacecraft",
+        help="six-DOF spacecraft: certified modes, effective masses, rational fit, 3-axis loop",
+        epilog="example: flexdyn spacecraft --modes 12 --fit 8 --loop --json",
+    )
+    p.add_argument(
+        "vehicle",
+        nargs="?",
+        help="vehicle file with [hub] and [[appendage]] (default: Hermes 3-axis)",
+    )
+    p.add_argument(
+        "--modes", type=count(1, 2000), default=10, help="modes of each kind (default 10)"
+    )
+    p.add_argument(
+        "--axes", default="roll,pitch,yaw", help="fit and loop axes, e.g. roll,pitch,yaw (default)"
+    )
+    p.add_argument("--fit", type=count(1, 500), metavar="ORDER", help="a reduced rational model")
+    p.add_argument(
+        "--fit-method",
+        choices=["modal", "vector-fitting"],
+        default="modal",
+        help="modal truncation with static correction (default) or vector fitting",
+    )
+    p.add_argument("--loop", action="store_true", help="close the three-axis attitude loop")
+    _common(p, plot=True)
+    p.set_defaults(run="commands_assembly:_cmd_spacecraft")
+
+    p = sub.add_parser(
         "modify",
         help="acceleration feedback: modified modes versus gain, with or without delay",
         epilog="example: flexdyn modify --gain -88.96:88.96:41 --delay 1 --json",

@@ -25,12 +25,14 @@ from flexdyn import (
     ModalModel,
     NastranImport,
     PitchLoopParameters,
+    PortAssembly,
     SpacecraftDescription,
 )
 from flexdyn.app.files import parse_toml, read_text
 from flexdyn.app.settings_spec import SETTING_RANGES, SETTINGS
 from flexdyn.app.tracked import refuse_unread, track
 from flexdyn.app.units import parse_stations, quantity_to_si
+from flexdyn.app.vehicle_appendages import _AppendageReader
 from flexdyn.app.vehicle_flight import _FlightReader
 from flexdyn.app.vehicle_nastran import _NastranReader
 from flexdyn.app.vehicle_structures import _StructureReaders
@@ -58,10 +60,11 @@ ANALYSES = (
     "simulation",
     "sweeps",
     "flight",
+    "spacecraft",
 )
 
 #: Names of the vehicles shipped inside the package (``flexdyn/data``).
-EMBEDDED_VEHICLES = ("booster", "saturn_class", "hermes", "booster_flight")
+EMBEDDED_VEHICLES = ("booster", "saturn_class", "hermes", "booster_flight", "hermes_3axis")
 
 SENSOR_KINDS = ("attitude", "rate", "accel")
 
@@ -100,6 +103,9 @@ class Vehicle:
         The Nastran run the modes were imported from (``[structure] nastran_op2``).
     launch : LaunchVehicle or None
         The vehicle across its flight (``[flight]``): schedule and control law.
+    assembly : PortAssembly or None
+        The six-DOF spacecraft (``[structure] type = "spacecraft"``, ``[hub]`` and
+        ``[[appendage]]``).
     settings : mapping
         Per-analysis settings from ``[settings.<analysis>]`` (validated, SI).
     attitude : AttitudeParameters or None
@@ -128,6 +134,7 @@ class Vehicle:
     arrays: SpacecraftDescription | None = None
     nastran: NastranImport | None = None
     launch: LaunchVehicle | None = None
+    assembly: PortAssembly | None = None
     settings: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     attitude: AttitudeParameters | None = None
     simulation: Mapping[str, Any] = field(default_factory=dict)
@@ -232,7 +239,7 @@ def load_vehicle(path: str | os.PathLike[str] | None = None) -> Vehicle:
     return vehicle
 
 
-class _Reader(_StructureReaders, _NastranReader, _FlightReader):
+class _Reader(_StructureReaders, _NastranReader, _FlightReader, _AppendageReader):
     """Reads one file's tables, naming ``file: [table] key`` in every error."""
 
     def __init__(self, label: str, folder: Path) -> None:
@@ -330,6 +337,8 @@ class _Reader(_StructureReaders, _NastranReader, _FlightReader):
             "attitude",
             "simulation",
             "flight",
+            "hub",
+            "appendage",
         }
         for key in doc:
             if key not in known:
@@ -350,6 +359,16 @@ class _Reader(_StructureReaders, _NastranReader, _FlightReader):
             )
         settings = self.settings(self.table(doc, "settings", required=False))
         st = self.table(doc, "structure")
+        if st.get("type") == "spacecraft":
+            return Vehicle(
+                **self.spacecraft6_vehicle(doc, head, name, analyses),
+                settings=settings,
+                attitude=self.attitude_table(doc),
+            )
+        if "hub" in doc or "appendage" in doc:
+            raise InputError(
+                f'{self.label}: [hub] and [[appendage]] need [structure] type = "spacecraft"'
+            )
         if st.get("type") == "membrane-arrays":
             v = self.spacecraft_vehicle(doc, head, name, analyses, st)
             return replace(

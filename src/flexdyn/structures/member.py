@@ -201,7 +201,7 @@ class MemberMatrices(NamedTuple):
     clamped_count: IntArray
 
 
-def _segment(fld: Field, s: ComplexArray, h: float) -> tuple[Array, Array, Array]:
+def _segment(fld: Field, s: Array, h: float) -> tuple[Array, Array, Array]:
     """``D``, ``Q1``, ``Q2`` of one segment of length ``h`` at ``s`` (batched over ``s``).
 
     ``Q1 + x0 Q2`` is the fixed-end load of a segment starting at ``x0``.
@@ -279,7 +279,7 @@ def _negatives(piv: Array) -> IntArray:
     return np.asarray((np.linalg.eigvalsh(p) < 0).sum(axis=-1), dtype=np.int64)
 
 
-def _whole(fld: Field, s: ComplexArray, k: int) -> tuple[Array, Array, IntArray]:
+def _whole(fld: Field, s: Array, k: int) -> tuple[Array, Array, IntArray]:
     """The member from ``2^k`` segments: ``D``, ``Q`` and the clamped-clamped count."""
     n, m = fld.n, fld.m
     h = fld.length_m / 2.0**k

@@ -219,10 +219,12 @@ class AssemblyModes:
     count_check : ndarray of int, shape (n,)
         The WW count just above each frequency minus the count just below: the multiplicity.
     residues : ndarray, shape (n, 6, 6)
-        Free: ``lim (s^2 + omega^2) M(s)^-1`` (1/kg, 1/(kg m), 1/(kg m^2)): the modal gains;
-        per coincident group the group's sum is on its first member, zeros on the others.
+        Free: ``R = lim (s^2 + omega^2) M(s)^-1`` (1/(kg s^2) ...; :attr:`gains` is
+        ``-R / omega^2``); per coincident group the group's sum is on its first member,
+        zeros on the others.
         Constrained: the effective masses ``lim (s^2 + omega^2) M(s) / omega^2`` in hub axes
-        at the hub's reference (kg, kg m, kg m^2).
+        at the hub's reference (kg, kg m, kg m^2); coincident modes of different ports
+        (identical arrays) each carry their own port's share.
     port : ndarray of int, shape (n,)
         Constrained modes: which placement each belongs to (-1 for free modes).
     """
@@ -245,19 +247,34 @@ class AssemblyModes:
         return np.asarray(self.count_check >= 1)
 
     @property
+    def gains(self) -> FloatArray:
+        """Free modes: ``phi phi^T = -R / omega^2``, the hub's mass-normalised mode shape
+        (outer product; 1/kg, 1/(kg m), 1/(kg m^2)): ``M^-1 = ... + sum phi phi^T s^2 /
+        (s^2 + omega^2)``."""
+        if self.kind != "free":
+            raise InputError("constrained modes have effective masses (residues), not gains")
+        return np.asarray(-self.residues / self.omega_rad_s[:, None, None] ** 2)
+
+    @property
+    def modal_gains(self) -> FloatArray:
+        """Free modes: the gains per axis (the diagonal of :attr:`gains`), ``(n, 6)``."""
+        return np.asarray(np.diagonal(self.gains, axis1=1, axis2=2))
+
+    @property
     def hub_shapes(self) -> FloatArray:
-        """Free modes: the hub's six motions per mode, scaled so ``residue = phi phi^T``."""
+        """Free modes: the hub's six motions per unit modal mass (``gains = phi phi^T``)."""
         out = np.zeros((self.omega_rad_s.size, 6))
-        for i, r in enumerate(self.residues):
-            lam, vec = np.linalg.eigh(0.5 * (r + r.T))
-            j = int(np.argmax(np.abs(lam)))
-            v = vec[:, j] * np.sqrt(abs(lam[j]))
+        for i, g in enumerate(self.gains):
+            lam, vec = np.linalg.eigh(0.5 * (g + g.T))
+            v = vec[:, -1] * np.sqrt(max(lam[-1], 0.0))
             out[i] = v * (1.0 if v[np.argmax(np.abs(v))] >= 0 else -1.0)
         return out
 
     @property
     def effective_mass(self) -> FloatArray:
-        """Per mode and axis: the diagonal of each residue (the modal gains of free modes)."""
+        """Constrained modes: the effective mass per mode and axis (diagonal of the residues)."""
+        if self.kind != "constrained":
+            raise InputError("free modes have modal gains (modal_gains), not effective masses")
         return np.asarray(np.diagonal(self.residues, axis1=1, axis2=2))
 
     @property
@@ -330,15 +347,20 @@ def assembly_modes(
     owner = np.full(omega.size, -1, dtype=np.int64)
     resid = np.zeros((omega.size, 6, 6))
     groups, centre, rad = _groups(omega)
-    first = np.array([g[0] for g in groups], dtype=np.int64)
+    filled = np.zeros(len(groups), dtype=np.int64)  # members of each group given out so far
     for ip, p in enumerate(assembly.placements):
         own = _multiplicity(partial(_port_count, p.port), centre)
         mine = np.flatnonzero(own > 0)
         if not mine.size:
             continue
-        owner[np.concatenate([groups[i] for i in mine])] = ip
         res = _circle_residue(p.dynamic_mass, centre[mine], rad[mine])
-        resid[first[mine]] += (2j * res / centre[mine][:, None, None]).real
+        meff = (2j * res / centre[mine][:, None, None]).real
+        for gi, m_eff, mult in zip(mine, meff, own[mine], strict=True):
+            members = groups[gi][filled[gi] : filled[gi] + int(mult)]
+            if members.size:  # this port's share of a coincident group: on its own members
+                owner[members] = ip
+                resid[members[0]] += m_eff
+            filled[gi] += int(mult)
     check = _multiplicity(lambda w: constrained_count(assembly, w), omega)
     return AssemblyModes("constrained", omega, check, resid, owner, total, assembly.hub)
 

@@ -1,0 +1,110 @@
+"""``flexdyn spacecraft``: the six-DOF spacecraft of ``[hub]`` and ``[[appendage]]`` tables."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+
+from flexdyn import load_vehicle, study_spacecraft
+from flexdyn.app.commands import _save_plot
+from flexdyn.exceptions import InputError
+
+__all__ = ["AXIS_NAMES", "_cmd_spacecraft", "parse_axes"]
+
+AXIS_NAMES = ("roll", "pitch", "yaw", "x", "y", "z")
+
+
+def parse_axes(text: str) -> tuple[str, ...]:
+    """``"roll,pitch,yaw"`` -> the axis names, checked (distinct, known)."""
+    names = tuple(a.strip() for a in text.split(","))
+    bad = [a for a in names if a not in AXIS_NAMES]
+    if not names or bad or len(set(names)) != len(names):
+        raise InputError(
+            f"--axes {text[:60]!r}: distinct names from {', '.join(AXIS_NAMES)}, "
+            "separated by commas"
+        )
+    return names
+
+
+def _cmd_spacecraft(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    from flexdyn.app.vehicle import embedded_path
+
+    axes = parse_axes(args.axes)
+    v = load_vehicle(args.vehicle if args.vehicle is not None else embedded_path("hermes_3axis"))
+    if v.assembly is None:
+        raise InputError(
+            f'{v.path}: not a six-DOF spacecraft; give [structure] type = "spacecraft" '
+            "with [hub] and [[appendage]] tables"
+        )
+    if args.loop and v.attitude is None:
+        raise InputError(f"{v.path}: --loop needs an [attitude] table")
+    st = study_spacecraft(
+        v.assembly,
+        n_modes=args.modes,
+        axes=axes,
+        fit_order=args.fit,
+        fit_method=args.fit_method,
+        attitude=v.attitude if args.loop else None,
+    )
+    d = {"vehicle": v.name, "title": v.title, **st.to_dict()}
+    if args.plot:
+        from flexdyn.app.plots_spacecraft import plot_spacecraft_study
+
+        _save_plot(plot_spacecraft_study(st, title=v.title), args.plot)
+    return d, _text(v.title, st)
+
+
+def _cells(values: Any, scale: Any) -> list[str]:
+    """Table cells, round-off (below 1e-12 of the column's scale) shown as 0."""
+    return [
+        f"{(0.0 if abs(v) <= 1e-12 * max(abs(s), 1e-300) else v):>11.4g}"
+        for v, s in zip(values, scale, strict=True)
+    ]
+
+
+def _text(title: str, st: Any) -> str:
+    c, f = st.constrained, st.free
+    axes = ("x", "y", "z", "roll", "pitch", "yaw")
+    lines = [
+        title,
+        "hub held (constrained modes), effective mass per axis (kg, kg m^2):",
+        f"{'n':>3} {'Hz':>11}  {'appendage':<14}" + "".join(f"{a:>11}" for a in axes),
+    ]
+    tot = st.total_mass
+    gains = np.abs(f.modal_gains).max(axis=0) if f.omega_rad_s.size else np.ones(6)
+    for k, w in enumerate(c.frequency_hz):
+        owner = st.names[int(c.port[k])] if c.port[k] >= 0 else "-"
+        lines.append(
+            f"{k + 1:>3} {w:>11.6f}  {owner[:14]:<14}" + "".join(_cells(c.effective_mass[k], tot))
+        )
+    total = st.total_mass
+    lines.append(f"{'':>3} {'total':>11}  {'':<14}" + "".join(_cells(total, tot)))
+    lines.append(f"{'':>3} {'hub':>11}  {'':<14}" + "".join(_cells(st.hub_mass, tot)))
+    lines.append(
+        f"{'':>3} {'rest':>11}  {'direct, tail':<14}"
+        + "".join(_cells(c.effective_mass_residual, tot))
+    )
+    lines.append("free modes, modal gain per axis (1/kg, 1/(kg m^2)):")
+    lines.append(f"{'n':>3} {'Hz':>11}  {'':<14}" + "".join(f"{a:>11}" for a in axes))
+    for k, w in enumerate(f.frequency_hz):
+        lines.append(f"{k + 1:>3} {w:>11.6f}  {'':<14}" + "".join(_cells(f.modal_gains[k], gains)))
+    ok = bool(c.certified.all() and f.certified.all())
+    lines.append(f"certified (Wittrick-Williams count): {'yes' if ok else 'NO'}")
+    if st.fit is not None:
+        lo, hi = st.fit.band_rad_s
+        lines.append(
+            f"{st.fit.method} model, order {st.fit.order} ({st.fit.system.nstates} states): "
+            f"largest relative error {st.fit.fit_error:.3g} over {lo:.4g}-{hi:.4g} rad/s"
+        )
+    if st.loop is not None:
+        lp = st.loop
+        lines.append(
+            f"three-axis loop: {lp.poles.size} poles, certified {'yes' if lp.certified else 'NO'}, "
+            f"{'stable' if lp.stable else 'UNSTABLE'}; largest cross-axis coupling "
+            f"{float(st.coupling[1].max()):.3g}"
+        )
+        for z in lp.poles:
+            lines.append(f"    {z.real:+.6e} {z.imag:+.6e}j")
+    return "\n".join(lines)

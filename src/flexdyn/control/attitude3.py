@@ -1,0 +1,231 @@
+"""The attitude loop in roll, pitch and yaw around the exact six-DOF spacecraft.
+
+Each axis has the Hermes loop of :mod:`flexdyn.control.attitude` (sensor gain and delay,
+lead-lag electronics, modulator, wheel): a hub torque ``-c_i(s) theta_i`` with
+``c_i = K_i (tau_i s + 1) e^{-Delta_i s} / (tau_i s + n_i)``. The plant is the hub's
+rotation per hub torque with the translations free, ``P(s) = A_rot(s) / s^2``, ``A_rot``
+the rotational block of the exact accelerance ``M(s)^-1`` of a
+:class:`~flexdyn.structures.ports.PortAssembly`. The closed-loop poles are the zeros of
+
+    f(s) = det( s^2 diag(tau s + n) + A_rot(s) diag(K (tau s + 1) e^{-Delta s}) ),
+
+a meromorphic function whose poles are the free modes that move the hub's rotations
+(their multiplicity the rank of the residue's rotational block). The poles are seeded
+from a modal model closed with a Pade delay, polished by Newton on the exact ``f``, and
+certified by the argument principle: the winding of ``f`` round the search region plus
+the free modes inside it must equal the poles found. With a symmetric spacecraft the
+pitch axis uncouples and the loop is :class:`~flexdyn.control.attitude.AttitudeLoop`'s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from flexdyn.control.attitude import AttitudeParameters
+from flexdyn.control.rational import COUPLED
+from flexdyn.exceptions import ConvergenceError, InputError
+from flexdyn.numerics.contour import Rectangle, argument_count
+from flexdyn.numerics.roots import newton
+from flexdyn.structures.port_modes import AssemblyModes, assembly_modes
+
+__all__ = ["ThreeAxisLoop", "ThreeAxisPoles"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+_ROT = [3, 4, 5]
+
+
+@dataclass(frozen=True)
+class ThreeAxisPoles:
+    """Closed-loop poles of the three-axis loop (upper half-plane and real), 1/s.
+
+    Attributes
+    ----------
+    poles : ndarray of complex
+    certified : bool
+        The argument-principle count in ``region`` equals the poles found there.
+    region : Rectangle
+    expected : int
+        That count (``-1`` when the contour could not be certified).
+    """
+
+    poles: ComplexArray
+    certified: bool
+    region: Rectangle
+    expected: int
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.all(self.poles.real < 0))
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "poles": [[float(z.real), float(z.imag)] for z in self.poles],
+            "certified": self.certified,
+            "stable": self.stable,
+            "expected": self.expected,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class ThreeAxisLoop:
+    """Roll, pitch and yaw loops closed on the hub of an assembly.
+
+    Parameters
+    ----------
+    assembly : PortAssembly
+    parameters : AttitudeParameters or sequence of three
+        The loop blocks of each axis (the same for all three if one is given).
+    """
+
+    assembly: Any
+    parameters: Any
+
+    @cached_property
+    def axes(self) -> tuple[AttitudeParameters, AttitudeParameters, AttitudeParameters]:
+        p = self.parameters
+        if isinstance(p, AttitudeParameters):
+            return (p, p, p)
+        ps = tuple(p)
+        if len(ps) != 3 or not all(isinstance(x, AttitudeParameters) for x in ps):
+            raise InputError("parameters: one AttitudeParameters or three (roll, pitch, yaw)")
+        return (ps[0], ps[1], ps[2])
+
+    def controller(self, s: ArrayLike) -> ComplexArray:
+        """``c_i(s)``, N m/rad, shape ``s.shape + (3,)``."""
+        sv = np.asarray(s, dtype=complex)
+        return np.stack([p.controller(sv) for p in self.axes], axis=-1)
+
+    def accelerance(self, s: ArrayLike) -> ComplexArray:
+        """``A_rot(s)``: hub angular acceleration per hub torque, 1/(kg m^2), (..., 3, 3)."""
+        sv = np.asarray(s, dtype=complex)
+        a = np.linalg.inv(self.assembly.dynamic_mass(sv))
+        return np.asarray(a[..., _ROT, :][..., :, _ROT])
+
+    def plant(self, s: ArrayLike) -> ComplexArray:
+        """``P(s) = A_rot(s) / s^2``, rad per N m."""
+        sv = np.asarray(s, dtype=complex)
+        return np.asarray(self.accelerance(sv) / sv[..., None, None] ** 2)
+
+    def characteristic(self, s: ArrayLike) -> ComplexArray:
+        """``f(s)``: its zeros are the closed-loop poles (poles at the free modes)."""
+        sv = np.asarray(s, dtype=complex)
+        den = np.stack([p.acea_tau_s * sv + p.acea_ratio for p in self.axes], -1)
+        num = np.stack(
+            [
+                p.torque_per_rad * (p.acea_tau_s * sv + 1) * np.exp(-p.sensor_delay_s * sv)
+                for p in self.axes
+            ],
+            -1,
+        )
+        m = self.accelerance(sv) * num[..., None, :]
+        m = m + np.eye(3) * (sv[..., None] ** 2 * den)[..., None, :]
+        return np.asarray(np.linalg.det(m))
+
+    def closed_loop(self, omega_rad_s: ArrayLike) -> ComplexArray:
+        """The complementary sensitivity ``T = (I + P C)^-1 P C`` on the axis, (..., 3, 3):
+        its off-diagonal entries are the cross-axis coupling (attitude per commanded attitude)."""
+        s = 1j * np.asarray(omega_rad_s, dtype=float)
+        pc = self.plant(s) * self.controller(s)[..., None, :]
+        return np.asarray(np.linalg.solve(np.eye(3) + pc, pc))
+
+    def coupling(self, omega_rad_s: ArrayLike) -> FloatArray:
+        """The largest off-diagonal ``|T_ij| / |T_jj|`` at each frequency."""
+        t = np.abs(self.closed_loop(omega_rad_s))
+        diag = np.diagonal(t, axis1=-2, axis2=-1)
+        off = t * (1 - np.eye(3))
+        return np.asarray((off / diag[..., None, :]).max(axis=(-2, -1)))
+
+    # ------------------------------------------------------------------ poles
+    def _seeds(self, fm: AssemblyModes, n_modes: int) -> ComplexArray:
+        """Closed-loop eigenvalues of the modal model with a 6th-order Pade delay."""
+        import control
+
+        from flexdyn.control.rational import modal_truncation
+
+        model = modal_truncation(self.assembly, n_modes, modes=fm).system
+        blocks = []
+        for p in self.axes:
+            num, den = control.pade(p.sensor_delay_s, 6) if p.sensor_delay_s else ([1.0], [1.0])
+            lead = control.tf([p.acea_tau_s, 1.0], [p.acea_tau_s, p.acea_ratio])
+            blocks.append(p.torque_per_rad * lead * control.tf(num, den))
+        ctrl = control.append(*[control.ss(b) for b in blocks])
+        loop = control.feedback(model, ctrl)
+        return np.asarray(np.linalg.eigvals(loop.A), dtype=complex)
+
+    def poles(self, *, n_modes: int = 10, modes: AssemblyModes | None = None) -> ThreeAxisPoles:
+        """The closed-loop poles below the ``n_modes``-th free mode, certified.
+
+        Parameters
+        ----------
+        n_modes : int
+            The free modes whose closed-loop poles are wanted (the region's top lies
+            between the ``n_modes``-th and the next).
+        modes : AssemblyModes, optional
+            Free modes already found (at least ``n_modes + 1``).
+        """
+        if not (isinstance(n_modes, int | np.integer) and n_modes >= 1):
+            raise InputError(f"n_modes must be a whole number >= 1, got {n_modes!r}")
+        fm = (
+            modes
+            if modes is not None and modes.omega_rad_s.size > n_modes
+            else (assembly_modes(self.assembly, int(n_modes) + 1))
+        )
+        w = fm.omega_rad_s
+        top = float(0.5 * (w[n_modes - 1] + w[n_modes]))
+        seeds = self._seeds(fm, int(n_modes) + 1)
+        scale = float(max(w[0], max(p.acea_ratio / p.acea_tau_s for p in self.axes)))
+        delay = max(p.sensor_delay_s for p in self.axes)
+        floor = -0.5 / delay if delay > 0 else -np.inf  # the Pade approximant's own poles lie
+        keep = (seeds.imag >= 0) & (np.abs(seeds) > 0) & (seeds.imag < top) & (seeds.real > floor)
+        seeds = seeds[keep]  # far left (|s| ~ 2 .. 10 / delay); the region stays right of them
+        near_pole = np.min(np.abs(seeds[:, None] - 1j * w[None, :]), axis=1) < 1e-14 * scale
+        seeds = seeds[~near_pole]  # on a mode itself: a pole of f, not a closed-loop root
+        gap = np.min(np.abs(seeds[:, None] - 1j * w[None, :]), axis=1)  # to f's nearest pole
+        reach = np.minimum(0.05 * scale, 0.5 * gap)
+        polished = newton(
+            self.characteristic,
+            seeds,
+            max_step=reach,
+            h=np.minimum(1e-7 * scale, 1e-3 * gap),
+            tol=1e-12,
+            max_iter=80,
+        )
+        polished = np.where(np.abs(polished.imag) < 1e-10 * scale, polished.real + 0j, polished)
+        found = _distinct(polished, 1e-8 * scale)
+        found = found[np.abs(found.imag) < top]
+        depth = 1.5 * float(np.max(-found.real, initial=0.1 * scale))
+        right = max(0.3 * scale, 1.5 * float(np.max(found.real, initial=0.0)))
+        thin = 1e-9 * scale
+        region = Rectangle(-depth, right, thin, top)
+        band = Rectangle(-depth, right, -thin, thin)
+        # free modes inside the region are poles of f: their rotational residue's rank each
+        # (the same threshold as the modal model's: a mode below it moves no rotation, and
+        # its pole-zero pair in f, both inside, winds zero times)
+        res = fm.residues[(w > 0) & (w < top)][:, 3:, 3:]
+        tol = COUPLED * float(np.abs(fm.residues[: int(n_modes) + 1, 3:, 3:]).max())
+        rank = sum(int(np.linalg.matrix_rank(r, tol=tol)) for r in res)
+        try:
+            expected = (
+                argument_count(self.characteristic, region)
+                + argument_count(self.characteristic, band)
+                + rank
+            )
+        except ConvergenceError:
+            expected = -1
+        kept = found[region.contains(found) | band.contains(found)]
+        return ThreeAxisPoles(np.sort_complex(kept), expected == kept.size, region, expected)
+
+
+def _distinct(z: ComplexArray, tol: float) -> ComplexArray:
+    out: list[complex] = []
+    for v in z[np.isfinite(z)]:
+        if all(abs(v - u) > tol for u in out):
+            out.append(complex(v))
+    return np.asarray(out, dtype=complex)

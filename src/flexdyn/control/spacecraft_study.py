@@ -1,0 +1,182 @@
+"""One call for the six-DOF spacecraft: certified modes, effective masses, a rational fit, the loop.
+
+:func:`study_spacecraft` is what the ``flexdyn spacecraft`` command and the report run on
+a :class:`~flexdyn.structures.ports.PortAssembly`: the free modes (frequencies, the hub's
+mode shapes, modal gains per axis), the constrained modes (hub held) with their effective
+masses per axis and the sum rule, optionally a reduced rational model with its error
+over the band and the truncation error against the number of modes, and optionally the
+certified closed-loop poles of the three-axis attitude loop with the cross-axis coupling.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flexdyn.control.attitude3 import ThreeAxisLoop, ThreeAxisPoles
+from flexdyn.control.rational import (
+    AXES,
+    RationalModel,
+    frequency_grid_from_modes,
+    modal_truncation,
+    plant_response,
+    truncation_errors,
+    vector_fit,
+)
+from flexdyn.exceptions import InputError
+from flexdyn.structures.port_modes import AssemblyModes, assembly_modes
+
+__all__ = ["SpacecraftStudy", "study_spacecraft"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True, eq=False)
+class SpacecraftStudy:
+    """The results of :func:`study_spacecraft` (``to_dict()`` is the command's JSON)."""
+
+    names: tuple[str, ...]
+    axes: tuple[str, ...]
+    free: AssemblyModes
+    constrained: AssemblyModes
+    fit: RationalModel | None = None
+    truncation: tuple[NDArray[np.int64], FloatArray] | None = None
+    loop: ThreeAxisPoles | None = None
+    coupling: tuple[FloatArray, FloatArray] | None = None
+    response: tuple[FloatArray, FloatArray, FloatArray | None] | None = None
+    """``(omega, |P_ii| exact, |P_ii| fitted)`` over the band, per axis (for the figure)."""
+
+    @property
+    def total_mass(self) -> FloatArray:
+        """The spacecraft's mass (3 translations) and inertia (3 rotations) at the reference."""
+        return np.asarray(np.diagonal(self.free.total_mass))
+
+    @property
+    def hub_mass(self) -> FloatArray:
+        """The hub's own mass and inertia per axis (rigid, in no mode)."""
+        return np.asarray(np.diagonal(self.free.hub_mass))
+
+    def to_dict(self) -> dict[str, object]:
+        def per_axis(v: FloatArray) -> dict[str, float]:
+            return {a: float(x) for a, x in zip(AXES, v, strict=True)}
+
+        c = self.constrained
+        modes = []
+        for k, w in enumerate(c.omega_rad_s):
+            modes.append(
+                {
+                    "number": k + 1,
+                    "frequency_hz": float(w / (2 * np.pi)),
+                    "certified": bool(c.certified[k]),
+                    "appendage": self.names[int(c.port[k])] if c.port[k] >= 0 else None,
+                    "effective_mass": per_axis(c.effective_mass[k]),
+                }
+            )
+        f = self.free
+        free = []
+        shapes = f.hub_shapes
+        for k, w in enumerate(f.omega_rad_s):
+            free.append(
+                {
+                    "number": k + 1,
+                    "frequency_hz": float(w / (2 * np.pi)),
+                    "certified": bool(f.certified[k]),
+                    "modal_gain": per_axis(f.modal_gains[k]),
+                    "hub_shape": per_axis(shapes[k]),
+                }
+            )
+        out: dict[str, object] = {
+            "appendages": list(self.names),
+            "axes": list(self.axes),
+            "total_mass": per_axis(self.total_mass),
+            "modes": modes,
+            "effective_mass_sum": per_axis(c.effective_mass.sum(axis=0)),
+            "hub_mass": per_axis(self.hub_mass),
+            "effective_mass_residual": per_axis(c.effective_mass_residual),
+            "free_modes": free,
+        }
+        if self.fit is not None:
+            out["fit"] = self.fit.to_dict()
+            out["fit_error"] = self.fit.fit_error
+        if self.truncation is not None:
+            out["truncation_error"] = {
+                "modes": [int(n) for n in self.truncation[0]],
+                "error": [float(e) for e in self.truncation[1]],
+            }
+        if self.loop is not None:
+            out["loop"] = self.loop.to_dict()
+        if self.coupling is not None:
+            out["coupling_peak"] = float(self.coupling[1].max())
+        return out
+
+
+def study_spacecraft(
+    assembly: Any,
+    *,
+    n_modes: int = 10,
+    axes: Sequence[str] = ("roll", "pitch", "yaw"),
+    fit_order: int | None = None,
+    fit_method: Literal["modal", "vector-fitting"] = "modal",
+    attitude: Any = None,
+) -> SpacecraftStudy:
+    """Certified modes of ``assembly`` and, on request, a rational fit and the attitude loop.
+
+    Parameters
+    ----------
+    assembly : PortAssembly
+        Undamped (the Wittrick-Williams count needs real symmetric dynamic stiffness).
+    n_modes : int
+        Modes of each kind (free and constrained).
+    axes : sequence of str
+        Inputs and outputs of the fit (from ``roll, pitch, yaw, x, y, z``).
+    fit_order : int, optional
+        Modes (``"modal"``) or poles (``"vector-fitting"``) of the reduced model.
+    fit_method : {"modal", "vector-fitting"}
+    attitude : AttitudeParameters, optional
+        Close the three-axis loop with these blocks on each axis.
+    """
+    if not (isinstance(n_modes, int | np.integer) and n_modes >= 1):
+        raise InputError(f"n_modes must be a whole number >= 1, got {n_modes!r}")
+    need = max(int(n_modes), int(fit_order or 0)) + 1
+    free = assembly_modes(assembly, need)
+    held = assembly_modes(assembly, int(n_modes), kind="constrained")
+    names = tuple(p.name or f"appendage {i + 1}" for i, p in enumerate(assembly.placements))
+    shown = AssemblyModes(
+        "free",
+        free.omega_rad_s[:n_modes],
+        free.count_check[:n_modes],
+        free.residues[:n_modes],
+        free.port[:n_modes],
+        free.total_mass,
+        free.hub_mass,
+    )
+    fit = trunc = None
+    if fit_order is not None:
+        if fit_method == "modal":
+            fit = modal_truncation(assembly, int(fit_order), axes=axes, modes=free)
+        elif fit_method == "vector-fitting":
+            fit = vector_fit(assembly, int(fit_order), axes=axes, modes=free)
+        else:
+            raise InputError(f"fit_method must be 'modal' or 'vector-fitting', got {fit_method!r}")
+        trunc = truncation_errors(assembly, max(int(fit_order), 4), axes=axes)
+    loop = coupling = None
+    if attitude is not None:
+        three = ThreeAxisLoop(assembly, attitude)
+        loop = three.poles(n_modes=min(int(n_modes), free.omega_rad_s.size - 1), modes=free)
+        w = np.geomspace(1e-3 * free.omega_rad_s[0], 2 * free.omega_rad_s[0], 200)
+        coupling = (w, three.coupling(w))
+    w = frequency_grid_from_modes(
+        free.omega_rad_s, (0.1 * free.omega_rad_s[0], 1.3 * free.omega_rad_s[-1]), 80
+    )
+    exact = np.abs(np.diagonal(plant_response(assembly, 1j * w, axes), axis1=-2, axis2=-1))
+    fitted = None
+    if fit is not None:
+        resp = np.moveaxis(np.asarray(fit.system(1j * w)), -1, 0)
+        fitted = np.abs(np.diagonal(resp, axis1=-2, axis2=-1))
+    return SpacecraftStudy(
+        names, tuple(axes), shown, held, fit, trunc, loop, coupling, (w, exact, fitted)
+    )
