@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import asdict
 
+import numpy as np
+
 from flexdyn.app.vehicle import Vehicle
 
 __all__ = ["vehicle_parameters"]
@@ -33,6 +35,27 @@ _UNITS = {
 
 def vehicle_parameters(v: Vehicle) -> list[list[str]]:
     """Rows (quantity, value) describing the vehicle, SI units."""
+    if v.assembly is not None:
+        total = np.diagonal(v.assembly.rigid_mass)
+        rows = [
+            ["model", f"rigid hub with {len(v.assembly.placements)} exact appendages (six DOF)"],
+            ["total mass (kg)", f"{total[0]:.6g}"],
+            [
+                "inertia about the reference, roll/pitch/yaw (kg m^2)",
+                ", ".join(f"{x:.6g}" for x in total[3:]),
+            ],
+        ]
+        for p in v.assembly.placements:
+            rows.append(
+                [
+                    f"{p.name} ({type(p.port).__name__})",
+                    "at "
+                    + ", ".join(f"{x:g}" for x in p.offset_m)
+                    + " m; mass "
+                    + f"{p.dynamic_mass(0.0).real[0, 0]:.6g} kg",
+                ]
+            )
+        return rows
     if v.arrays is not None:
         d = v.arrays
         arr = d.array

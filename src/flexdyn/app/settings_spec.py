@@ -26,6 +26,7 @@ SETTINGS: dict[str, dict[str, tuple[str, str]]] = {
     "simulation": {},
     "sweeps": {"samples": ("int", "")},
     "flight": {"dispersions": ("int", ""), "maxiter": ("int", "")},
+    "spacecraft": {"modes": ("int", ""), "fit": ("int", "")},
 }
 
 #: Allowed range of each setting (inclusive), as the command-line options have.
@@ -43,4 +44,6 @@ SETTING_RANGES: dict[str, tuple[float, float]] = {
     "n_modes": (1, 5000),
     "dispersions": (0, 10_000),
     "maxiter": (0, 1000),
+    "modes": (1, 2000),
+    "fit": (1, 500),
 }

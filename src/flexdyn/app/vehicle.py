@@ -164,7 +164,11 @@ class Vehicle:
     @property
     def kind_label(self) -> str:
         """``"spacecraft"`` or ``"launch vehicle"``."""
-        return "spacecraft" if self.arrays is not None else "launch vehicle"
+        return (
+            "spacecraft"
+            if self.arrays is not None or self.assembly is not None
+            else "launch vehicle"
+        )
 
     def to_dict(self) -> dict[str, Any]:
         """The parsed vehicle, SI units, JSON-ready."""
@@ -180,6 +184,8 @@ class Vehicle:
             if self.modes is not None
             else self.arrays.to_dict()
             if self.arrays is not None
+            else self.assembly.to_dict()
+            if self.assembly is not None
             else None,
             "sensors": {
                 "kind": self.sensor_kind,

@@ -475,6 +475,23 @@ class PortAssembly:
             total = total + p.dynamic_mass(sv)
         return total
 
+    def to_dict(self) -> dict[str, object]:
+        """The hub and every placement (name, kind, offset, axes, rigid mass), SI, JSON-ready."""
+        return {
+            "hub_mass_matrix": self.hub.tolist(),
+            "total_mass_matrix": self.rigid_mass.tolist(),
+            "appendages": [
+                {
+                    "name": p.name,
+                    "kind": type(p.port).__name__,
+                    "offset_m": [float(x) for x in p.offset_m],
+                    "rotation": np.asarray(p.rotation, dtype=float).tolist(),
+                    "rigid_mass_matrix": np.asarray(p.dynamic_mass(0.0).real, dtype=float).tolist(),
+                }
+                for p in self.placements
+            ],
+        }
+
     def accelerance(self, s: ArrayLike) -> ComplexArray:
         """Hub accelerations per unit hub force and torque: ``M(s)^-1``."""
         return np.asarray(np.linalg.inv(self.dynamic_mass(s)))

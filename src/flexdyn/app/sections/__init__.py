@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from flexdyn.app.sections.assembly import assembly_section
 from flexdyn.app.sections.attitude import attitude_section, simulation_section
 from flexdyn.app.sections.autopilot import autopilot_section
 from flexdyn.app.sections.beam_modes import beam_modes_section
@@ -33,4 +34,5 @@ SECTIONS: dict[str, tuple[str, Callable[[Vehicle], str]]] = {
     "simulation": ("Nonlinear sampled-data simulation", simulation_section),
     "sweeps": ("Monte Carlo sweep", sweep_section),
     "flight": ("Flight control across the flight", flight_section),
+    "spacecraft": ("The spacecraft in six degrees of freedom", assembly_section),
 }

@@ -1,0 +1,95 @@
+"""Report section: the six-DOF spacecraft (certified modes, effective masses, fit, 3-axis loop)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from flexdyn import study_spacecraft
+from flexdyn.app.html import figure, note, table
+from flexdyn.app.plots import to_svg
+from flexdyn.app.vehicle import Vehicle
+from flexdyn.exceptions import InputError
+
+__all__ = ["assembly_section"]
+
+_AXES = ("x", "y", "z", "roll", "pitch", "yaw")
+
+
+def assembly_section(v: Vehicle) -> str:
+    """Modes with the hub held (effective masses and their sum) and free (modal gains), the
+    reduced model's error, and the three-axis loop's certified poles."""
+    if v.assembly is None:
+        raise InputError(f"{v.path}: the vehicle has no [hub] and [[appendage]] tables")
+    from flexdyn.app.plots_spacecraft import plot_spacecraft_study
+
+    n = int(v.setting("spacecraft", "modes", 8))
+    order = int(v.setting("spacecraft", "fit", 6))
+    st = study_spacecraft(v.assembly, n_modes=n, fit_order=order, attitude=v.attitude)
+    c, f = st.constrained, st.free
+    held = [
+        [
+            k + 1,
+            float(hz),
+            st.names[int(c.port[k])] if c.port[k] >= 0 else "-",
+            *[float(x) for x in c.effective_mass[k]],
+        ]
+        for k, hz in enumerate(c.frequency_hz)
+    ]
+    held.append(["", "total", "", *[float(x) for x in st.total_mass]])
+    held.append(["", "hub", "", *[float(x) for x in st.hub_mass]])
+    held.append(["", "rest", "direct + tail", *[float(x) for x in c.effective_mass_residual]])
+    free = [
+        [k + 1, float(hz), *[float(x) for x in f.modal_gains[k]]]
+        for k, hz in enumerate(f.frequency_hz)
+    ]
+    parts = [
+        f"<p>{len(st.names)} exact appendages ({', '.join(st.names)}) on a rigid hub; every "
+        f"frequency below is certified by the Wittrick-Williams count "
+        f"({'all' if c.certified.all() and f.certified.all() else 'NOT all'} certified).</p>",
+        table(
+            ["n", "Hz", "appendage", *_AXES],
+            held,
+            caption="Hub held: constrained modes and their effective masses (kg, kg m^2)",
+        ),
+        table(
+            ["n", "Hz", *_AXES],
+            free,
+            caption="Free spacecraft: modes and modal gains per axis (1/kg, 1/(kg m^2))",
+        ),
+        figure(
+            to_svg(plot_spacecraft_study(st)),
+            "The exact attitude-per-torque diagonal with the certified free modes and the "
+            f"{order}-mode modal model (largest error {st.fit.fit_error:.2g} over its band); "
+            "right: the truncation error against the modes kept."
+            if st.fit is not None
+            else "The exact plant.",
+        ),
+    ]
+    if st.loop is not None:
+        lp = st.loop
+        poles = [
+            [float(z.real), float(z.imag), float(-z.real / abs(z)) if abs(z) else 0.0]
+            for z in lp.poles
+        ]
+        parts.append(
+            table(
+                ["Re (1/s)", "Im (rad/s)", "damping ratio"],
+                poles,
+                caption=(
+                    f"Three-axis attitude loop: closed-loop poles "
+                    f"({'certified' if lp.certified else 'NOT certified'}; "
+                    f"{'stable' if lp.stable else 'unstable'}); largest cross-axis coupling "
+                    f"{float(np.max(st.coupling[1])):.3g}"
+                    if st.coupling is not None
+                    else ""
+                ),
+            )
+        )
+    if "assumed" in v.title.lower() or "illustrative" in v.source.lower():
+        parts.append(
+            note(
+                "ASSUMED parameters (the report's Table 1 is lost); the boom is "
+                "illustrative: not the spacecraft's numbers."
+            )
+        )
+    return "\n".join(parts)
