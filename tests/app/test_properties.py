@@ -135,6 +135,14 @@ DESIGN_OPTIONS = [
     ),
     (["design-filter", "--json", "--dispersions", "0", "--maxiter", "1"], "--times", "times"),
 ]
+#: ``flexdyn spacecraft``: a valid value runs certified modes (about a second), so these get
+#: a tenth of the examples too; large valid orders are skipped as legitimate long runs.
+SPACECRAFT_OPTIONS = [
+    (["spacecraft", "--json"], "--modes", "modes"),
+    (["spacecraft", "--json", "--modes", "2"], "--axes", "axes"),
+    (["spacecraft", "--json", "--modes", "2"], "--fit", "fit"),
+    (["spacecraft", "--json", "--modes", "2", "--fit", "2"], "--fit-method", "fit-method"),
+]
 SLOW = settings(
     max_examples=max(5, int(os.environ.get("FLEXDYN_EXAMPLES", "150")) // 10),
     deadline=None,
@@ -198,6 +206,22 @@ def test_every_option_keeps_the_contract(base, option, names, value, tmp_path):
 @given(value=NUMBERS)
 def test_every_design_option_keeps_the_contract(base, option, names, value):
     if _cheap(base, option, value):
+        assert_contract([*base, f"{option}={value}"], names, value)
+
+
+@pytest.mark.parametrize(
+    ("base", "option", "names"),
+    SPACECRAFT_OPTIONS,
+    ids=[o[1] + "-" + o[0][0] for o in SPACECRAFT_OPTIONS],
+)
+@SLOW
+@given(value=st.one_of(NUMBERS, st.sampled_from(["roll", "x,z", "pitch,pitch", "modal"])))
+def test_every_spacecraft_option_keeps_the_contract(base, option, names, value):
+    try:
+        big = option in ("--modes", "--fit") and float(value) > 8
+    except ValueError:
+        big = False
+    if not big:  # a large valid order is a legitimate long run
         assert_contract([*base, f"{option}={value}"], names, value)
 
 
@@ -267,7 +291,7 @@ def _mutations(text: str) -> st.SearchStrategy[str]:
 
 VEHICLE_TEXTS = {
     name: (DATA / f"{name}.toml").read_text()
-    for name in ("booster", "hermes", "saturn_class", "booster_flight")
+    for name in ("booster", "hermes", "saturn_class", "booster_flight", "hermes_3axis")
 }
 CSV_TEXT = (DATA / "booster_t80_modes.csv").read_text()
 

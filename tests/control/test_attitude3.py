@@ -1,0 +1,92 @@
+"""The three-axis attitude loop around the exact six-DOF spacecraft (issue 12)."""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+import pytest
+
+from flexdyn import (
+    Accelerometer,
+    AttitudeLoop,
+    AttitudeParameters,
+    FeedbackLaw,
+    InputError,
+    MembranePort,
+    ModifiedSpacecraft,
+    Placement,
+    PortAssembly,
+    ThreeAxisLoop,
+    load_vehicle,
+    modal_truncation,
+)
+
+PARAMS = AttitudeParameters(57.2958, 0.25, 2.5, 105.0, 10.0, 0.05, 127.0, 0.0542327)
+SOUTH = np.diag([-1.0, -1.0, 1.0])
+
+
+@pytest.fixture(scope="module")
+def symmetric():
+    d = load_vehicle("hermes").require_arrays()
+    sc = d.spacecraft("A")
+    ((array, _),) = sc.appendages
+    port = MembranePort(array, transverse_tip_spring_n_m=1.0)
+    j_root = array.root_mass_kg * array.width_m**2 / 12
+    hub = np.diag([400.0, 400.0, 400.0, 150.0, sc.hub_inertia_kg_m2 - 2 * j_root, 160.0])
+    asm = PortAssembly(
+        hub, (Placement(port, np.eye(3), (0, 1.0, 0)), Placement(port, SOUTH, (0, -1.0, 0)))
+    )
+    pitch = AttitudeLoop(PARAMS, ModifiedSpacecraft(sc, Accelerometer(*d.accelerometer_xy_m),
+                                                    FeedbackLaw()))
+    return asm, pitch
+
+
+def test_the_pitch_loop_of_the_symmetric_spacecraft_is_todays_attitude_loop(symmetric):
+    asm, pitch = symmetric
+    three = ThreeAxisLoop(asm, PARAMS).poles(n_modes=12)
+    assert three.certified
+    ref = pitch.poles(n_modes=4)
+    assert ref.certified
+    for z in np.concatenate([ref.rigid, ref.flexible]):
+        if -1e-12 <= z.imag < three.region.im_max:  # the upper half-plane and the real axis
+            assert np.min(np.abs(three.poles - z)) < 1e-8 * max(abs(z), 0.05), z
+    # and the symmetric layout does not couple the axes
+    w = np.geomspace(1e-3, 1.0, 40)
+    assert ThreeAxisLoop(asm, PARAMS).coupling(w).max() < 1e-9
+
+
+@pytest.fixture(scope="module")
+def hermes3():
+    asm = load_vehicle("hermes_3axis").assembly
+    loop = ThreeAxisLoop(asm, PARAMS)
+    return asm, loop, loop.poles(n_modes=6)
+
+
+def test_an_offset_boom_couples_the_axes_and_the_poles_stay_certified(hermes3):
+    _, loop, lp = hermes3
+    assert lp.certified and lp.expected == lp.poles.size
+    assert loop.coupling(np.geomspace(1e-3, 1.0, 40)).max() > 1e-3
+    # each pole is a zero of the exact characteristic
+    f = np.abs(loop.characteristic(lp.poles))
+    scale = np.abs(loop.characteristic(lp.poles * (1 + 1e-3) + 1e-4j))
+    assert np.all(f < 1e-6 * scale)
+
+
+def test_the_exact_poles_agree_with_a_modal_model_closed_with_a_pade_delay(hermes3):
+    asm, _, lp = hermes3
+    model = modal_truncation(asm, 30).system
+    num, den = control.pade(PARAMS.sensor_delay_s, 10)
+    lead = control.tf([PARAMS.acea_tau_s, 1.0], [PARAMS.acea_tau_s, PARAMS.acea_ratio])
+    c = control.ss(PARAMS.torque_per_rad * lead * control.tf(num, den))
+    cl = control.feedback(model, control.append(c, c, c))
+    ev = np.linalg.eigvals(cl.A)
+    for z in lp.poles:  # 30 modes and a 10th-order Pade: the low poles to about 1e-6
+        assert np.min(np.abs(ev - z)) < 1e-5 * max(abs(z), 0.05), z
+
+
+def test_bad_loop_inputs(hermes3):
+    asm = hermes3[0]
+    with pytest.raises(InputError, match="parameters"):
+        ThreeAxisLoop(asm, (PARAMS, PARAMS)).axes  # noqa: B018
+    with pytest.raises(InputError, match="n_modes"):
+        ThreeAxisLoop(asm, PARAMS).poles(n_modes=0)
