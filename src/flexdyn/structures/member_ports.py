@@ -1,6 +1,6 @@
 """Exact appendage ports built from uniform members: beams cantilevered on the hub, membrane arrays.
 
-A :class:`FieldPort` is one :class:`~flexdyn.structures.member.Field` between two end
+A ``FieldPort`` is one ``Field`` (``flexdyn.structures.member``, internal) between two end
 nodes. Each end carries a lumped body (mass on the member's end displacements) and a
 spring and damper to the hub acting on the motion relative to the hub's rigid motion;
 an infinite spring clamps that displacement to the hub. Its dynamic mass in the field's
@@ -202,6 +202,11 @@ class _Assembled:
     def dynamic_mass_derivative(self, s: ArrayLike) -> ComplexArray:
         """``dM/ds`` (fourth-order difference, about 1e-12 relative away from poles)."""
         return derivative(self.dynamic_mass, s, 1.0 / self.time_scale_s)
+
+    def mass_and_count(self, omega_rad_s: ArrayLike) -> tuple[ComplexArray, IntArray]:
+        """``M(j omega)`` and the constrained count below ``omega``, in one pass."""
+        parts, rigid = self._parts()
+        return _combine(parts, rigid, 1j * np.asarray(omega_rad_s, dtype=float))
 
     def constrained_count(self, omega_rad_s: ArrayLike) -> IntArray:
         """Modes with the hub held below ``omega`` (Wittrick-Williams; undamped)."""

@@ -5,7 +5,7 @@ Every member of a :class:`~flexdyn.structures.member_ports.MembranePort` or
 (p-version) elements: for the second-order fields (string, twist, rod, torsion) the two
 linear functions and the integrated Legendre bubbles ``int_{-1}^{xi} P_{k-1}``; for
 Euler-Bernoulli/Rayleigh bending the cubic Hermite functions and the bubbles of
-:mod:`flexdyn.structures.beam_hierarchical`. The unknowns are the hub's six motions
+``flexdyn.structures.beam_hierarchical``. The unknowns are the hub's six motions
 ``x`` and each member's motion relative to the hub's rigid motion, ``v``, with the same
 end bodies, springs and strut coupling as the exact port (kinetic energy
 ``(R x + v)^T M (R x + v) / 2``, strain energy ``v^T K v / 2``). Modal and rigid ports

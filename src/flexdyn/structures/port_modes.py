@@ -45,7 +45,7 @@ ComplexArray = NDArray[np.complex128]
 IntArray = NDArray[np.int64]
 
 _EPS = np.finfo(float).eps
-_CIRCLE = 32
+_CIRCLE = 16
 
 
 def _port_count(port: Any, omega: FloatArray) -> IntArray:
@@ -67,18 +67,33 @@ def constrained_count(assembly: Any, omega_rad_s: ArrayLike) -> IntArray:
     return total
 
 
+def _mass_and_count(assembly: Any, w: FloatArray) -> tuple[FloatArray, IntArray]:
+    """The assembly's ``M(j omega)`` (real) and constrained count, each port evaluated once."""
+    total = np.broadcast_to(assembly.hub, (*w.shape, 6, 6)).astype(float)
+    count = np.zeros(w.shape, dtype=np.int64)
+    for p in assembly.placements:
+        port, phi = p.port, p.map
+        both = getattr(port, "mass_and_count", None)
+        if both is not None:
+            m, c = both(w)
+        else:
+            m, c = port.dynamic_mass(1j * w), _port_count(port, w)
+        total = total + np.einsum("ia,...ij,jb->...ab", phi, np.real(m), phi)
+        count = count + c
+    return total, count
+
+
 def _free_state(assembly: Any, w: FloatArray) -> tuple[IntArray, IntArray, FloatArray]:
     """The free count, the constrained count and the signed smallest eigenvalue of ``M``
     (``sign(det M) min |lambda|``: continuous between poles, zero at a free mode)."""
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        m = assembly.dynamic_mass(1j * w).real
+        m, con = _mass_and_count(assembly, w)
         bad = ~np.isfinite(m).all(axis=(-1, -2))
         if np.any(bad):  # exactly on a port's pole: step off it (the count is flat there)
             w = np.where(bad, w * (1 + 2.0**-40), w)
-            m = assembly.dynamic_mass(1j * w).real
+            m, con = _mass_and_count(assembly, w)
     m = 0.5 * (m + np.swapaxes(m, -1, -2))
     lam = np.linalg.eigvalsh(m)
-    con = constrained_count(assembly, w)
     g = np.prod(np.sign(lam), axis=-1) * np.abs(lam).min(axis=-1)
     return con + (lam > 0).sum(axis=-1), con, g
 
@@ -139,10 +154,19 @@ def _free_frequencies(assembly: Any, n_first: int, n_last: int, hint: float) -> 
         hi *= 2.0
     else:
         raise InputError(f"fewer than {n_last} modes below {hi:.3g} rad/s")
-    lo, up = np.zeros(k.size), np.full(k.size, hi)
-    n_lo, n_up = np.zeros(k.size, np.int64), np.full(k.size, int(tot[0]))
-    c_lo, c_up = np.zeros(k.size, np.int64), np.full(k.size, int(con_hi[0]))
-    g_lo, g_up = np.full(k.size, np.nan), np.full(k.size, np.nan)
+    # one batch on a grid of ~4 points per mode brackets most modes at once
+    grid = np.linspace(0.0, hi, 4 * n_last + 2)[1:]
+    n_g, c_g, g_g = _free_state(assembly, grid)
+    n_g, c_g = np.maximum.accumulate(n_g), np.maximum.accumulate(c_g)  # counts never fall
+    first_above = np.searchsorted(n_g, k, side="right")  # the first grid point with n > k
+    lo = np.where(first_above > 0, grid[np.maximum(first_above - 1, 0)], 0.0)
+    up = grid[first_above]
+    below = np.maximum(first_above - 1, 0)
+    has_lo = first_above > 0
+    n_lo = np.where(has_lo, n_g[below], 0)
+    c_lo = np.where(has_lo, c_g[below], 0)
+    g_lo = np.where(has_lo, g_g[below], np.nan)
+    n_up, c_up, g_up = n_g[first_above], c_g[first_above], g_g[first_above].astype(float)
     for _ in range(1100):
         ready = (n_lo == k) & (n_up == k + 1) & (c_lo == c_up) & np.isfinite(g_lo * g_up)
         open_ = (up - lo > 4 * _EPS * up) & ~ready
@@ -190,7 +214,8 @@ def _circle_residue(
 
 def _groups(omega: FloatArray) -> tuple[list[NDArray[np.int64]], FloatArray, FloatArray]:
     """Coincident frequencies (within 1e-9 relative) grouped; each group's centre and the
-    radius of its circle: a quarter of the distance to the nearest other group (or zero)."""
+    radius of its circle: a tenth of the distance to the nearest other group (or zero), so
+    that 16 trapezoid points give the residue to ``0.1^16``."""
     out: list[list[int]] = []
     for i, w in enumerate(omega):
         if out and abs(w - omega[out[-1][-1]]) <= 1e-9 * w:
@@ -201,7 +226,7 @@ def _groups(omega: FloatArray) -> tuple[list[NDArray[np.int64]], FloatArray, Flo
     radius = np.empty(centre.size)
     for i, c in enumerate(centre):
         others = np.abs(np.delete(centre, i) - c)
-        radius[i] = 0.25 * min(others.min() if others.size else np.inf, c)
+        radius[i] = 0.1 * min(others.min() if others.size else np.inf, c)
     return [np.asarray(g, dtype=np.int64) for g in out], centre, radius
 
 
@@ -298,6 +323,7 @@ def assembly_modes(
     n_modes: int,
     *,
     kind: Literal["free", "constrained"] = "free",
+    residues: bool = True,
 ) -> AssemblyModes:
     """The lowest ``n_modes`` certified natural frequencies of an undamped assembly.
 
@@ -310,6 +336,8 @@ def assembly_modes(
         Elastic modes wanted (the six rigid-body modes of the free assembly are not counted).
     kind : {"free", "constrained"}
         The free spacecraft, or the hub held.
+    residues : bool
+        Also the gains (free) or effective masses (constrained); ``False``: frequencies only.
 
     Returns
     -------
@@ -329,7 +357,7 @@ def assembly_modes(
         base = int(assembly_count(assembly, np.array([1e-9 * hint]))[0])
         omega = _free_frequencies(assembly, base, base + n_modes, hint)
         resid = np.zeros((omega.size, 6, 6))
-        if omega.size:
+        if omega.size and residues:
             groups, centre, rad = _groups(omega)
 
             def acc(s: ComplexArray) -> ComplexArray:
@@ -348,7 +376,7 @@ def assembly_modes(
     resid = np.zeros((omega.size, 6, 6))
     groups, centre, rad = _groups(omega)
     filled = np.zeros(len(groups), dtype=np.int64)  # members of each group given out so far
-    for ip, p in enumerate(assembly.placements):
+    for ip, p in enumerate(assembly.placements if residues else ()):
         own = _multiplicity(partial(_port_count, p.port), centre)
         mine = np.flatnonzero(own > 0)
         if not mine.size:
