@@ -52,9 +52,7 @@ def _t(seconds: float) -> str:
     return f"{seconds * 1e3:.1f} ms" if seconds < 1 else f"{seconds:.2f} s"
 
 
-def alternate(
-    runs: int, **functions: Callable[[], Any]
-) -> tuple[dict[str, float], dict[str, Any]]:
+def alternate(runs: int, **functions: Callable[[], Any]) -> tuple[dict[str, float], dict[str, Any]]:
     """Median wall time of each function over ``runs`` alternating rounds, and its last result."""
     times: dict[str, list[float]] = {k: [] for k in functions}
     last: dict[str, Any] = {}

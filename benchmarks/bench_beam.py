@@ -24,9 +24,20 @@ from flexdyn.sensing.placement import place_sensors
 from flexdyn.structures.beam import Beam
 
 #: roots of cos(bL) cosh(bL) = 1 (free-free), first ten
-FREE = np.array([4.730040744862704, 7.853204624095838, 10.995607838001671, 14.137165491257464,
-                 17.278759657399480, 20.420352245626059, 23.561944902040455, 26.703537555508188,
-                 29.845130209103253, 32.986722862692822])
+FREE = np.array(
+    [
+        4.730040744862704,
+        7.853204624095838,
+        10.995607838001671,
+        14.137165491257464,
+        17.278759657399480,
+        20.420352245626059,
+        23.561944902040455,
+        26.703537555508188,
+        29.845130209103253,
+        32.986722862692822,
+    ]
+)
 
 
 def main() -> list[Row]:
@@ -44,8 +55,10 @@ def main() -> list[Row]:
             runs.append(time.perf_counter() - t0)
         t_run = float(np.median(runs))
         err = float(np.max(np.abs(md.omega_rad_s / exact - 1)))
-        print(f"  hierarchical, {n_el} elements of order {order} ({md.vectors.shape[0]} DOFs): "
-              f"{t_run * 1e3:.2f} ms, ten modes within {err:.1e} of the exact roots")
+        print(
+            f"  hierarchical, {n_el} elements of order {order} ({md.vectors.shape[0]} DOFs): "
+            f"{t_run * 1e3:.2f} ms, ten modes within {err:.1e} of the exact roots"
+        )
         if err <= 1e-10 and (choice is None or t_run < choice[0]):
             choice = (t_run, err, n_el, order)
     assert choice is not None
@@ -68,15 +81,27 @@ def main() -> list[Row]:
         if first_1e6 is None and err <= 1e-6:
             first_1e6 = (t_e, n_el)
     if first_1e6 is None:
-        note = (f"no cubic mesh reaches 1e-6 (best {best[0]:.1e} with {best[2]} elements in "
-                f"{best[1] * 1e3:.0f} ms; ratio against that mesh); flexdyn {e_p:.0e}")
+        note = (
+            f"no cubic mesh reaches 1e-6 (best {best[0]:.1e} with {best[2]} elements in "
+            f"{best[1] * 1e3:.0f} ms; ratio against that mesh); flexdyn {e_p:.0e}"
+        )
         peer_t = best[1]
     else:
-        note = (f"flexdyn {e_p:.0e} with {choice[2]} elements of order {choice[3]}; the cubic "
-                f"element first reaches 1e-6 with {first_1e6[1]} elements")
+        note = (
+            f"flexdyn {e_p:.0e} with {choice[2]} elements of order {choice[3]}; the cubic "
+            f"element first reaches 1e-6 with {first_1e6[1]} elements"
+        )
         peer_t = first_1e6[0]
-    rows = [Row("beam, 10 free-free modes, accuracy per second",
-                "scipy eigsh on the cubic matrices", t_p, peer_t, 1.0, note)]
+    rows = [
+        Row(
+            "beam, 10 free-free modes, accuracy per second",
+            "scipy eigsh on the cubic matrices",
+            t_p,
+            peer_t,
+            1.0,
+            note,
+        )
+    ]
     print(rows[-1].line())
     v = load_vehicle()
     grid = np.linspace(v.modes.span_m[0], v.modes.span_m[1], 200)

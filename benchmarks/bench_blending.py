@@ -50,14 +50,30 @@ def main(argv: list[str] | None = None) -> list[Row]:
     cond = pf.condition_number
     t_cond = time.perf_counter() - t0
     ok = ~np.isnan(pf.weights[:n_loop, 0])
-    err = float(np.max(np.abs(pf.weights[:n_loop][ok] - loop_w[ok]) / np.maximum(1, np.abs(loop_w[ok]))))
+    err = float(
+        np.max(np.abs(pf.weights[:n_loop][ok] - loop_w[ok]) / np.maximum(1, np.abs(loop_w[ok])))
+    )
     err_b = float(np.nanmax(np.abs(pf.weights - last["batched_inv"])))
-    print(f"blending weights, {args.n:,} layouts (rejected as singular: {int(np.isnan(pf.weights[:, 0]).sum())}):")
+    print(
+        f"blending weights, {args.n:,} layouts (rejected as singular: {int(np.isnan(pf.weights[:, 0]).sum())}):"
+    )
     rows = [
-        Row("blending, 10^6 layouts", "per-layout numpy.linalg.inv loop", med["flexdyn"], loop, 30.0,
-            f"loop timed on {n_loop:,} layouts and scaled; weights agree to {err:.1e}"),
-        Row("blending, 10^6 layouts", "batched numpy.linalg.inv", med["flexdyn"], med["batched_inv"], 3.0,
-            f"weights agree to {err_b:.1e}"),
+        Row(
+            "blending, 10^6 layouts",
+            "per-layout numpy.linalg.inv loop",
+            med["flexdyn"],
+            loop,
+            30.0,
+            f"loop timed on {n_loop:,} layouts and scaled; weights agree to {err:.1e}",
+        ),
+        Row(
+            "blending, 10^6 layouts",
+            "batched numpy.linalg.inv",
+            med["flexdyn"],
+            med["batched_inv"],
+            3.0,
+            f"weights agree to {err_b:.1e}",
+        ),
     ]
     for r in rows:
         print(r.line())

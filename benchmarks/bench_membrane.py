@@ -39,10 +39,22 @@ def main() -> list[Row]:
     rel = np.abs(approx - exact) / np.abs(exact)
     print("exact inertance at 1,000,000 points of the j omega axis:")
     rows = [
-        Row("inertance, 10^6 points", "python-control 20-mode TransferFunction", med["flexdyn"],
-            med["tf"], 5.0, f"the truncated model's median relative error {np.median(rel):.1e}"),
-        Row("inertance, 10^6 points", "python-control 20-mode StateSpace (info)", med["flexdyn"],
-            t_ss, None, "timed on 10^5 points and scaled"),
+        Row(
+            "inertance, 10^6 points",
+            "python-control 20-mode TransferFunction",
+            med["flexdyn"],
+            med["tf"],
+            5.0,
+            f"the truncated model's median relative error {np.median(rel):.1e}",
+        ),
+        Row(
+            "inertance, 10^6 points",
+            "python-control 20-mode StateSpace (info)",
+            med["flexdyn"],
+            t_ss,
+            None,
+            "timed on 10^5 points and scaled",
+        ),
     ]
     for r in rows:
         print(r.line())
@@ -89,8 +101,14 @@ def main() -> list[Row]:
             f"{t_cx / max(n_cx, 1):.3f} s per root (max difference to flexdyn {match:.1e} rad/s)"
         )
         rows.append(
-            Row("modes, per root", "cxroots (function and exact derivative)", t_ours / 2000,
-                t_cx / max(n_cx, 1), None, f"{n_cx} roots found by cxroots")
+            Row(
+                "modes, per root",
+                "cxroots (function and exact derivative)",
+                t_ours / 2000,
+                t_cx / max(n_cx, 1),
+                None,
+                f"{n_cx} roots found by cxroots",
+            )
         )
         print(rows[-1].line())
         break

@@ -29,8 +29,9 @@ def main(argv: list[str] | None = None) -> list[Row]:
     v = load_vehicle("booster")
     psi = v.modes.slopes_at(np.asarray(v.stations_m))
     nose = v.modes.slopes_at(v.nose_station_m)
-    errors = monte_carlo(psi, nose, n_samples=args.samples, spread=0.5, seed=1,
-                         keep_samples=True).errors
+    errors = monte_carlo(
+        psi, nose, n_samples=args.samples, spread=0.5, seed=1, keep_samples=True
+    ).errors
     assert errors is not None
 
     def batched_numpy() -> np.ndarray:
@@ -54,10 +55,22 @@ def main(argv: list[str] | None = None) -> list[Row]:
     ours = last["flexdyn"].bound
     diff = float(np.nanmax(np.abs(last["numpy"] - ours) / np.maximum(ours, 1e-300)))
     rows = [
-        Row("Monte Carlo, 10^6 slope-error sets", "batched numpy.linalg.inv", med["flexdyn"],
-            med["numpy"], None, f"bounds agree to {diff:.1e}"),
-        Row("Monte Carlo, 10^6 slope-error sets", "per-sample numpy.linalg.inv loop (info)",
-            med["flexdyn"], loop, None, f"loop timed on {n_loop:,} samples and scaled"),
+        Row(
+            "Monte Carlo, 10^6 slope-error sets",
+            "batched numpy.linalg.inv",
+            med["flexdyn"],
+            med["numpy"],
+            None,
+            f"bounds agree to {diff:.1e}",
+        ),
+        Row(
+            "Monte Carlo, 10^6 slope-error sets",
+            "per-sample numpy.linalg.inv loop (info)",
+            med["flexdyn"],
+            loop,
+            None,
+            f"loop timed on {n_loop:,} samples and scaled",
+        ),
     ]
     for r in rows:
         print(r.line())

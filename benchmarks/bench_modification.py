@@ -43,8 +43,16 @@ def main() -> list[Row]:
         tr_f = track_modes(nodelay, g, n_modes=5)
         dt = time.perf_counter() - t0
         kinds = sorted(set(tr_f.status.ravel().tolist()))
-        rows.append(Row(f"tracking through flutter, 50 gains {lo:.0f}..{hi:.0f} kg m",
-                        "a 1 s budget", dt, 1.0, 1.0, f"root kinds met: {', '.join(kinds)}"))
+        rows.append(
+            Row(
+                f"tracking through flutter, 50 gains {lo:.0f}..{hi:.0f} kg m",
+                "a 1 s budget",
+                dt,
+                1.0,
+                1.0,
+                f"root kinds met: {', '.join(kinds)}",
+            )
+        )
         print(rows[-1].line())
     try:
         import cxroots
@@ -78,9 +86,16 @@ def main() -> list[Row]:
             f"(max distance to tracked {diffs[-1]:.1e})"
         )
     if times:
-        rows.append(Row("delayed roots (5), per gain", "cxroots afresh at each gain (f only)",
-                        per_gain, float(np.mean(times)), None,
-                        "the modified characteristic has no closed-form derivative to give it"))
+        rows.append(
+            Row(
+                "delayed roots (5), per gain",
+                "cxroots afresh at each gain (f only)",
+                per_gain,
+                float(np.mean(times)),
+                None,
+                "the modified characteristic has no closed-form derivative to give it",
+            )
+        )
         print(rows[-1].line())
     return rows
 

@@ -40,15 +40,19 @@ def forty_modes(p: PitchLoopParameters) -> tuple[PitchLoopParameters, tuple[floa
     return params, tuple(((-1.0) ** j) * 0.0025 / j)
 
 
-def reference_roots(params: PitchLoopParameters, a: tuple[float, ...], x: float,
-                    start: np.ndarray) -> np.ndarray:
+def reference_roots(
+    params: PitchLoopParameters, a: tuple[float, ...], x: float, start: np.ndarray
+) -> np.ndarray:
     """The closed-loop roots at gain ``x`` to 60 digits (mpmath), one from each start."""
     import mpmath
 
     mpmath.mp.dps = 60
     mp = mpmath.mpf
     w, z = [mp(v) for v in params.omega_rad_s], [mp(v) for v in params.damping_ratio]
-    k1, k2 = [mp(v) for v in params.force_coefficients], [mp(v) for v in params.inertia_coefficients]
+    k1, k2 = (
+        [mp(v) for v in params.force_coefficients],
+        [mp(v) for v in params.inertia_coefficients],
+    )
     wf, ws = mp(params.filter_break_rad_s), mp(params.servo_break_rad_s)
 
     def parts(s: object) -> tuple[object, object]:
@@ -56,8 +60,12 @@ def reference_roots(params: PitchLoopParameters, a: tuple[float, ...], x: float,
         prod = mpmath.fprod(q)
         bend = mpmath.fsum(mp(a[k]) * (k1[k] + k2[k] * s**2) * prod / q[k] for k in range(len(q)))
         den = (s + wf) * (s + ws) * s**2 * prod
-        num = mp(params.attitude_gain) * (1 + mp(params.rate_ratio_s) * s) * wf * ws * (
-            mp(params.control_effectiveness) * prod + s**2 * bend
+        num = (
+            mp(params.attitude_gain)
+            * (1 + mp(params.rate_ratio_s) * s)
+            * wf
+            * ws
+            * (mp(params.control_effectiveness) * prod + s**2 * bend)
         )
         return den, mp(x) * num
 
@@ -65,8 +73,14 @@ def reference_roots(params: PitchLoopParameters, a: tuple[float, ...], x: float,
     for z0 in start:
         d0, n0 = parts(mpmath.mpc(z0))
         scale = abs(d0) + abs(n0)
-        root = mpmath.findroot(lambda s, scale=scale: sum(parts(s)) / scale, mpmath.mpc(z0),
-                               solver="secant", tol=1e-80, verify=False, maxsteps=60)
+        root = mpmath.findroot(
+            lambda s, scale=scale: sum(parts(s)) / scale,
+            mpmath.mpc(z0),
+            solver="secant",
+            tol=1e-80,
+            verify=False,
+            maxsteps=60,
+        )
         out.append(complex(root))
     return np.array(out)
 
@@ -89,7 +103,9 @@ def main() -> list[Row]:
         rl, pz = last["flexdyn"], last["pc"]
         note = f"{rl.gains.size} gains after refinement, {len(rl.crossings)} crossings refined"
         goal = 20.0 if params.n_modes == 2 else 5.0
-        rows.append(Row(label, "python-control root_locus_map", med["flexdyn"], med["pc"], goal, note))
+        rows.append(
+            Row(label, "python-control root_locus_map", med["flexdyn"], med["pc"], goal, note)
+        )
         print(rows[-1].line())
         if params.n_modes == 2:
             continue

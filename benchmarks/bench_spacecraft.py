@@ -29,16 +29,20 @@ def main() -> list[Row]:
     asm = load_vehicle("hermes_3axis").assembly
     t0 = time.perf_counter()
     ref = assembly_modes(asm, N_MODES, residues=False).omega_rad_s
-    print(f"  certified: {N_MODES} free modes to {ref[-1] / (2 * np.pi):.2f} Hz in "
-          f"{time.perf_counter() - t0:.2f} s (first run)")
+    print(
+        f"  certified: {N_MODES} free modes to {ref[-1] / (2 * np.pi):.2f} Hz in "
+        f"{time.perf_counter() - t0:.2f} s (first run)"
+    )
     chosen = None
     for elements in (16, 24, 32, 48):
         t0 = time.perf_counter()
         fe = assembly_fe(asm, elements=elements, order=16)
         w = fe.frequencies(N_MODES)
         err = float(np.abs(w / ref - 1).max())
-        print(f"  FE {elements:>2} elements x order 16 per member: {fe.n_dof:>5} unknowns, "
-              f"{time.perf_counter() - t0:6.2f} s, largest relative difference {err:.2e}")
+        print(
+            f"  FE {elements:>2} elements x order 16 per member: {fe.n_dof:>5} unknowns, "
+            f"{time.perf_counter() - t0:6.2f} s, largest relative difference {err:.2e}"
+        )
         if err <= TARGET:
             chosen = elements
             break

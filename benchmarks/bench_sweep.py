@@ -38,10 +38,16 @@ def main() -> list[Row]:
         )
         per_worker = study.n_cases / med["two"] / 2
         rows.append(
-            Row(f"sweep, 2 workers vs 1, {label}", "1 worker", med["two"], med["one"], 1.7,
+            Row(
+                f"sweep, 2 workers vs 1, {label}",
+                "1 worker",
+                med["two"],
+                med["one"],
+                1.7,
                 f"{study.n_cases:,} cases in {study.n_chunks} chunks; "
                 f"{study.n_cases / med['one']:,.0f} cases/s on 1 worker, "
-                f"{per_worker:,.0f} cases/s per worker on 2")
+                f"{per_worker:,.0f} cases/s per worker on 2",
+            )
         )
         print(rows[-1].line())
     study = replace(base, n_samples=100_000, chunk_size=25_000)

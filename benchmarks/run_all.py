@@ -35,7 +35,9 @@ def main(argv: list[str]) -> int:
         goal = "-" if r.goal is None else f">= {r.goal:g} x"
         print(r.job.ljust(width), r.peer.ljust(peer_w), f"{r.ratio:7.2f} x  {goal:<8} {r.status}")
     short = [r for r in rows if r.status == "short"]
-    print(f"\n{len(rows)} rows: {len(rows) - len(short)} met or information, {len(short)} short of the goal")
+    print(
+        f"\n{len(rows)} rows: {len(rows) - len(short)} met or information, {len(short)} short of the goal"
+    )
     return 0
 
 

@@ -23,8 +23,9 @@ def run(capsys, *argv):
 
 
 def test_spacecraft_json_has_certified_modes_effective_masses_and_the_fit(capsys, tmp_path):
-    code, out, err = run(capsys, "spacecraft", "--modes", "4", "--fit", "3", "--json",
-                         "--plot", tmp_path / "sc.png")
+    code, out, err = run(
+        capsys, "spacecraft", "--modes", "4", "--fit", "3", "--json", "--plot", tmp_path / "sc.png"
+    )
     assert code == 0, err
     d = json.loads(out)
     assert len(d["modes"]) == 4 and len(d["free_modes"]) == 4
@@ -45,8 +46,17 @@ def test_spacecraft_json_has_certified_modes_effective_masses_and_the_fit(capsys
 
 
 def test_spacecraft_text_with_the_loop_and_vector_fitting(capsys):
-    code, out, err = run(capsys, "spacecraft", "--modes", "3", "--fit", "4",
-                         "--fit-method", "vector-fitting", "--loop")
+    code, out, err = run(
+        capsys,
+        "spacecraft",
+        "--modes",
+        "3",
+        "--fit",
+        "4",
+        "--fit-method",
+        "vector-fitting",
+        "--loop",
+    )
     assert code == 0, err
     assert "certified (Wittrick-Williams count): yes" in out
     assert "vector-fitting model, order 4" in out
@@ -80,17 +90,20 @@ def test_a_nastran_run_as_a_modal_appendage_in_a_vehicle_file(capsys, tmp_path):
 
     np.save(tmp_path / "rod_mass.npy", rod_mass_matrix())
     data = Path(__file__).resolve().parents[1] / "data" / "nastran"
-    text = HERMES3.split("[[appendage]]")[0] + f"""
+    text = (
+        HERMES3.split("[[appendage]]")[0]
+        + f"""
 [[appendage]]
 name = "rod"
 type = "modal"
-nastran_f06 = "{(data / 'beam_modes.f06').as_posix()}"
+nastran_f06 = "{(data / "beam_modes.f06").as_posix()}"
 mass_matrix = "rod_mass.npy"
 base_grid = 1
 units = "in-lbf-s"
 modes = 4
 position = ["0 m", "0 m", "1 m"]
 """
+    )
     (tmp_path / "v.toml").write_text(text)
     v = load_vehicle(tmp_path / "v.toml")
     (pl,) = v.assembly.placements

@@ -36,8 +36,9 @@ def symmetric():
     asm = PortAssembly(
         hub, (Placement(port, np.eye(3), (0, 1.0, 0)), Placement(port, SOUTH, (0, -1.0, 0)))
     )
-    pitch = AttitudeLoop(PARAMS, ModifiedSpacecraft(sc, Accelerometer(*d.accelerometer_xy_m),
-                                                    FeedbackLaw()))
+    pitch = AttitudeLoop(
+        PARAMS, ModifiedSpacecraft(sc, Accelerometer(*d.accelerometer_xy_m), FeedbackLaw())
+    )
     return asm, pitch
 
 

@@ -141,3 +141,38 @@ def test_damped_ports_are_refused_for_the_count():
         assembly_modes(asm, 3)
     with pytest.raises(InputError, match="n_modes"):
         assembly_modes(spacecraft(), -1)
+
+
+def test_twist_ports_count_by_the_argument_principle_and_agree_with_the_exact_members():
+    from flexdyn.structures.ports import TwistPort
+
+    sc = load_vehicle("hermes").arrays.spacecraft()
+    ((array, _),) = sc.appendages
+    j_root = array.root_mass_kg * array.width_m**2 / 12
+    hub = np.diag([400.0, 400.0, 400.0, 150.0, sc.hub_inertia_kg_m2, 160.0])
+    north = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # port x along +y
+    south = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # port x along -y
+    twist = PortAssembly(
+        hub,
+        (
+            Placement(TwistPort(array), north, (0, 1.0, 0)),
+            Placement(TwistPort(array), south, (0, -1.0, 0)),
+        ),
+    )
+    tm = assembly_modes(twist, 12)  # the pitch modes and the arrays' antisymmetric twist
+    moves = tm.hub_shapes[:, 4] ** 2 > 1e-12
+    got = tm.omega_rad_s[moves][:6]
+    ref = sc.modes("unconstrained", n=6).omega_rad_s
+    np.testing.assert_allclose(got, ref, rtol=1e-11)
+    held = sc.modes("constrained", n=6).omega_rad_s  # the others: with the hub at rest
+    np.testing.assert_allclose(tm.omega_rad_s[~moves][:6], held, rtol=1e-11)
+    # the same spacecraft from exact membrane ports (twist only couples pitch)
+    port = MembranePort(array, transverse_tip_spring_n_m=1.0)
+    hub2 = hub.copy()
+    hub2[4, 4] -= 2 * j_root
+    mem = PortAssembly(
+        hub2, (Placement(port, np.eye(3), (0, 1.0, 0)), Placement(port, SOUTH, (0, -1.0, 0)))
+    )
+    modes = assembly_modes(mem, 30)
+    pitch = modes.hub_shapes[:, 4] ** 2 > 1e-12
+    np.testing.assert_allclose(modes.omega_rad_s[pitch][:6], got, rtol=1e-11)

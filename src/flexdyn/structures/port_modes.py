@@ -53,7 +53,7 @@ def _port_count(port: Any, omega: FloatArray) -> IntArray:
     if fn is None:
         raise InputError(
             f"{type(port).__name__} has no certified count of its constrained modes: "
-            "use a MembranePort, BeamPort, ModalPort or RigidPort"
+            "use a MembranePort, BeamPort, ModalPort, RigidPort or TwistPort"
         )
     return np.asarray(fn(omega), dtype=np.int64)
 
@@ -148,7 +148,7 @@ def _free_frequencies(assembly: Any, n_first: int, n_last: int, hint: float) -> 
         return np.zeros(0)
     hi = float(hint)
     for _ in range(200):
-        tot, con_hi, _ = _free_state(assembly, np.array([hi]))
+        tot, _, _ = _free_state(assembly, np.array([hi]))
         if int(tot[0]) >= n_last:
             break
         hi *= 2.0
@@ -330,8 +330,8 @@ def assembly_modes(
     Parameters
     ----------
     assembly : PortAssembly
-        Every port must be undamped and give its constrained count (membrane, beam, modal
-        or rigid ports).
+        Every port must be undamped and give its constrained count (membrane, beam, modal,
+        rigid or twist ports; a twist port's is certified by the argument principle).
     n_modes : int
         Elastic modes wanted (the six rigid-body modes of the free assembly are not counted).
     kind : {"free", "constrained"}

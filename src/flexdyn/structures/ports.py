@@ -12,7 +12,8 @@ appendage's own axes, as an analytic function of ``s``, with its derivative:
   ``M(s) = M0 - sum_j G_j G_j^T s^2 / (m_j (s^2 + 2 zeta_j w_j s + w_j^2))``;
 * :class:`TwistPort`: an appendage's exact twist about its own axis (the membrane
   array's closed form, or anything with the :class:`~flexdyn.structures.spacecraft.Appendage`
-  protocol), alone in the 6x6.
+  protocol), alone in the 6x6; its constrained modes are certified by the argument
+  principle (so an assembly with such ports is still counted exactly).
 
 A :class:`Placement` puts a port at ``offset`` (hub axes, from the hub's reference
 point) with its axes rotated by ``rotation`` (columns: the port's axes in hub
@@ -406,10 +407,43 @@ class TwistPort:
 
     appendage: Any
     axis: int = 0
+    _poles: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.axis not in (0, 1, 2):
             raise InputError(f"axis {self.axis!r}: 0, 1 or 2 (x, y, z)")
+
+    def _single(self) -> Any:
+        from flexdyn.structures.spacecraft import Spacecraft
+
+        return Spacecraft.with_arrays(1.0, self.appendage, 1)
+
+    @property
+    def undamped(self) -> bool:
+        return bool(self._single().undamped)
+
+    @property
+    def time_scale_s(self) -> float:
+        return float(self.appendage.transit_time_s)
+
+    def constrained_count(self, omega_rad_s: ArrayLike) -> NDArray[np.int64]:
+        """Constrained modes below ``omega``: the appendage's poles, found once (and again
+        when a higher ``omega`` is asked) and certified by the argument principle."""
+        from flexdyn.exceptions import ConvergenceError
+
+        w = np.asarray(omega_rad_s, dtype=float)
+        top = float(np.max(w, initial=0.0))
+        if "omega" not in self._poles or top >= self._poles["top"]:
+            reach = max(2.0 * top, 4 * np.pi / self.time_scale_s)
+            ms = self._single().modes("constrained", omega_max_rad_s=reach)
+            if not ms.certified:
+                raise ConvergenceError(
+                    f"the appendage's constrained modes below {reach:.4g} rad/s could not be "
+                    "certified by the argument principle"
+                )
+            self._poles["omega"], self._poles["top"] = np.asarray(ms.omega_rad_s), reach
+        poles = self._poles["omega"]
+        return np.asarray((poles < w[..., None]).sum(axis=-1), dtype=np.int64)
 
     def dynamic_mass(self, s: ArrayLike) -> ComplexArray:
         sv = np.asarray(s, dtype=complex)
