@@ -41,10 +41,14 @@ def test_report_writes_index_and_pages(built):
         "saturn_class",
         "hermes",
         "booster_flight",
+        "hermes_3axis",
     }
     flight = (out / "booster_flight.html").read_text()
     assert "Flight control across the flight" in flight and "exclusion zone" in flight
     assert "Blending against filtering" in flight and flight.count("<svg") >= 3
+    six = (out / "hermes_3axis.html").read_text()
+    assert "The spacecraft in six degrees of freedom" in six and "effective masses" in six
+    assert "Three-axis attitude loop" in six and "(certified;" in six and six.count("<svg") >= 1
 
 
 def test_report_polish(built):
