@@ -22,7 +22,7 @@ Structures
     six-degree-of-freedom appendage ports: ``RigidPort``, ``ModalPort``, ``TwistPort``,
     ``BeamPort``, ``MembranePort``, ``Placement``, ``PortAssembly``, ``spatial_inertia``,
     ``modal_port_from_run``, ``modal_port_from_model``; their certified modes and FE check:
-    ``assembly_modes``, ``AssemblyModes``, ``assembly_fe``, ``AssemblyFE``
+    ``assembly_modes``, ``AssemblyModes``, ``appendage_shapes``, ``assembly_fe``, ``AssemblyFE``
 Sensing
     ``Blender``, ``ProcessingFunctions``, ``accelerometer_matrix``,
     ``gyro_processing``, ``processing_functions``, ``slope_matrix``,
@@ -79,6 +79,7 @@ from flexdyn._version import __version__
 #: (and the command line's ``--help`` and ``--version``) do not pay for python-control
 #: and SciPy's signal module until an analysis needs them.
 _WHERE = {
+    "appendage_shapes": "flexdyn.structures.port_modes",
     "SpacecraftStudy": "flexdyn.control.spacecraft_study",
     "study_spacecraft": "flexdyn.control.spacecraft_study",
     "BeamPort": "flexdyn.structures.member_ports",
@@ -370,7 +371,7 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
     from flexdyn.structures.nastran_result import ImportedMode, NastranImport
     from flexdyn.structures.nastran_run import UNIT_SYSTEMS, NastranRun
     from flexdyn.structures.port_fe import AssemblyFE, assembly_fe
-    from flexdyn.structures.port_modes import AssemblyModes, assembly_modes
+    from flexdyn.structures.port_modes import AssemblyModes, appendage_shapes, assembly_modes
     from flexdyn.structures.ports import (
         ModalPort,
         Placement,
@@ -508,6 +509,7 @@ __all__ = [
     "WorstCase",
     "__version__",
     "accelerometer_matrix",
+    "appendage_shapes",
     "assembly_fe",
     "assembly_modes",
     "assess_stability",

@@ -176,3 +176,35 @@ def test_twist_ports_count_by_the_argument_principle_and_agree_with_the_exact_me
     modes = assembly_modes(mem, 30)
     pitch = modes.hub_shapes[:, 4] ** 2 > 1e-12
     np.testing.assert_allclose(modes.omega_rad_s[pitch][:6], got, rtol=1e-11)
+
+
+def test_appendage_shapes_are_the_closed_form_twist_and_own_modes_at_rest():
+    from flexdyn.structures.port_modes import appendage_shapes
+
+    sc = load_vehicle("hermes").arrays.spacecraft()
+    ((array, _),) = sc.appendages
+    port = MembranePort(array, transverse_tip_spring_n_m=1.0)
+    hub = np.diag([400.0, 400.0, 400.0, 150.0, 120.0, 160.0])
+    asm = PortAssembly(
+        hub,
+        (
+            Placement(port, np.eye(3), (0, 1.0, 0), "north"),
+            Placement(port, SOUTH, (0, -1.0, 0), "south"),
+        ),
+    )
+    modes = assembly_modes(asm, 8)
+    for k in range(8):
+        shapes = appendage_shapes(asm, modes, k, stations=9)
+        x, twist = shapes["north"]["membrane twist"]
+        pitch = modes.hub_shapes[k, 4]
+        if abs(pitch) > 1e-9:  # a pitch mode: the closed form's rotation per hub rotation
+            w = modes.omega_rad_s[k]
+            np.testing.assert_allclose(
+                twist[:, 0] / pitch, array.absolute_rotation(x, 1j * w), rtol=1e-9, atol=1e-12
+            )
+    # a mode with the hub at rest: the arrays' own mode, zero at the root, unit peak
+    rest = np.flatnonzero(np.abs(modes.hub_shapes).max(axis=1) < 1e-9)
+    assert rest.size
+    own = appendage_shapes(asm, modes, int(rest[0]))
+    peaks = [np.abs(u).max() for arr in own.values() for _, u in arr.values()]
+    assert max(peaks) == pytest.approx(1.0)

@@ -193,12 +193,14 @@ class MemberMatrices(NamedTuple):
 
     ``d``: ``(..., 2n, 2n)`` in the end order ``[left; right]``; ``q``: ``(..., 2n, m)``;
     ``clamped_count``: the clamped-clamped eigenvalues below ``|s|`` (meaningful on the imaginary
-    axis), ``(...)``.
+    axis), ``(...)``; ``q_shift``: ``(..., 2n, m)``, the load's change per metre the member's
+    start moves along the carrier (a piece starting at ``x0`` has ``q + x0 q_shift``).
     """
 
     d: Array
     q: Array
     clamped_count: IntArray
+    q_shift: Array
 
 
 def _segment(fld: Field, s: Array, h: float) -> tuple[Array, Array, Array]:
@@ -280,7 +282,7 @@ def _negatives(piv: Array) -> IntArray:
 
 
 def _whole(fld: Field, s: Array, k: int) -> tuple[Array, Array, IntArray]:
-    """The member from ``2^k`` segments: ``D``, ``Q`` and the clamped-clamped count."""
+    """The member from ``2^k`` segments: ``D``, ``[Q, Q_shift]`` and the clamped-clamped count."""
     n, m = fld.n, fld.m
     h = fld.length_m / 2.0**k
     d, q1, q2 = _segment(fld, s, h)
@@ -293,7 +295,7 @@ def _whole(fld: Field, s: Array, k: int) -> tuple[Array, Array, IntArray]:
             q1, q2 = qn[..., :m], qn[..., m:]
             count = 2 * count + _negatives(piv)
             h = 2 * h
-    return d, q1, count
+    return d, np.concatenate([q1, q2], -1), count
 
 
 def member_matrices(fld: Field, s: ArrayLike) -> MemberMatrices:
@@ -326,7 +328,7 @@ def member_matrices(fld: Field, s: ArrayLike) -> MemberMatrices:
     real = not np.any((flat**2).imag)
     kind = float if real else complex
     d_out = np.zeros((flat.size, 2 * n, 2 * n), dtype=kind)
-    q_out = np.zeros((flat.size, 2 * n, m), dtype=kind)
+    q_out = np.zeros((flat.size, 2 * n, 2 * m), dtype=kind)
     c_out = np.zeros(flat.size, dtype=np.int64)
     kappa = fld.wavenumber(flat) * fld.length_m
     doublings = np.maximum(0, np.ceil(np.log2(np.maximum(kappa, 1e-300) / SEGMENT_WAVENUMBER)))
@@ -340,6 +342,7 @@ def member_matrices(fld: Field, s: ArrayLike) -> MemberMatrices:
         d_out[pick], q_out[pick], c_out[pick] = d, q, count
     return MemberMatrices(
         d_out.reshape(*sv.shape, 2 * n, 2 * n),
-        q_out.reshape(*sv.shape, 2 * n, m),
+        q_out[..., :m].reshape(*sv.shape, 2 * n, m),
         c_out.reshape(sv.shape),
+        q_out[..., m:].reshape(*sv.shape, 2 * n, m),
     )

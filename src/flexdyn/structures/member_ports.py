@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import contextlib
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any
 
@@ -149,6 +149,60 @@ class FieldPort:
         """``M(s)``, shape ``s.shape + (m, m)``, in the field's rigid amplitudes."""
         return self._solve(np.asarray(s, dtype=complex))[0]
 
+    def _ends(self, s: complex, rho: FloatArray, own: bool) -> tuple[ComplexArray, ComplexArray]:
+        """The end displacements relative to the carrier and ``s^2 rho``; with ``own`` the
+        member's own mode at ``s`` (the null vector of its end system, hub at rest)."""
+        lay = self._layout
+        sv = np.array([s], dtype=complex)
+        mm = member_matrices(self.member, sv)
+        f = lay["free"]
+        z = (mm.d[0][np.ix_(f, f)] + lay["coupling"][np.ix_(f, f)]) + np.diag(
+            s**2 * lay["mass"][f] + s * lay["damper"][f] + lay["spring"][f]
+        )
+        ends = np.zeros(2 * self.member.n, dtype=complex)
+        rho_hat = s**2 * np.asarray(rho, dtype=complex)
+        if own:
+            if f.size:
+                ends[f] = np.linalg.svd(z)[2][-1].conj()
+            return ends, 0 * rho_hat
+        rhs = -(mm.q[0][f] + lay["mass"][f, None] * lay["e"][f]) @ rho_hat
+        if f.size:
+            ends[f] = np.linalg.solve(z, rhs)
+        return ends, rho_hat
+
+    def displacement(
+        self, s: complex, rho: ArrayLike, x_m: ArrayLike, *, own: bool = False
+    ) -> ComplexArray:
+        """Absolute displacements ``(n_x, n)`` along the member for the carrier's rigid
+        amplitudes ``rho`` (its motion ``rho`` at ``s``), exact: the member is split at each
+        station and the station's node solved from the two pieces' end matrices.
+
+        ``own=True``: the member's own mode at ``s`` (hub at rest), scaled to unit length.
+        """
+        fld = self.member
+        n = fld.n
+        x = np.asarray(x_m, dtype=float).reshape(-1)
+        if np.any((x < 0) | (x > fld.length_m)):
+            raise InputError(f"stations must lie on the member [0, {fld.length_m}] m")
+        ends, rho_hat = self._ends(complex(s), np.asarray(rho, dtype=float), own)
+        rho_v = np.zeros(fld.m) if own else np.asarray(rho, dtype=complex)
+        sv = np.array([complex(s)])
+        out = np.empty((x.size, n), dtype=complex)
+        for i, xi in enumerate(x):
+            if xi <= 0.0 or xi >= fld.length_m:
+                out[i] = ends[:n] if xi <= 0.0 else ends[n:]
+            else:
+                m1 = member_matrices(replace(fld, length_m=float(xi)), sv)
+                m2 = member_matrices(replace(fld, length_m=float(fld.length_m - xi)), sv)
+                piv = m1.d[0][n:, n:] + m2.d[0][:n, :n]
+                load = (m1.q[0][n:] + m2.q[0][:n] + xi * m2.q_shift[0][:n]) @ rho_hat
+                rhs = m1.d[0][n:, :n] @ ends[:n] + m2.d[0][:n, n:] @ ends[n:] + load
+                out[i] = -np.linalg.solve(piv, rhs)
+            out[i] += (fld.e0 + xi * fld.e1) @ rho_v
+        if own:
+            out /= max(float(np.abs(out).max()), 1e-300)
+        return out
+
     def constrained_count(self, omega_rad_s: ArrayLike) -> IntArray:
         """Constrained modes (hub held) below ``omega`` (undamped ends), the WW count."""
         w = np.asarray(omega_rad_s, dtype=float)
@@ -212,6 +266,21 @@ class _Assembled:
         """Modes with the hub held below ``omega`` (Wittrick-Williams; undamped)."""
         parts, rigid = self._parts()
         return _combine(parts, rigid, 1j * np.asarray(omega_rad_s, dtype=float), False)[1]
+
+    def mode_shape(
+        self, s: complex, motion: ArrayLike, x_m: ArrayLike, *, own: bool = False
+    ) -> dict[str, ComplexArray]:
+        """Each member's absolute displacements at stations ``x_m`` (its own coordinate,
+        from the attachment) when the attachment moves by ``motion`` (6, port axes) at ``s``;
+        ``own=True``: each member's own mode at ``s`` with the attachment at rest.
+
+        Keys: the member (``"membrane twist"``, ``"string"``, ``"beam, deflection along y"``,
+        ...); values ``(n_x, n)``: the member's displacements (deflection and section
+        rotation for a beam, rotation for twist and torsion).
+        """
+        parts, _ = self._parts()
+        a = np.asarray(motion, dtype=float).reshape(6)
+        return {fp.member.kind: fp.displacement(s, sel @ a, x_m, own=own) for fp, sel in parts}
 
     @property
     def rigid_mass(self) -> FloatArray:
@@ -287,6 +356,7 @@ class BeamPort(_Assembled):
                 rotary_inertia_kg_m=self.rotary_inertia_kg_m[plane],
                 kga_n=self.kga_n[plane],
             )
+            fld = replace(fld, kind=f"{fld.kind}, deflection along {'yz'[plane]}")
             parts.append((FieldPort(fld, clamp2, End(mass=(mt, jt))), sel))
         m_beam = mu * L
         if math.isinf(self.ea_n):

@@ -83,7 +83,9 @@ def _member_matrices(
     n, length = fld.n, fld.length_m
     h = length / n_el
     nodes = np.linspace(0.0, length, n_el + 1)
-    if fld.kind in ("beam",):
+    if n == 2:  # bending: Euler-Bernoulli or Rayleigh (the p-elements have no shear)
+        if fld.a0[0, 2] != 0:
+            raise InputError("the FE check's beam elements have no shear flexibility (kga)")
         from flexdyn.structures.beam_hierarchical import _element_matrices
 
         ei = 1.0 / fld.a0[1, 3]

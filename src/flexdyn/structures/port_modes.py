@@ -34,6 +34,7 @@ from flexdyn.exceptions import InputError
 
 __all__ = [
     "AssemblyModes",
+    "appendage_shapes",
     "assembly_count",
     "assembly_modes",
     "certified_frequencies",
@@ -397,3 +398,46 @@ def _multiplicity(count: Callable[[FloatArray], IntArray], omega: FloatArray) ->
     if omega.size == 0:
         return np.zeros(0, dtype=np.int64)
     return np.asarray(count(omega * (1 + 1e-10)) - count(omega * (1 - 1e-10)), dtype=np.int64)
+
+
+def appendage_shapes(
+    assembly: Any, modes: AssemblyModes, index: int, *, stations: int = 21
+) -> dict[str, dict[str, tuple[FloatArray, ComplexArray]]]:
+    """The free mode ``index``: every exact appendage's members along their length.
+
+    The hub moves by the mode's hub shape (:attr:`AssemblyModes.hub_shapes`, per unit
+    modal mass); a mode with the hub at rest (an appendage's own mode, e.g. two identical
+    arrays in antiphase) is each owning appendage's own mode, scaled to unit length.
+
+    Returns
+    -------
+    dict
+        ``{placement name: {member: (x_m, displacements (n_x, n))}}`` for the membrane and
+        beam ports (modal and rigid ports have no members to draw).
+    """
+    from flexdyn.structures.member_ports import _Assembled
+
+    if modes.kind != "free":
+        raise InputError("appendage shapes are drawn for free modes")
+    if not 0 <= index < modes.omega_rad_s.size:
+        raise InputError(f"mode index {index} outside 0..{modes.omega_rad_s.size - 1}")
+    if not (isinstance(stations, int) and stations >= 2):
+        raise InputError(f"stations must be a whole number >= 2, got {stations!r}")
+    w = float(modes.omega_rad_s[index])
+    hub = modes.hub_shapes[index]
+    scale = float(np.abs(modes.hub_shapes).max(initial=0.0))
+    at_rest = float(np.abs(hub).max()) <= 1e-6 * max(scale, 1e-300)
+    out: dict[str, dict[str, tuple[FloatArray, ComplexArray]]] = {}
+    for i, p in enumerate(assembly.placements):
+        port = p.port
+        if not isinstance(port, _Assembled):
+            continue
+        own = at_rest and int(_multiplicity(partial(_port_count, port), np.array([w]))[0]) > 0
+        shapes = {}
+        parts, _ = port._parts()
+        for fp, sel in parts:
+            x = np.linspace(0.0, fp.member.length_m, stations)
+            u = fp.displacement(1j * w, sel @ (p.map @ hub), x, own=own)
+            shapes[fp.member.kind] = (x, u)
+        out[p.name or f"appendage {i + 1}"] = shapes
+    return out
