@@ -9,7 +9,7 @@ from matplotlib.figure import Figure
 
 from flexdyn.app.plots import plt
 
-__all__ = ["plot_spacecraft_study"]
+__all__ = ["plot_appendage_shapes", "plot_spacecraft_study"]
 
 
 def plot_spacecraft_study(study: Any, *, title: str = "") -> Figure:
@@ -49,5 +49,26 @@ def plot_spacecraft_study(study: Any, *, title: str = "") -> Figure:
         axs[1].grid(True, which="both", alpha=0.3)
     if title:
         fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_appendage_shapes(assembly: Any, modes: Any, *, n: int = 4) -> Figure:
+    """The first ``n`` free modes: every exact appendage's members (deflections, rotations
+    for twist), against the station along the member."""
+    from flexdyn import appendage_shapes
+
+    n = min(n, modes.omega_rad_s.size)
+    fig, axs = plt.subplots(1, n, figsize=(3.0 * n, 3.2), squeeze=False, sharey=False)
+    for k in range(n):
+        ax = axs[0][k]
+        for name, members in appendage_shapes(assembly, modes, k).items():
+            for member, (x, u) in members.items():
+                ax.plot(x, u[:, 0].real, lw=1.1, label=f"{name}: {member}")
+        ax.set_title(f"mode {k + 1}: {modes.frequency_hz[k]:.4g} Hz", fontsize=9)
+        ax.set_xlabel("station along the member, m")
+        ax.grid(alpha=0.3)
+    axs[0][0].set_ylabel("displacement (hub motion per unit modal mass)")
+    axs[0][0].legend(fontsize=6)
     fig.tight_layout()
     return fig

@@ -20,7 +20,7 @@ def assembly_section(v: Vehicle) -> str:
     reduced model's error, and the three-axis loop's certified poles."""
     if v.assembly is None:
         raise InputError(f"{v.path}: the vehicle has no [hub] and [[appendage]] tables")
-    from flexdyn.app.plots_spacecraft import plot_spacecraft_study
+    from flexdyn.app.plots_spacecraft import plot_appendage_shapes, plot_spacecraft_study
 
     n = int(v.setting("spacecraft", "modes", 8))
     order = int(v.setting("spacecraft", "fit", 6))
@@ -65,6 +65,13 @@ def assembly_section(v: Vehicle) -> str:
             else "The exact plant.",
         ),
     ]
+    parts.append(
+        figure(
+            to_svg(plot_appendage_shapes(v.assembly, st.free)),
+            "The first free modes: each appendage's members along their length "
+            "(exact, from the end matrices of the member split at each station).",
+        )
+    )
     if st.loop is not None:
         lp = st.loop
         poles = [
