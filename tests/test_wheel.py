@@ -116,6 +116,7 @@ def test_installed_wheel_runs_the_report_outside_the_repository(wheel, tmp_path)
         "booster.html",
         "booster_flight.html",
         "hermes.html",
+        "hermes_3axis.html",
         "index.html",
         "saturn_class.html",
     ]

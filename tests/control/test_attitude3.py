@@ -12,10 +12,7 @@ from flexdyn import (
     AttitudeParameters,
     FeedbackLaw,
     InputError,
-    MembranePort,
     ModifiedSpacecraft,
-    Placement,
-    PortAssembly,
     ThreeAxisLoop,
     load_vehicle,
     modal_truncation,
@@ -26,16 +23,9 @@ SOUTH = np.diag([-1.0, -1.0, 1.0])
 
 
 @pytest.fixture(scope="module")
-def symmetric():
+def symmetric(symmetric_hermes):
+    sc, _, asm = symmetric_hermes
     d = load_vehicle("hermes").require_arrays()
-    sc = d.spacecraft("A")
-    ((array, _),) = sc.appendages
-    port = MembranePort(array, transverse_tip_spring_n_m=1.0)
-    j_root = array.root_mass_kg * array.width_m**2 / 12
-    hub = np.diag([400.0, 400.0, 400.0, 150.0, sc.hub_inertia_kg_m2 - 2 * j_root, 160.0])
-    asm = PortAssembly(
-        hub, (Placement(port, np.eye(3), (0, 1.0, 0)), Placement(port, SOUTH, (0, -1.0, 0)))
-    )
     pitch = AttitudeLoop(
         PARAMS, ModifiedSpacecraft(sc, Accelerometer(*d.accelerometer_xy_m), FeedbackLaw())
     )

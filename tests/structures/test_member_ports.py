@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from flexdyn import InputError, MembraneArray, load_vehicle
+from flexdyn import InputError, MembraneArray
 from flexdyn.structures.member import Field, member_matrices
 from flexdyn.structures.member_ports import BeamPort, End, FieldPort, MembranePort
-from flexdyn.structures.ports import Placement, PortAssembly, spatial_inertia
+from flexdyn.structures.ports import spatial_inertia
 
 ARRAY = MembraneArray(
     tension_n=44.48,
@@ -165,16 +165,8 @@ def test_the_derivative_matches_a_finer_difference():
     np.testing.assert_allclose(port.dynamic_mass_derivative(s), fd, rtol=1e-6, atol=1e-9)
 
 
-def test_the_symmetric_pair_of_membrane_ports_is_the_pitch_spacecraft():
-    sc = load_vehicle("hermes").arrays.spacecraft()
-    ((array, _),) = sc.appendages
-    port = MembranePort(array, transverse_tip_spring_n_m=1.0)
-    j_root = array.root_mass_kg * array.width_m**2 / 12
-    south = np.diag([-1.0, -1.0, 1.0])  # its +y along the hub's -y
-    hub = np.diag([400.0, 400.0, 400.0, 150.0, sc.hub_inertia_kg_m2 - 2 * j_root, 160.0])
-    asm = PortAssembly(
-        hub, (Placement(port, np.eye(3), (0, 1.0, 0)), Placement(port, south, (0, -1.0, 0)))
-    )
+def test_the_symmetric_pair_of_membrane_ports_is_the_pitch_spacecraft(symmetric_hermes):
+    sc, _, asm = symmetric_hermes
     s = np.array([0.05j, 0.7j, 3.1j, 0.02 + 1.3j])
     acc = asm.accelerance(s)
     np.testing.assert_allclose(1 / acc[:, 4, 4], sc.inertance(s), rtol=1e-12)

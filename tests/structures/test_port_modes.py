@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from flexdyn import InputError, MembraneArray, load_vehicle
+from flexdyn import InputError, MembraneArray
 from flexdyn.structures.member_ports import BeamPort, MembranePort
 from flexdyn.structures.port_fe import assembly_fe
 from flexdyn.structures.port_modes import assembly_count, assembly_modes
@@ -74,15 +74,8 @@ def test_the_count_jumps_by_the_multiplicity(sc_modes):
     assert int(assembly_count(asm, np.array([top * (1 + 1e-9)]))[0]) >= 36
 
 
-def test_the_symmetric_spacecraft_has_the_pitch_models_unconstrained_modes():
-    sc = load_vehicle("hermes").arrays.spacecraft()
-    ((array, _),) = sc.appendages
-    port = MembranePort(array, transverse_tip_spring_n_m=1.0)
-    j_root = array.root_mass_kg * array.width_m**2 / 12
-    hub = np.diag([400.0, 400.0, 400.0, 150.0, sc.hub_inertia_kg_m2 - 2 * j_root, 160.0])
-    asm = PortAssembly(
-        hub, (Placement(port, np.eye(3), (0, 1.0, 0)), Placement(port, SOUTH, (0, -1.0, 0)))
-    )
+def test_the_symmetric_spacecraft_has_the_pitch_models_unconstrained_modes(symmetric_hermes):
+    sc, _, asm = symmetric_hermes
     modes = assembly_modes(asm, 40)
     pitch = modes.hub_shapes[:, 4] ** 2 > 1e-12 * np.abs(modes.hub_shapes).max() ** 2
     u = sc.modes("unconstrained", n=6).omega_rad_s
@@ -143,12 +136,12 @@ def test_damped_ports_are_refused_for_the_count():
         assembly_modes(spacecraft(), -1)
 
 
-def test_twist_ports_count_by_the_argument_principle_and_agree_with_the_exact_members():
+def test_twist_ports_count_by_the_argument_principle_and_agree_with_the_exact_members(
+    symmetric_hermes,
+):
     from flexdyn.structures.ports import TwistPort
 
-    sc = load_vehicle("hermes").arrays.spacecraft()
-    ((array, _),) = sc.appendages
-    j_root = array.root_mass_kg * array.width_m**2 / 12
+    sc, array, mem = symmetric_hermes
     hub = np.diag([400.0, 400.0, 400.0, 150.0, sc.hub_inertia_kg_m2, 160.0])
     north = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # port x along +y
     south = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # port x along -y
@@ -167,31 +160,15 @@ def test_twist_ports_count_by_the_argument_principle_and_agree_with_the_exact_me
     held = sc.modes("constrained", n=6).omega_rad_s  # the others: with the hub at rest
     np.testing.assert_allclose(tm.omega_rad_s[~moves][:6], held, rtol=1e-11)
     # the same spacecraft from exact membrane ports (twist only couples pitch)
-    port = MembranePort(array, transverse_tip_spring_n_m=1.0)
-    hub2 = hub.copy()
-    hub2[4, 4] -= 2 * j_root
-    mem = PortAssembly(
-        hub2, (Placement(port, np.eye(3), (0, 1.0, 0)), Placement(port, SOUTH, (0, -1.0, 0)))
-    )
     modes = assembly_modes(mem, 30)
     pitch = modes.hub_shapes[:, 4] ** 2 > 1e-12
     np.testing.assert_allclose(modes.omega_rad_s[pitch][:6], got, rtol=1e-11)
 
 
-def test_appendage_shapes_are_the_closed_form_twist_and_own_modes_at_rest():
+def test_appendage_shapes_are_the_closed_form_twist_and_own_modes_at_rest(symmetric_hermes):
     from flexdyn.structures.port_modes import appendage_shapes
 
-    sc = load_vehicle("hermes").arrays.spacecraft()
-    ((array, _),) = sc.appendages
-    port = MembranePort(array, transverse_tip_spring_n_m=1.0)
-    hub = np.diag([400.0, 400.0, 400.0, 150.0, 120.0, 160.0])
-    asm = PortAssembly(
-        hub,
-        (
-            Placement(port, np.eye(3), (0, 1.0, 0), "north"),
-            Placement(port, SOUTH, (0, -1.0, 0), "south"),
-        ),
-    )
+    _, array, asm = symmetric_hermes
     modes = assembly_modes(asm, 8)
     for k in range(8):
         shapes = appendage_shapes(asm, modes, k, stations=9)

@@ -430,67 +430,6 @@ class _Reader(_StructureReaders, _NastranReader, _FlightReader, _AppendageReader
             raw=doc,
         )
 
-    def attitude_table(self, doc: Mapping[str, Any]) -> AttitudeParameters | None:
-        t = self.table(doc, "attitude", required=False)
-        if not t:
-            return None
-        a = "attitude"
-        allowed = {
-            "sensor_gain",
-            "sensor_delay",
-            "acea_gain",
-            "acea_tau",
-            "acea_ratio",
-            "pwm_gain",
-            "pwm_max",
-            "wheel_gain",
-        }
-        for key in t:
-            if key not in allowed:
-                raise InputError(f"{self.where(a, key)}: unknown key; allowed: {sorted(allowed)}")
-        try:
-            return AttitudeParameters(
-                sensor_gain=self.qty(t, a, "sensor_gain", "", positive=True),
-                sensor_delay_s=self.qty(
-                    t, a, "sensor_delay", "[time]", default=0.0, nonnegative=True
-                ),
-                acea_gain=self.qty(t, a, "acea_gain", "", positive=True),
-                acea_tau_s=self.qty(t, a, "acea_tau", "[time]", positive=True),
-                acea_ratio=self.qty(t, a, "acea_ratio", "", positive=True),
-                pwm_gain_v_per_bit=self.qty(t, a, "pwm_gain", "", positive=True),
-                pwm_max_bits=self.qty(t, a, "pwm_max", "", positive=True),
-                wheel_gain_nm_per_v=self.qty(t, a, "wheel_gain", "[current]*[time]", positive=True),
-            )
-        except InputError as exc:
-            raise InputError(f"{self.label}: [attitude] {exc}") from exc
-
-    def simulation_table(self, doc: Mapping[str, Any]) -> dict[str, Any]:
-        t = self.table(doc, "simulation", required=False)
-        w = "simulation"
-        spec = {
-            "duration": "[time]",
-            "sample_period": "[time]",
-            "filter_tau": "[time]",
-            "ground_gain": "",
-            "ground_delay": "[time]",
-            "thruster_torque": "[force]*[length]",
-            "pulse_width": "[time]",
-        }
-        ints = {"modes", "filter_order", "n_pulses"}
-        out: dict[str, Any] = {}
-        for key, raw in t.items():
-            if key in ints:
-                if not isinstance(raw, int) or isinstance(raw, bool) or raw < 0:
-                    raise InputError(f"{self.where(w, key)} = {raw!r}: must be a whole number >= 0")
-                out[key] = raw
-            elif key in spec:
-                out[key] = self.qty(t, w, key, spec[key], nonnegative=True)
-            else:
-                raise InputError(
-                    f"{self.where(w, key)}: unknown key; allowed: {sorted(set(spec) | ints)}"
-                )
-        return out
-
     def settings(self, t: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
         out: dict[str, dict[str, Any]] = {}
         for analysis, table in t.items():
