@@ -182,3 +182,52 @@ def test_bad_port_inputs_name_the_input():
         FieldPort(Field.string(1.0, 1.0, 1.0), End(mass=(1.0, 2.0))).dynamic_mass(1j)
     with pytest.raises(InputError, match="s must be finite"):
         member_matrices(Field.string(1.0, 1.0, 1.0), np.inf)
+
+
+def test_a_timoshenko_cantilever_is_the_limit_of_the_refined_two_node_elements():
+    """The Timoshenko port against flexdyn's own two-node Timoshenko elements (an
+    independent discretisation), 200 and 400 elements: the FE error falls as h^2 and
+    the Richardson extrapolation meets the exact frequencies to ~1e-7, above the shear
+    cutoff sqrt(kGA / rho I) too."""
+    import scipy.sparse.linalg as sla
+
+    from flexdyn import Beam, LumpedMass
+    from flexdyn.structures.port_modes import certified_frequencies
+
+    ei, mu, length, kga, ri, mt = 2.0e3, 3.0, 1.5, 4e4, 2e-2, 0.8
+    port = BeamPort(
+        length,
+        mu,
+        ei,
+        1e12 * ei,
+        kga_n=(kga, math.inf),
+        rotary_inertia_kg_m=(ri, ri),
+        tip_mass_kg=mt,
+        tip_inertia_kg_m2=(0, 0, 0.01),
+    )
+    exact = certified_frequencies(port.constrained_count, 0, 12, 1.0)
+    assert exact[-1] > math.sqrt(kga / ri)  # the second spectrum is in the check
+    fe = {}
+    for ne in (200, 400):
+        beam = Beam.uniform(
+            length_m=length,
+            n_elements=ne,
+            mass_per_length=mu,
+            ei=ei,
+            kga=kga,
+            rotary_inertia=ri,
+            lumped=[LumpedMass(x_m=length, mass_kg=mt, inertia_kg_m2=0.01)],
+        )
+        k, m = beam.matrices
+        lam = sla.eigsh(
+            k.tocsc()[2:, 2:],
+            12,
+            m.tocsc()[2:, 2:],
+            sigma=-1.0,
+            which="LM",
+            return_eigenvectors=False,
+        )
+        fe[ne] = np.sqrt(np.sort(lam))
+    e200, e400 = np.abs(fe[200] / exact - 1), np.abs(fe[400] / exact - 1)
+    assert np.all(e400 < e200) and 3.0 < e200.max() / e400.max() < 5.0
+    np.testing.assert_allclose((4 * fe[400] - fe[200]) / 3, exact, rtol=3e-7)

@@ -310,7 +310,7 @@ def member_matrices(fld: Field, s: ArrayLike) -> MemberMatrices:
     Returns
     -------
     MemberMatrices
-        ``d`` (..., 2n, 2n), ``q`` (..., 2n, m) and ``count`` (...).
+        ``d`` (..., 2n, 2n), ``q`` and ``q_shift`` (..., 2n, m), ``clamped_count`` (...).
 
     Examples
     --------

@@ -104,6 +104,16 @@ def assembly_count(assembly: Any, omega_rad_s: ArrayLike) -> IntArray:
     return _free_state(assembly, np.asarray(omega_rad_s, dtype=float))[0]
 
 
+def _upper_bound(count: Callable[[FloatArray], IntArray], n_last: int, hint: float) -> float:
+    """A frequency with at least ``n_last`` eigenvalues below it: ``hint``, doubled."""
+    hi = float(hint)
+    for _ in range(200):
+        if int(count(np.array([hi]))[0]) >= n_last:
+            return hi
+        hi *= 2.0
+    raise InputError(f"fewer than {n_last} modes below {hi:.3g} rad/s")
+
+
 def certified_frequencies(
     count: Callable[[FloatArray], IntArray],
     n_first: int,
@@ -119,13 +129,7 @@ def certified_frequencies(
     k = np.arange(n_first, n_last)
     if k.size == 0:
         return np.zeros(0)
-    hi = float(omega_hint)
-    for _ in range(200):
-        if int(count(np.array([hi]))[0]) >= n_last:
-            break
-        hi *= 2.0
-    else:
-        raise InputError(f"fewer than {n_last} modes below {hi:.3g} rad/s")
+    hi = _upper_bound(count, n_last, omega_hint)
     lo = np.zeros(k.size)
     up = np.full(k.size, hi)
     for _ in range(1100):
@@ -147,14 +151,7 @@ def _free_frequencies(assembly: Any, n_first: int, n_last: int, hint: float) -> 
     k = np.arange(n_first, n_last)
     if k.size == 0:
         return np.zeros(0)
-    hi = float(hint)
-    for _ in range(200):
-        tot, _, _ = _free_state(assembly, np.array([hi]))
-        if int(tot[0]) >= n_last:
-            break
-        hi *= 2.0
-    else:
-        raise InputError(f"fewer than {n_last} modes below {hi:.3g} rad/s")
+    hi = _upper_bound(partial(assembly_count, assembly), n_last, hint)
     # one batch on a grid of ~4 points per mode brackets most modes at once
     grid = np.linspace(0.0, hi, 4 * n_last + 2)[1:]
     n_g, c_g, g_g = _free_state(assembly, grid)
