@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import time
+from functools import partial
 
 import numpy as np
 from _common import Row, muted
@@ -18,6 +19,13 @@ from _common import Row, muted
 from flexdyn.app.vehicle import embedded_path, load_vehicle
 from flexdyn.control.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
 from flexdyn.control.modification import track_modes
+
+
+def _scalar_or_array(law, s):
+    """The characteristic for cxroots: arrays on its contours, a Python complex at a point
+    (its Muller polish hands the value to mpmath, which takes no numpy 0-d array)."""
+    v = law.characteristic(np.asarray(s, dtype=complex), "none")
+    return complex(v) if np.ndim(v) == 0 else v
 
 
 def main() -> list[Row]:
@@ -72,9 +80,7 @@ def main() -> list[Row]:
         t0 = time.perf_counter()
         try:
             with muted():
-                found = rect.roots(
-                    lambda s, law=law: law.characteristic(np.asarray(s, dtype=complex), "none")
-                )
+                found = rect.roots(partial(_scalar_or_array, law))
         except RuntimeError as exc:
             print(f"  gain {gains[k]:8.2f}: cxroots failed ({str(exc).splitlines()[0]})")
             continue
