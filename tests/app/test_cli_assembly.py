@@ -112,3 +112,41 @@ position = ["0 m", "0 m", "1 m"]
     assert code == 0, err
     freqs = [m["frequency_hz"] for m in json.loads(out)["modes"]]
     np.testing.assert_allclose(freqs, pl.port.omega_rad_s[:3] / (2 * np.pi), rtol=1e-12)
+
+
+def test_a_mode_table_as_a_modal_appendage(capsys, tmp_path):
+    """A CSV mode table with its frequencies and station masses: the port is the lumped
+    cantilever's (its rigid mass the lumped masses'), and its modes are the table's."""
+    x = np.array([0.5, 1.0, 1.5, 2.0])
+    rows = ["x_m,phi1,sigma1,phi2,sigma2"] + [
+        f"{xi},{(xi / 2) ** 2:.6f},{-xi / 2:.6f},{np.sin(np.pi * xi / 2):.6f},0" for xi in x
+    ]
+    (tmp_path / "boom.csv").write_text("\n".join(rows) + "\n")
+    text = (
+        HERMES3.split("[[appendage]]")[0]
+        + """
+[[appendage]]
+name = "table boom"
+type = "modal"
+modes_csv = "boom.csv"
+frequencies = ["0.4 Hz", "2.1 Hz"]
+station_masses = ["1 kg", "1 kg", "1 kg", "2 kg"]
+plane = "xy"
+position = ["0 m", "0 m", "1 m"]
+"""
+    )
+    (tmp_path / "v.toml").write_text(text)
+    (pl,) = load_vehicle(tmp_path / "v.toml").assembly.placements
+    np.testing.assert_allclose(pl.port.omega_rad_s, 2 * np.pi * np.array([0.4, 2.1]))
+    assert pl.port.rigid_mass[0, 0] == pytest.approx(5.0)
+    assert pl.port.rigid_mass[1, 5] == pytest.approx(0.5 + 1.0 + 1.5 + 4.0)  # first moment
+    code, out, err = run(capsys, "spacecraft", tmp_path / "v.toml", "--modes", "2", "--json")
+    assert code == 0, err
+    got = [m["frequency_hz"] for m in json.loads(out)["modes"]]
+    np.testing.assert_allclose(got, [0.4, 2.1], rtol=1e-12)
+    bad = text.replace(
+        'station_masses = ["1 kg", "1 kg", "1 kg", "2 kg"]', 'station_masses = ["1 kg"]'
+    )
+    (tmp_path / "v.toml").write_text(bad)
+    code, _, err = run(capsys, "check", tmp_path / "v.toml")
+    assert code == 2 and "station_masses" in err

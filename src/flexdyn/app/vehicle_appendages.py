@@ -76,7 +76,19 @@ _KEYS = {
         "tip_inertia",
     },
     "rigid": {"mass", "center", "inertia"},
-    "modal": {"nastran_op2", "nastran_f06", "mass_matrix", "base_grid", "units", "modes"},
+    "modal": {
+        "nastran_op2",
+        "nastran_f06",
+        "mass_matrix",
+        "base_grid",
+        "units",
+        "modes",
+        "modes_csv",
+        "frequencies",
+        "station_masses",
+        "plane",
+        "damping_ratio",
+    },
 }
 
 
@@ -294,6 +306,8 @@ class _AppendageReader:
     def _modal_port(self, t: Mapping[str, Any], w: str) -> Any:
         from flexdyn import modal_port_from_run, read_nastran
 
+        if "modes_csv" in t:
+            return self._table_modal_port(t, w)
         key = "nastran_op2" if "nastran_op2" in t else "nastran_f06"
         path = self.folder / self.text(t, w, key)
         run = read_nastran(path)
@@ -305,3 +319,24 @@ class _AppendageReader:
         if n is not None and (not isinstance(n, int) or isinstance(n, bool) or n < 1):
             raise InputError(f"modes must be a whole number >= 1, got {n!r}")
         return modal_port_from_run(run, mass, grid, units=self.text(t, w, "units", "si"), n_modes=n)
+
+    def _table_modal_port(self, t: Mapping[str, Any], w: str) -> Any:
+        """A mode table (``modes_csv``, stations from the attachment) with its frequencies and
+        the appendage's mass lumped at its stations."""
+        from flexdyn import ModalModel, modal_port_from_model
+
+        path = self.folder / self.text(t, w, "modes_csv")
+        model = ModalModel.from_csv(path)
+        n = model.n_modes
+        omega = self.qtys(t, w, "frequencies", "1/[time]", n=n, positive=True)
+        zeta = self.qtys(t, w, "damping_ratio", "", default=[0.0] * n, n=n, nonnegative=True)
+        masses = self.get(t, w, "station_masses")
+        if not isinstance(masses, list) or len(masses) != model.n_stations:
+            raise InputError(
+                f"station_masses: one mass per station of {path.name} ({model.n_stations})"
+            )
+        m = self.qtys({"station_masses": masses}, w, "station_masses", "[mass]", nonnegative=True)
+        plane = self.text(t, w, "plane", "xz")
+        return modal_port_from_model(
+            model.with_frequencies(omega, damping_ratio=np.asarray(zeta)), m, plane=plane
+        )

@@ -28,7 +28,7 @@ from flexdyn.control.rational import (
     vector_fit,
 )
 from flexdyn.exceptions import InputError
-from flexdyn.structures.port_modes import AssemblyModes, assembly_modes
+from flexdyn.structures.port_modes import AssemblyModes, assembly_modes, finite_mode_count
 
 __all__ = ["SpacecraftStudy", "study_spacecraft"]
 
@@ -142,6 +142,9 @@ def study_spacecraft(
     if not (isinstance(n_modes, int | np.integer) and n_modes >= 1):
         raise InputError(f"n_modes must be a whole number >= 1, got {n_modes!r}")
     need = max(int(n_modes), int(fit_order or 0)) + 1
+    finite = finite_mode_count(assembly)
+    if finite is not None:  # modal appendages only: there are no more modes than theirs
+        need = min(need, finite)
     free = assembly_modes(assembly, need)
     held = assembly_modes(assembly, int(n_modes), kind="constrained")
     names = tuple(p.name or f"appendage {i + 1}" for i, p in enumerate(assembly.placements))
@@ -164,6 +167,8 @@ def study_spacecraft(
             raise InputError(f"fit_method must be 'modal' or 'vector-fitting', got {fit_method!r}")
         trunc = truncation_errors(assembly, max(int(fit_order), 4), axes=axes)
     loop = coupling = None
+    if attitude is not None and free.omega_rad_s.size < 2:
+        raise InputError("the three-axis loop needs at least two free modes")
     if attitude is not None:
         three = ThreeAxisLoop(assembly, attitude)
         loop = three.poles(n_modes=min(int(n_modes), free.omega_rad_s.size - 1), modes=free)

@@ -39,6 +39,7 @@ __all__ = [
     "assembly_modes",
     "certified_frequencies",
     "constrained_count",
+    "finite_mode_count",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -102,6 +103,21 @@ def _free_state(assembly: Any, w: FloatArray) -> tuple[IntArray, IntArray, Float
 def assembly_count(assembly: Any, omega_rad_s: ArrayLike) -> IntArray:
     """Natural frequencies of the free assembly below each ``omega`` (rigid modes included)."""
     return _free_state(assembly, np.asarray(omega_rad_s, dtype=float))[0]
+
+
+def finite_mode_count(assembly: Any) -> int | None:
+    """How many elastic modes an assembly of modal and rigid ports has (``None``: infinitely
+    many, some port is a continuum)."""
+    from flexdyn.structures.ports import ModalPort, RigidPort
+
+    total = 0
+    for p in assembly.placements:
+        if isinstance(p.port, RigidPort):
+            continue
+        if not isinstance(p.port, ModalPort):
+            return None
+        total += int(p.port.omega_rad_s.size)
+    return total
 
 
 def _upper_bound(count: Callable[[FloatArray], IntArray], n_last: int, hint: float) -> float:
@@ -349,6 +365,11 @@ def assembly_modes(
                 f"placement {p.name or type(p.port).__name__}: damped ports have complex "
                 "modes; the Wittrick-Williams count needs an undamped assembly"
             )
+    finite = finite_mode_count(assembly)
+    if finite is not None and n_modes > finite:
+        raise InputError(
+            f"the assembly has {finite} elastic modes (modal ports only); asked {n_modes}"
+        )
     hint = np.pi / _hub_scale(assembly)
     total = assembly.rigid_mass
     if kind == "free":
