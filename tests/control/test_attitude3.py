@@ -57,6 +57,12 @@ def test_an_offset_boom_couples_the_axes_and_the_poles_stay_certified(hermes3):
     _, loop, lp = hermes3
     assert lp.certified and lp.expected == lp.poles.size
     assert loop.coupling(np.geomspace(1e-3, 1.0, 40)).max() > 1e-3
+    # undamped arrays and a 0.25 s delay: flexible poles just right of the axis (as in the
+    # pitch loop of case A); the damping that would hold the worst one
+    bad = lp.poles[lp.poles.real >= 0]
+    assert not lp.stable and bad.size
+    assert lp.damping_needed == pytest.approx(float(np.max(bad.real / np.abs(bad))))
+    assert 0 < lp.damping_needed < 1e-3
     # each pole is a zero of the exact characteristic
     f = np.abs(loop.characteristic(lp.poles))
     scale = np.abs(loop.characteristic(lp.poles * (1 + 1e-3) + 1e-4j))

@@ -107,4 +107,9 @@ def _text(title: str, st: Any) -> str:
         )
         for z in lp.poles:
             lines.append(f"    {z.real:+.6e} {z.imag:+.6e}j")
+        if not lp.stable:
+            lines.append(
+                f"  (undamped appendages: structural damping of about {lp.damping_needed:.2g} "
+                "of critical would bring the worst pole to the axis)"
+            )
     return "\n".join(lines)

@@ -64,12 +64,20 @@ class ThreeAxisPoles:
     def stable(self) -> bool:
         return bool(np.all(self.poles.real < 0))
 
+    @property
+    def damping_needed(self) -> float:
+        """``max Re p / |p|`` over the unstable poles: about the structural damping ratio
+        that would bring the worst of them to the axis (0 when every pole is stable)."""
+        bad = self.poles[self.poles.real >= 0]
+        return float(np.max(bad.real / np.abs(bad))) if bad.size else 0.0
+
     def to_dict(self) -> dict[str, object]:
         return {
             "poles": [[float(z.real), float(z.imag)] for z in self.poles],
             "certified": self.certified,
             "stable": self.stable,
             "expected": self.expected,
+            "damping_needed": self.damping_needed,
         }
 
 
