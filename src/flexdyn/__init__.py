@@ -22,7 +22,8 @@ Structures
     six-degree-of-freedom appendage ports: ``RigidPort``, ``ModalPort``, ``TwistPort``,
     ``BeamPort``, ``MembranePort``, ``Placement``, ``PortAssembly``, ``spatial_inertia``,
     ``modal_port_from_run``, ``modal_port_from_model``; their certified modes and FE check:
-    ``assembly_modes``, ``AssemblyModes``, ``appendage_shapes``, ``assembly_fe``, ``AssemblyFE``
+    ``assembly_modes``, ``AssemblyModes``, ``damped_modes``, ``DampedModes``,
+    ``appendage_shapes``, ``assembly_fe``, ``AssemblyFE``
 Sensing
     ``Blender``, ``ProcessingFunctions``, ``accelerometer_matrix``,
     ``gyro_processing``, ``processing_functions``, ``slope_matrix``,
@@ -79,6 +80,8 @@ from flexdyn._version import __version__
 #: (and the command line's ``--help`` and ``--version``) do not pay for python-control
 #: and SciPy's signal module until an analysis needs them.
 _WHERE = {
+    "DampedModes": "flexdyn.structures.damped_modes",
+    "damped_modes": "flexdyn.structures.damped_modes",
     "appendage_shapes": "flexdyn.structures.port_modes",
     "SpacecraftStudy": "flexdyn.control.spacecraft_study",
     "study_spacecraft": "flexdyn.control.spacecraft_study",
@@ -88,7 +91,7 @@ _WHERE = {
     "assembly_modes": "flexdyn.structures.port_modes",
     "AssemblyFE": "flexdyn.structures.port_fe",
     "assembly_fe": "flexdyn.structures.port_fe",
-    "modal_port_from_model": "flexdyn.structures.ports",
+    "modal_port_from_model": "flexdyn.structures.modal_ports",
     "RationalModel": "flexdyn.control.rational",
     "exact_frd": "flexdyn.control.rational",
     "modal_truncation": "flexdyn.control.rational",
@@ -96,7 +99,7 @@ _WHERE = {
     "truncation_errors": "flexdyn.control.rational",
     "ThreeAxisLoop": "flexdyn.control.attitude3",
     "ThreeAxisPoles": "flexdyn.control.attitude3",
-    "modal_port_from_run": "flexdyn.structures.ports",
+    "modal_port_from_run": "flexdyn.structures.modal_ports",
     "ModalPort": "flexdyn.structures.ports",
     "Placement": "flexdyn.structures.ports",
     "PortAssembly": "flexdyn.structures.ports",
@@ -362,10 +365,12 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
     from flexdyn.sim.study import Experiment, run_experiment
     from flexdyn.structures.beam import Beam, LumpedMass, Spring
     from flexdyn.structures.beam_modes import BeamModes
+    from flexdyn.structures.damped_modes import DampedModes, damped_modes
     from flexdyn.structures.description import SpacecraftDescription
     from flexdyn.structures.member_ports import BeamPort, MembranePort
     from flexdyn.structures.membrane import CASES, MembraneArray
     from flexdyn.structures.modal import ModalModel
+    from flexdyn.structures.modal_ports import modal_port_from_model, modal_port_from_run
     from flexdyn.structures.modes import ModeSet
     from flexdyn.structures.nastran import import_nastran, list_nastran_modes, read_nastran
     from flexdyn.structures.nastran_result import ImportedMode, NastranImport
@@ -378,8 +383,6 @@ if TYPE_CHECKING:  # the names as type checkers and IDEs see them
         PortAssembly,
         RigidPort,
         TwistPort,
-        modal_port_from_model,
-        modal_port_from_run,
         spatial_inertia,
     )
     from flexdyn.structures.spacecraft import Appendage, Spacecraft
@@ -430,6 +433,7 @@ __all__ = [
     "ContourError",
     "ConvergenceError",
     "CorrelatedGroup",
+    "DampedModes",
     "DamperStudy",
     "DelayMargin",
     "DigitalLoop",
@@ -518,6 +522,7 @@ __all__ = [
     "bending_branches",
     "compare_blending_filtering",
     "compare_extraction",
+    "damped_modes",
     "damper_study",
     "delay_margin",
     "describe_margin",

@@ -92,6 +92,17 @@ def _text(title: str, st: Any) -> str:
         lines.append(f"{k + 1:>3} {w:>11.6f}  {'':<14}" + "".join(_cells(f.modal_gains[k], gains)))
     ok = bool(c.certified.all() and f.certified.all())
     lines.append(f"certified (Wittrick-Williams count): {'yes' if ok else 'NO'}")
+    if st.damped is not None:
+        lines.append("with the dampers (the tables above: the undamped modes'):")
+        for label, dm in (("free", st.damped[0]), ("hub held", st.damped[1])):
+            lines.append(
+                f"  {label}: "
+                + ", ".join(
+                    f"{hz:.6g} Hz (zeta {z:.3g})"
+                    for hz, z in zip(dm.frequency_hz, dm.damping_ratio, strict=True)
+                )
+                + f"; certified (argument principle): {'yes' if dm.certified else 'NO'}"
+            )
     if st.fit is not None:
         lo, hi = st.fit.band_rad_s
         lines.append(

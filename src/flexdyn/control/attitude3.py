@@ -167,6 +167,33 @@ class ThreeAxisLoop:
         loop = control.feedback(model, ctrl)
         return np.asarray(np.linalg.eigvals(loop.A), dtype=complex)
 
+    def _loop_poles(
+        self,
+        fm: AssemblyModes,
+        n_modes: int,
+        top: float,
+        scale: float,
+    ) -> ComplexArray:
+        """Seeds from the modal model with a Pade delay, polished by Newton on ``f``."""
+        fpoles = 1j * fm.omega_rad_s  # f's poles: the free modes
+        seeds = self._seeds(fm, n_modes + 1)
+        delay = max(p.sensor_delay_s for p in self.axes)
+        floor = -0.5 / delay if delay > 0 else -np.inf  # the Pade approximant's own poles lie
+        keep = (seeds.imag >= 0) & (np.abs(seeds) > 0) & (seeds.imag < top) & (seeds.real > floor)
+        seeds = seeds[keep]  # far left (|s| ~ 2 .. 10 / delay); the region stays right of them
+        near_pole = np.min(np.abs(seeds[:, None] - fpoles[None, :]), axis=1) < 1e-14 * scale
+        seeds = seeds[~near_pole]  # on a mode itself: a pole of f, not a closed-loop root
+        gap = np.min(np.abs(seeds[:, None] - fpoles[None, :]), axis=1)  # to f's nearest pole
+        reach = np.minimum(0.05 * scale, 0.5 * gap)
+        return newton(
+            self.characteristic,
+            seeds,
+            max_step=reach,
+            h=np.minimum(1e-7 * scale, 1e-3 * gap),
+            tol=1e-12,
+            max_iter=80,
+        )
+
     def poles(self, *, n_modes: int = 10, modes: AssemblyModes | None = None) -> ThreeAxisPoles:
         """The closed-loop poles below the ``n_modes``-th free mode, certified.
 
@@ -180,6 +207,12 @@ class ThreeAxisLoop:
         """
         if not (isinstance(n_modes, int | np.integer) and n_modes >= 1):
             raise InputError(f"n_modes must be a whole number >= 1, got {n_modes!r}")
+        if not getattr(self.assembly, "undamped", True):
+            raise InputError(
+                "the three-axis loop's certified poles need an undamped plant (its count of "
+                "the free modes inside the search region); the damped spacecraft's own modes "
+                "are flexdyn.damped_modes"
+            )
         fm = (
             modes
             if modes is not None and modes.omega_rad_s.size > n_modes
@@ -187,24 +220,8 @@ class ThreeAxisLoop:
         )
         w = fm.omega_rad_s
         top = float(0.5 * (w[n_modes - 1] + w[n_modes]))
-        seeds = self._seeds(fm, int(n_modes) + 1)
         scale = float(max(w[0], max(p.acea_ratio / p.acea_tau_s for p in self.axes)))
-        delay = max(p.sensor_delay_s for p in self.axes)
-        floor = -0.5 / delay if delay > 0 else -np.inf  # the Pade approximant's own poles lie
-        keep = (seeds.imag >= 0) & (np.abs(seeds) > 0) & (seeds.imag < top) & (seeds.real > floor)
-        seeds = seeds[keep]  # far left (|s| ~ 2 .. 10 / delay); the region stays right of them
-        near_pole = np.min(np.abs(seeds[:, None] - 1j * w[None, :]), axis=1) < 1e-14 * scale
-        seeds = seeds[~near_pole]  # on a mode itself: a pole of f, not a closed-loop root
-        gap = np.min(np.abs(seeds[:, None] - 1j * w[None, :]), axis=1)  # to f's nearest pole
-        reach = np.minimum(0.05 * scale, 0.5 * gap)
-        polished = newton(
-            self.characteristic,
-            seeds,
-            max_step=reach,
-            h=np.minimum(1e-7 * scale, 1e-3 * gap),
-            tol=1e-12,
-            max_iter=80,
-        )
+        polished = self._loop_poles(fm, int(n_modes), top, scale)
         polished = np.where(np.abs(polished.imag) < 1e-10 * scale, polished.real + 0j, polished)
         found = _distinct(polished, 1e-8 * scale)
         found = found[np.abs(found.imag) < top]

@@ -190,24 +190,30 @@ def _second_order_system(
     return control.ss(a, b, c, np.zeros((n, n)), inputs=[f"T_{x}" for x in names], outputs=names)
 
 
+def _undamped(assembly: Any) -> Any:
+    """The assembly with its dampers removed (whose certified modes a damped fit keeps)."""
+    return assembly if getattr(assembly, "undamped", True) else assembly.scaled_damping(0.0)
+
+
 def _modes_for(assembly: Any, n: int, modes: AssemblyModes | None) -> AssemblyModes:
     if modes is not None and modes.kind == "free" and modes.omega_rad_s.size >= n:
         return modes
-    return assembly_modes(assembly, n)
+    return assembly_modes(_undamped(assembly), n)
 
 
 def _blocks_from_residues(
-    omega: FloatArray, residues: FloatArray, zeta: float
+    omega: FloatArray, residues: FloatArray, zeta: Any
 ) -> list[tuple[float, float, FloatArray, FloatArray]]:
     """``-r / (w^2 (s^2 + ...))`` per mode as rank-one blocks ``c b^T`` (r = sum lam v v^T)."""
     out = []
     floor = COUPLED * max(float(np.abs(residues).max(initial=0.0)), 1e-300)
-    for w, r in zip(omega, residues, strict=True):
+    zetas = np.broadcast_to(np.asarray(zeta, dtype=float), (len(omega),))
+    for w, r, z in zip(omega, residues, zetas, strict=True):
         lam, vec = np.linalg.eigh(0.5 * (r + r.T))
         keep = np.abs(lam) > floor  # a mode that does not move these axes adds nothing
         for i in np.flatnonzero(keep):
             b = np.sqrt(abs(lam[i])) * vec[:, i]
-            out.append((float(w), zeta, b, -np.sign(lam[i]) * b / w**2))
+            out.append((float(w), float(z), b, -np.sign(lam[i]) * b / w**2))
     return out
 
 
@@ -221,7 +227,7 @@ def modal_truncation(
     n_modes: int,
     *,
     axes: Sequence[str] = ("roll", "pitch", "yaw"),
-    damping_ratio: float = 0.0,
+    damping_ratio: float | ArrayLike = 0.0,
     band_rad_s: tuple[float, float] | None = None,
     modes: AssemblyModes | None = None,
 ) -> RationalModel:
@@ -234,8 +240,9 @@ def modal_truncation(
         Free modes kept (those that do not move the chosen axes add nothing).
     axes : sequence of str
         Inputs and outputs, from :data:`AXES`.
-    damping_ratio : float
-        Viscous damping given to the kept modes (the exact model is undamped).
+    damping_ratio : float or array_like of ``n_modes``
+        Viscous damping given to the kept modes (one for all, or one per mode: e.g. the
+        damped modes' of :func:`~flexdyn.structures.damped_modes.damped_modes`).
     band_rad_s : (low, high), optional
         Where the error is reported (default: ``0.05 w_1`` to ``w_N``).
     modes : AssemblyModes, optional
@@ -248,13 +255,17 @@ def modal_truncation(
     idx = _axes(axes)
     if not (isinstance(n_modes, int | np.integer) and n_modes >= 1):
         raise InputError(f"n_modes must be a whole number >= 1, got {n_modes!r}")
-    if not (np.isfinite(damping_ratio) and 0 <= damping_ratio < 1):
-        raise InputError(f"damping_ratio must be in [0, 1), got {damping_ratio}")
+    try:
+        zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), (int(n_modes),))
+    except (ValueError, TypeError) as exc:
+        raise InputError(f"damping_ratio: one value or {n_modes}, got {damping_ratio!r}") from exc
+    if not np.all(np.isfinite(zeta) & (zeta >= 0) & (zeta < 1)):
+        raise InputError(f"damping_ratio must be in [0, 1), got {damping_ratio!r}")
     fm = _modes_for(assembly, int(n_modes), modes)
     omega = fm.omega_rad_s[:n_modes]
     res = fm.residues[:n_modes][:, idx][:, :, idx]  # R = -w^2 phi phi^T
     rigid = np.linalg.inv(assembly.rigid_mass)[np.ix_(idx, idx)]
-    system = _second_order_system(rigid, _blocks_from_residues(omega, res, damping_ratio), axes)
+    system = _second_order_system(rigid, _blocks_from_residues(omega, res, zeta), axes)
     band = band_rad_s or _default_band(fm.omega_rad_s, int(n_modes))
     grid = frequency_grid_from_modes(fm.omega_rad_s, band)
     err = _relative_error(assembly, system, grid, axes)
@@ -274,7 +285,7 @@ def truncation_errors(
     lowest quarter of the modes) is the same for every ``N``, so the curve shows what each
     further mode buys: ``O(1)`` while a mode in the band is missing, then falling.
     """
-    fm = assembly_modes(assembly, int(n_max) + 1)
+    fm = assembly_modes(_undamped(assembly), int(n_max) + 1)
     m = max(1, int(n_max) // 4)
     w = fm.omega_rad_s
     band = band_rad_s or (0.05 * float(w[0]), float(np.sqrt(w[m - 1] * w[m])))
@@ -333,6 +344,11 @@ def vector_fit(
     idx = _axes(axes)
     if not (isinstance(n_poles, int | np.integer) and n_poles >= 1):
         raise InputError(f"n_poles must be a whole number >= 1, got {n_poles!r}")
+    if not getattr(assembly, "undamped", True):
+        raise InputError(
+            "vector fitting in s^2 takes an undamped plant (real poles in s^2); for a damped "
+            "one use modal_truncation with damping_ratio"
+        )
     fm = _modes_for(assembly, int(n_poles), modes)
     band = band_rad_s or _default_band(fm.omega_rad_s, int(n_poles))
     grid = frequency_grid_from_modes(fm.omega_rad_s, band, per_decade=120)

@@ -28,6 +28,7 @@ from flexdyn.control.rational import (
     vector_fit,
 )
 from flexdyn.exceptions import InputError
+from flexdyn.structures.damped_modes import DampedModes, damped_modes
 from flexdyn.structures.port_modes import AssemblyModes, assembly_modes, finite_mode_count
 
 __all__ = ["SpacecraftStudy", "study_spacecraft"]
@@ -49,6 +50,9 @@ class SpacecraftStudy:
     coupling: tuple[FloatArray, FloatArray] | None = None
     response: tuple[FloatArray, FloatArray, FloatArray | None] | None = None
     """``(omega, |P_ii| exact, |P_ii| fitted)`` over the band, per axis (for the figure)."""
+    damped: tuple[DampedModes, DampedModes] | None = None
+    """With dampers: the damped free and constrained modes (the gains and effective masses
+    are then the undamped modes')."""
 
     @property
     def total_mass(self) -> FloatArray:
@@ -65,7 +69,7 @@ class SpacecraftStudy:
             return {a: float(x) for a, x in zip(AXES, v, strict=True)}
 
         c = self.constrained
-        modes = []
+        modes: list[dict[str, Any]] = []
         for k, w in enumerate(c.omega_rad_s):
             modes.append(
                 {
@@ -77,7 +81,7 @@ class SpacecraftStudy:
                 }
             )
         f = self.free
-        free = []
+        free: list[dict[str, Any]] = []
         shapes = f.hub_shapes
         for k, w in enumerate(f.omega_rad_s):
             free.append(
@@ -89,6 +93,12 @@ class SpacecraftStudy:
                     "hub_shape": per_axis(shapes[k]),
                 }
             )
+        if self.damped is not None:  # the damped modes, the undamped ones' masses and gains
+            for rows, dm in ((free, self.damped[0]), (modes, self.damped[1])):
+                for row, hz, zeta in zip(rows, dm.frequency_hz, dm.damping_ratio, strict=False):
+                    row["undamped_frequency_hz"] = row["frequency_hz"]
+                    row["frequency_hz"], row["damping_ratio"] = float(hz), float(zeta)
+                    row["certified"] = bool(dm.certified)
         out: dict[str, object] = {
             "appendages": list(self.names),
             "axes": list(self.axes),
@@ -141,6 +151,10 @@ def study_spacecraft(
     """
     if not (isinstance(n_modes, int | np.integer) and n_modes >= 1):
         raise InputError(f"n_modes must be a whole number >= 1, got {n_modes!r}")
+    damped = not getattr(assembly, "undamped", True)
+    plant = assembly
+    if damped:  # the certified undamped modes carry the gains and effective masses
+        assembly = assembly.scaled_damping(0.0)
     need = max(int(n_modes), int(fit_order or 0)) + 1
     finite = finite_mode_count(assembly)
     if finite is not None:  # modal appendages only: there are no more modes than theirs
@@ -157,31 +171,53 @@ def study_spacecraft(
         free.total_mass,
         free.hub_mass,
     )
+    damped_sets = None
+    if damped:
+        n_d = max(int(n_modes), int(fit_order or 0))
+        damped_sets = (
+            damped_modes(plant, n_d),
+            damped_modes(plant, int(n_modes), kind="constrained"),
+        )
     fit = trunc = None
     if fit_order is not None:
-        if fit_method == "modal":
-            fit = modal_truncation(assembly, int(fit_order), axes=axes, modes=free)
+        if fit_method == "modal":  # a damped plant: each kept mode with its damping ratio
+            zeta = damped_sets[0].damping_ratio[: int(fit_order)] if damped_sets else 0.0
+            fit = modal_truncation(plant, int(fit_order), axes=axes, modes=free, damping_ratio=zeta)
         elif fit_method == "vector-fitting":
-            fit = vector_fit(assembly, int(fit_order), axes=axes, modes=free)
+            fit = vector_fit(plant, int(fit_order), axes=axes, modes=free)
         else:
             raise InputError(f"fit_method must be 'modal' or 'vector-fitting', got {fit_method!r}")
-        trunc = truncation_errors(assembly, max(int(fit_order), 4), axes=axes)
+        trunc = truncation_errors(plant, max(int(fit_order), 4), axes=axes)
     loop = coupling = None
+    if attitude is not None and damped:
+        raise InputError(
+            "the three-axis loop's certified poles need an undamped spacecraft: leave the "
+            "loop out, or the dampers"
+        )
     if attitude is not None and free.omega_rad_s.size < 2:
         raise InputError("the three-axis loop needs at least two free modes")
     if attitude is not None:
-        three = ThreeAxisLoop(assembly, attitude)
+        three = ThreeAxisLoop(plant, attitude)
         loop = three.poles(n_modes=min(int(n_modes), free.omega_rad_s.size - 1), modes=free)
         w = np.geomspace(1e-3 * free.omega_rad_s[0], 2 * free.omega_rad_s[0], 200)
         coupling = (w, three.coupling(w))
     w = frequency_grid_from_modes(
         free.omega_rad_s, (0.1 * free.omega_rad_s[0], 1.3 * free.omega_rad_s[-1]), 80
     )
-    exact = np.abs(np.diagonal(plant_response(assembly, 1j * w, axes), axis1=-2, axis2=-1))
+    exact = np.abs(np.diagonal(plant_response(plant, 1j * w, axes), axis1=-2, axis2=-1))
     fitted = None
     if fit is not None:
         resp = np.moveaxis(np.asarray(fit.system(1j * w)), -1, 0)
         fitted = np.abs(np.diagonal(resp, axis1=-2, axis2=-1))
     return SpacecraftStudy(
-        names, tuple(axes), shown, held, fit, trunc, loop, coupling, (w, exact, fitted)
+        names,
+        tuple(axes),
+        shown,
+        held,
+        fit,
+        trunc,
+        loop,
+        coupling,
+        (w, exact, fitted),
+        damped_sets,
     )

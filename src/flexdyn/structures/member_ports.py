@@ -121,6 +121,35 @@ class FieldPort:
             "free": np.flatnonzero(~clamped),
         }
 
+    def _nodal(self, mm: Any, s: ComplexArray) -> ComplexArray:
+        """The end system ``D_ff + K^g_ff + s^2 M_f + s C_f + K_f`` (free end displacements)."""
+        lay = self._layout
+        f = lay["free"]
+        sv = s[..., None]
+        return np.asarray(
+            (mm.d[..., f[:, None], f[None, :]] + lay["coupling"][np.ix_(f, f)])
+            + np.eye(f.size)
+            * (sv**2 * lay["mass"][f] + sv * lay["damper"][f] + lay["spring"][f])[..., None, :]
+        )
+
+    def pole_function(self, s: ArrayLike) -> tuple[ComplexArray, IntArray]:
+        """``det`` of the end system at ``s`` (zero at the port's constrained modes) and the
+        member's clamped-clamped count below ``|s|``: the determinant's poles, all on the
+        imaginary axis (the member itself is undamped)."""
+        sv = np.asarray(s, dtype=complex)
+        mm = member_matrices(self.member, sv)
+        z = self._nodal(mm, sv)
+        det = np.linalg.det(z) if z.shape[-1] else np.ones(sv.shape, dtype=complex)
+        return np.asarray(det, dtype=complex), np.asarray(mm.clamped_count, dtype=np.int64)
+
+    def scaled_damping(self, factor: float) -> FieldPort:
+        """The same port with every damper times ``factor``."""
+        return replace(
+            self,
+            base=replace(self.base, damper=tuple(factor * np.asarray(self.base.damper, float))),
+            tip=replace(self.tip, damper=tuple(factor * np.asarray(self.tip.damper, float))),
+        )
+
     def _solve(self, s: ComplexArray, *, mass: bool = True) -> tuple[ComplexArray, IntArray]:
         lay = self._layout
         mm = member_matrices(self.member, s)
@@ -128,9 +157,7 @@ class FieldPort:
         e, lumped, k, cd = lay["e"], lay["mass"], lay["spring"], lay["damper"]
         kc = lay["coupling"]
         sv = s[..., None]
-        z = (mm.d[..., f[:, None], f[None, :]] + kc[np.ix_(f, f)]) + np.eye(f.size) * (
-            sv**2 * lumped[f] + sv * cd[f] + k[f]
-        )[..., None, :]
+        z = self._nodal(mm, s)
         count = mm.clamped_count
         if f.size:
             count = count + (np.linalg.eigvalsh(z.real) < 0).sum(axis=-1)
@@ -292,6 +319,22 @@ class _Assembled:
         parts, _ = self._parts()
         return all(not np.any(p._layout["damper"]) for p, _ in parts)
 
+    def pole_function(self, s: ArrayLike) -> tuple[ComplexArray, IntArray]:
+        """The product of the members' end-system determinants (zero at the constrained
+        modes) and the count of their poles below ``|s|`` (members' clamped-clamped modes)."""
+        parts, _ = self._parts()
+        sv = np.asarray(s, dtype=complex)
+        det = np.ones(sv.shape, dtype=complex)
+        count = np.zeros(sv.shape, dtype=np.int64)
+        for fp, _ in parts:
+            d, c = fp.pole_function(sv)
+            det, count = det * d, count + c
+        return det, count
+
+    def scaled_damping(self, factor: float) -> Any:
+        """The same appendage with every damper times ``factor`` (0: undamped)."""
+        raise NotImplementedError
+
 
 def _sel(*rows: tuple[int, float]) -> FloatArray:
     out = np.zeros((len(rows), 6))
@@ -373,6 +416,10 @@ class BeamPort(_Assembled):
 
     def _parts(self) -> tuple[list[tuple[FieldPort, FloatArray]], FloatArray]:
         return self._built
+
+    def scaled_damping(self, factor: float) -> BeamPort:
+        """A beam port has no dampers: itself."""
+        return self
 
     @property
     def time_scale_s(self) -> float:
@@ -462,6 +509,20 @@ class MembranePort(_Assembled):
 
     def _parts(self) -> tuple[list[tuple[FieldPort, FloatArray]], FloatArray]:
         return self._built
+
+    def scaled_damping(self, factor: float) -> MembranePort:
+        """The same array with every damper (twist and transverse) times ``factor``."""
+        arr = replace(
+            self.array,
+            tip_damper_nms_rad=factor * self.array.tip_damper_nms_rad,
+            root_damper_nms_rad=factor * self.array.root_damper_nms_rad,
+        )
+        return replace(
+            self,
+            array=arr,
+            transverse_tip_damper_ns_m=factor * self.transverse_tip_damper_ns_m,
+            transverse_root_damper_ns_m=factor * self.transverse_root_damper_ns_m,
+        )
 
     @property
     def time_scale_s(self) -> float:

@@ -37,6 +37,7 @@ class AssemblyFE:
 
     stiffness: Any
     mass: Any
+    damping: Any = None
 
     @property
     def n_dof(self) -> int:
@@ -60,6 +61,26 @@ class AssemblyFE:
             lam = sla.eigsh(k, want, m, sigma=-1e-6 * diag, which="LM", return_eigenvectors=False)
         lam = np.sort(np.asarray(lam, dtype=float))[skip:want]
         return np.sqrt(np.maximum(lam, 0.0))
+
+    def damped_roots(self, n_modes: int, *, constrained: bool = False) -> NDArray[Any]:
+        """The lowest ``n_modes`` damped roots (upper half-plane, by ``|s|``) of
+        ``M x'' + C x' + K x = 0``, from the dense first-order eigenproblem (small models)."""
+        import scipy.linalg as la
+
+        k, m = self.stiffness.toarray(), self.mass.toarray()
+        c = np.zeros_like(k) if self.damping is None else self.damping.toarray()
+        if constrained:
+            k, m, c = k[6:, 6:], m[6:, 6:], c[6:, 6:]
+        n = k.shape[0]
+        if n > 3000:
+            raise InputError(f"{n} unknowns: the dense damped check takes at most 3000")
+        a = np.block([[np.zeros((n, n)), np.eye(n)], [-k, -c]])
+        b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), m]])
+        lam = la.eigvals(a, b)
+        lam = lam[np.isfinite(lam)]
+        scale = float(np.sqrt(abs(np.diag(k)).max() / abs(np.diag(m)).max()))
+        upper = lam[(lam.imag > 1e-9 * scale) & (np.abs(lam) > 1e-6 * scale)]
+        return np.asarray(upper[np.argsort(np.abs(upper))][:n_modes])
 
 
 def _c0_element(order: int) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -139,6 +160,7 @@ def assembly_fe(assembly: Any, *, elements: int = 8, order: int = 12) -> Assembl
     ):
         raise InputError("elements >= 1 and 3 <= order <= 40 needed")
     blocks_k: list[FloatArray] = [np.zeros((6, 6))]
+    blocks_c: list[FloatArray] = [np.zeros((6, 6))]
     blocks_m: list[FloatArray] = [np.asarray(assembly.hub, dtype=float)]
     couple: list[FloatArray] = []  # (size_b, 6): each block's M R Phi
     hub_extra = np.zeros((6, 6))
@@ -148,10 +170,10 @@ def assembly_fe(assembly: Any, *, elements: int = 8, order: int = 12) -> Assembl
             hub_extra += phi.T @ port.matrix() @ phi
             continue
         if isinstance(port, ModalPort):
-            if np.any(port.damping_ratio):
-                raise InputError("the FE check is undamped")
             hub_extra += phi.T @ port.rigid_mass @ phi
-            blocks_k.append(np.diag(port.omega_rad_s**2 * port.modal_mass))
+            w = port.omega_rad_s
+            blocks_c.append(np.diag(2 * port.damping_ratio * w * port.modal_mass))
+            blocks_k.append(np.diag(w**2 * port.modal_mass))
             blocks_m.append(np.diag(port.modal_mass))
             couple.append(port.participation @ phi)
             continue
@@ -169,16 +191,18 @@ def assembly_fe(assembly: Any, *, elements: int = 8, order: int = 12) -> Assembl
             ends = np.r_[np.arange(n), nodal * elements + np.arange(n)]
             kk[np.ix_(ends, ends)] += lay["coupling"] + np.diag(lay["spring"])
             mm[np.ix_(ends, ends)] += np.diag(lay["mass"])
-            if np.any(lay["damper"]):
-                raise InputError("the FE check is undamped")
+            cc = np.zeros_like(kk)
+            cc[np.ix_(ends, ends)] += np.diag(lay["damper"])  # dampers to the hub, relative
             rmap = r @ sel @ phi  # member DOFs per hub motion
             keep = np.setdiff1d(np.arange(kk.shape[0]), ends[lay["clamped"]])
             hub_extra += rmap.T @ mm @ rmap
             blocks_k.append(kk[np.ix_(keep, keep)])
+            blocks_c.append(cc[np.ix_(keep, keep)])
             blocks_m.append(mm[np.ix_(keep, keep)])
             couple.append((mm @ rmap)[keep])
     blocks_m[0] = blocks_m[0] + hub_extra
     k = sp.block_diag(blocks_k, format="lil")
+    damp = sp.block_diag(blocks_c, format="csr")
     m = sp.block_diag(blocks_m, format="lil")
     start = 6
     for c, b in zip(couple, blocks_m[1:], strict=True):
@@ -187,4 +211,4 @@ def assembly_fe(assembly: Any, *, elements: int = 8, order: int = 12) -> Assembl
         start += b.shape[0]
     if not math.isfinite(float(abs(k).sum())):
         raise InputError("the assembly has an infinite stiffness the FE check cannot mesh")
-    return AssemblyFE(k.tocsr(), m.tocsr())
+    return AssemblyFE(k.tocsr(), m.tocsr(), damp)

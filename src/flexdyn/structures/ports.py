@@ -47,8 +47,6 @@ __all__ = [
     "PortAssembly",
     "RigidPort",
     "TwistPort",
-    "modal_port_from_model",
-    "modal_port_from_run",
     "placement_map",
     "spatial_inertia",
 ]
@@ -143,6 +141,14 @@ class RigidPort:
     def constrained_count(self, omega_rad_s: ArrayLike) -> NDArray[np.int64]:
         """A rigid body has no modes of its own."""
         return np.zeros(np.shape(omega_rad_s), dtype=np.int64)
+
+    def pole_function(self, s: ArrayLike) -> tuple[ComplexArray, NDArray[np.int64]]:
+        """No poles: ``1`` (and no poles of it)."""
+        sv = np.asarray(s, dtype=complex)
+        return np.ones(sv.shape, dtype=complex), np.zeros(sv.shape, dtype=np.int64)
+
+    def scaled_damping(self, factor: float) -> RigidPort:
+        return self
 
 
 @dataclass(frozen=True, eq=False)
@@ -259,6 +265,22 @@ class ModalPort:
     def undamped(self) -> bool:
         return not np.any(self.damping_ratio)
 
+    def pole_function(self, s: ArrayLike) -> tuple[ComplexArray, NDArray[np.int64]]:
+        """``prod (s^2 + 2 zeta w s + w^2) / w^2``: zero at the modal poles, entire."""
+        sv = np.asarray(s, dtype=complex)
+        w, z = self.omega_rad_s, self.damping_ratio
+        f = (sv[..., None] ** 2 + 2 * z * w * sv[..., None] + w**2) / w**2
+        return np.prod(f, axis=-1), np.zeros(sv.shape, dtype=np.int64)
+
+    def scaled_damping(self, factor: float) -> ModalPort:
+        return ModalPort(
+            self.rigid_mass,
+            self.participation,
+            self.modal_mass,
+            self.omega_rad_s,
+            factor * self.damping_ratio,
+        )
+
     @property
     def time_scale_s(self) -> float:
         """``pi / omega_1``: about the period's half of the lowest kept mode, s."""
@@ -271,128 +293,6 @@ class ModalPort:
             self.rigid_mass
             - np.einsum("ja,jb,j->ab", self.participation, self.participation, 1 / self.modal_mass)
         )
-
-
-def modal_port_from_model(
-    model: Any,
-    station_mass_kg: ArrayLike,
-    *,
-    plane: str = "xz",
-    rotary_inertia_kg_m2: ArrayLike | None = None,
-) -> ModalPort:
-    """A :class:`ModalPort` from a :class:`~flexdyn.structures.modal.ModalModel` of a cantilever.
-
-    The model's stations are the port's ``x`` (the attachment at ``x = 0``); its modes
-    deflect along ``z`` (``plane="xz"``) or ``y`` (``"xy"``). ``station_mass_kg`` lumps the
-    appendage's mass at the stations (and ``rotary_inertia_kg_m2`` its section inertia),
-    so that ``M0`` is the whole appendage's rigid mass (the static limit exact whatever
-    modes are kept) and ``G_j = sum_i m_i phi_ij D_i`` its participations. Generalised
-    masses are the model's where it has them, ``sum m phi^2`` otherwise.
-    """
-    x = np.asarray(model.x_m, dtype=float)
-    m = np.asarray(station_mass_kg, dtype=float).reshape(-1)
-    if m.shape != x.shape or np.any(m < 0) or not np.all(np.isfinite(m)):
-        raise InputError(f"station_mass_kg: {x.size} finite masses >= 0 needed (one per station)")
-    j = (
-        np.zeros_like(m)
-        if rotary_inertia_kg_m2 is None
-        else np.asarray(rotary_inertia_kg_m2, dtype=float).reshape(-1)
-    )
-    if j.shape != x.shape or np.any(j < 0):
-        raise InputError(f"rotary_inertia_kg_m2: {x.size} values >= 0 needed")
-    if model.omega_rad_s is None:
-        raise InputError("the modal model has no frequencies (omega_rad_s)")
-    if plane not in ("xz", "xy"):
-        raise InputError(f"plane must be 'xz' or 'xy', got {plane!r}")
-    trans = np.zeros((x.size, 6))
-    rot = np.zeros((x.size, 6))
-    if plane == "xz":  # w along z: rigid w = a_z - x alpha_y; the section turns by alpha_y
-        trans[:, 2], trans[:, 4], rot[:, 4] = 1.0, -x, 1.0
-        theta = np.asarray(model.slopes, dtype=float)  # sigma = -dw/dx = rotation about y
-    else:  # v along y: rigid v = a_y + x alpha_z; the section turns by alpha_z = dv/dx
-        trans[:, 1], trans[:, 5], rot[:, 5] = 1.0, x, 1.0
-        theta = -np.asarray(model.slopes, dtype=float)
-    phi = np.asarray(model.shapes, dtype=float)
-    g = phi.T @ (m[:, None] * trans) + theta.T @ (j[:, None] * rot)
-    mm = (
-        np.asarray(model.generalized_mass_kg, dtype=float)
-        if model.generalized_mass_kg is not None
-        else (m[:, None] * phi**2 + j[:, None] * theta**2).sum(axis=0)
-    )
-    m0 = sum(
-        (
-            spatial_inertia(float(mi), [float(xi), 0.0, 0.0], np.zeros((3, 3)))
-            for mi, xi in zip(m, x, strict=True)
-        ),
-        np.zeros((6, 6)),
-    )
-    m0 = m0 + np.einsum("i,ia,ib->ab", j, rot, rot)
-    zeta = model.damping_ratio if model.damping_ratio is not None else np.zeros(mm.size)
-    return ModalPort(m0, g, mm, np.asarray(model.omega_rad_s, dtype=float), zeta)
-
-
-def modal_port_from_run(
-    run: Any,
-    mass_matrix: Any,
-    base_grid: int,
-    *,
-    units: str = "si",
-    n_modes: int | None = None,
-    damping_ratio: float = 0.0,
-) -> ModalPort:
-    """A :class:`ModalPort` from a Nastran run of an appendage clamped at one grid, in SI.
-
-    Parameters
-    ----------
-    run : NastranRun
-        A SOL 103 run of the appendage held at ``base_grid`` (its elastic modes).
-    mass_matrix : array_like or path-like
-        The run's g-set mass matrix: an array, an ``.npy``, or an ``.op4`` (the
-        ``nastran`` extra).
-    base_grid : int
-        The attachment: the port's origin, basic axes.
-    units : str
-        The run's unit system (:data:`~flexdyn.structures.nastran_run.UNIT_SYSTEMS`).
-    n_modes : int, optional
-        The lowest modes kept (all by default); the rigid mass keeps the static limit exact.
-    damping_ratio : float
-
-    Returns
-    -------
-    ModalPort
-        ``G_j = phi_j^T M D`` and ``m_j = phi_j^T M phi_j`` with ``D`` the rigid motions of
-        the base (translations, rotations about the base grid), ``M0 = D^T M D``.
-    """
-    from flexdyn.structures.nastran_mass import dof_vectors, load_mass_matrix
-    from flexdyn.structures.nastran_run import unit_system
-
-    u = unit_system(units)
-    if run.coordinates is None:
-        raise InputError(f"{run.source}: holds no grid coordinates for the rigid motions")
-    phi = dof_vectors(run.vectors, run.point_types)  # (n_dof, n_modes)
-    mass = load_mass_matrix(mass_matrix, phi.shape[0])
-    base = np.asarray(run.coordinates[run.grids[run.grid_index(base_grid)]], dtype=float)
-    rigid = np.zeros((run.grids.size, 6, 6))
-    for i, g in enumerate(run.grids):
-        r = np.asarray(run.coordinates.get(int(g), base), dtype=float) - base
-        rigid[i, :3, :3] = np.eye(3)
-        rigid[i, :3, 3:] = -_skew(r)  # a point's translation: t + alpha x r
-        rigid[i, 3:, 3:] = np.eye(3)
-    d = dof_vectors(np.transpose(rigid, (2, 0, 1)), run.point_types)  # (n_dof, 6)
-    keep = slice(None) if n_modes is None else slice(0, n_modes)
-    phi = phi[:, keep]
-    lam = np.asarray(run.eigenvalues[keep], dtype=float)
-    if np.any(lam <= 0):
-        raise InputError(f"{run.source}: a clamped appendage has no rigid-body modes")
-    # run units to SI: a column of D for a rotation carries a length; q is in run length
-    scale = np.array([1, 1, 1, u.length_m, u.length_m, u.length_m])
-    return ModalPort(
-        rigid_mass=(d.T @ mass @ d) * u.mass_kg * np.outer(scale, scale),
-        participation=(phi.T @ mass @ d) * u.mass_kg * scale,
-        modal_mass=np.einsum("ij,ik,kj->j", phi, mass, phi) * u.mass_kg,
-        omega_rad_s=np.sqrt(lam) / u.time_s,
-        damping_ratio=np.full(lam.size, float(damping_ratio)),
-    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -425,6 +325,23 @@ class TwistPort:
     @property
     def time_scale_s(self) -> float:
         return float(self.appendage.transit_time_s)
+
+    def pole_function(self, s: ArrayLike) -> tuple[ComplexArray, NDArray[np.int64]]:
+        """The appendage's ``Delta(s)`` (entire; unscaled, for contours near the axis)."""
+        sv = np.asarray(s, dtype=complex)
+        _, den = self.appendage.numerator_denominator(sv, "none")
+        return np.asarray(den, dtype=complex), np.zeros(sv.shape, dtype=np.int64)
+
+    def scaled_damping(self, factor: float) -> TwistPort:
+        from dataclasses import fields, replace
+
+        names = (
+            {f.name for f in fields(self.appendage)}
+            if hasattr(self.appendage, "__dataclass_fields__")
+            else set()
+        )
+        damp = {n: factor * getattr(self.appendage, n) for n in names if "damper" in n}
+        return TwistPort(replace(self.appendage, **damp) if damp else self.appendage, self.axis)
 
     def constrained_count(self, omega_rad_s: ArrayLike) -> NDArray[np.int64]:
         """Constrained modes below ``omega``: the appendage's poles, found once (and again
@@ -486,6 +403,9 @@ class Placement:
         """The port's own count (a placement moves no frequency)."""
         return np.asarray(self.port.constrained_count(omega_rad_s), dtype=np.int64)
 
+    def scaled_damping(self, factor: float) -> Placement:
+        return Placement(self.port.scaled_damping(factor), self.rotation, self.offset_m, self.name)
+
 
 @dataclass(frozen=True, eq=False)
 class PortAssembly:
@@ -508,6 +428,14 @@ class PortAssembly:
         for p in self.placements:
             total = total + p.dynamic_mass(sv)
         return total
+
+    def scaled_damping(self, factor: float) -> PortAssembly:
+        """Every appendage's dampers (and modal damping) times ``factor``; 0: undamped."""
+        return PortAssembly(self.hub, tuple(p.scaled_damping(factor) for p in self.placements))
+
+    @property
+    def undamped(self) -> bool:
+        return all(getattr(p.port, "undamped", True) for p in self.placements)
 
     def to_dict(self) -> dict[str, object]:
         """The hub and every placement (name, kind, offset, axes, rigid mass), SI, JSON-ready."""

@@ -1,0 +1,281 @@
+"""Damped modes of a hub with appendages: continuation from the certified undamped modes,
+then the argument principle on the assembly's determinant.
+
+With dampers the modes leave the imaginary axis and the Wittrick-Williams count no longer
+applies. They are the zeros of
+
+    F(s) = det M(s) * prod_p Delta_p(s)
+
+(free; ``prod_p Delta_p`` alone with the hub held), ``M`` the assembly's 6x6 dynamic mass
+and ``Delta_p`` each port's pole function (the determinant of its end system, zero at its
+constrained modes, so that ``F`` is the determinant of the whole spacecraft's dynamic
+stiffness over the hub and the members' ends). ``F``'s only poles are the members' own
+clamped-clamped modes, on the imaginary axis (the members are undamped; the dampers sit
+at their ends), and their number below any frequency is known exactly. The modes are
+followed from the undamped ones (dampers scaled by ``t = 0 .. 1``, Newton on ``F`` at each
+step) and the set is certified by the argument principle: the winding of ``F`` round a
+region plus the members' poles inside it must equal the modes found there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flexdyn.exceptions import ConvergenceError, InputError
+from flexdyn.numerics.contour import Rectangle, argument_count
+from flexdyn.numerics.roots import newton
+from flexdyn.structures.port_modes import assembly_modes
+
+__all__ = ["DampedModes", "damped_modes", "determinant"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+
+@dataclass(frozen=True)
+class DampedModes:
+    """Damped modes of an assembly (the upper half-plane roots ``s = -zeta w + j w_d``).
+
+    Attributes
+    ----------
+    kind : {"free", "constrained"}
+    roots : ndarray of complex, shape (n,)
+    certified : bool
+        The argument-principle count in ``region`` equals the roots found there.
+    expected : int
+        That count (``-1`` if the contour could not be certified).
+    region : Rectangle
+    """
+
+    kind: Literal["free", "constrained"]
+    roots: ComplexArray
+    certified: bool
+    expected: int
+    region: Rectangle
+
+    @property
+    def omega_rad_s(self) -> FloatArray:
+        """Undamped natural frequencies ``|s|``, rad/s."""
+        return np.asarray(np.abs(self.roots))
+
+    @property
+    def frequency_hz(self) -> FloatArray:
+        return np.asarray(self.omega_rad_s / (2 * np.pi))
+
+    @property
+    def damping_ratio(self) -> FloatArray:
+        return np.asarray(-self.roots.real / np.abs(self.roots))
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "kind": self.kind,
+            "roots": [[float(z.real), float(z.imag)] for z in self.roots],
+            "frequency_hz": [float(f) for f in self.frequency_hz],
+            "damping_ratio": [float(z) for z in self.damping_ratio],
+            "certified": self.certified,
+            "expected": self.expected,
+        }
+
+
+def determinant(assembly: Any, s: Any, kind: str = "free") -> tuple[ComplexArray, Any]:
+    """``F(s)`` and the count of its poles (members' clamped-clamped modes) below ``|s|``."""
+    sv = np.asarray(s, dtype=complex)
+    value = np.ones(sv.shape, dtype=complex)
+    poles = np.zeros(sv.shape, dtype=np.int64)
+    for p in assembly.placements:
+        fn = getattr(p.port, "pole_function", None)
+        if fn is None:
+            raise InputError(f"{type(p.port).__name__} has no pole function for damped modes")
+        d, c = fn(sv)
+        value, poles = value * d, poles + c
+    if kind == "free":
+        with np.errstate(all="ignore"):
+            value = value * np.linalg.det(assembly.dynamic_mass(sv))
+    return value, poles
+
+
+def damped_modes(
+    assembly: Any,
+    n_modes: int,
+    *,
+    kind: Literal["free", "constrained"] = "free",
+    steps: int = 6,
+) -> DampedModes:
+    """The lowest ``n_modes`` damped modes, continued from the undamped ones and certified.
+
+    Parameters
+    ----------
+    assembly : PortAssembly
+        Dampers at the members' ends (membrane ports) and modal damping (modal ports).
+    n_modes : int
+        Modes wanted (the free assembly's rigid-body modes not counted).
+    kind : {"free", "constrained"}
+    steps : int
+        Continuation steps in the damping scale ``t``.
+
+    Returns
+    -------
+    DampedModes
+    """
+    if not (isinstance(n_modes, int | np.integer) and n_modes >= 1):
+        raise InputError(f"n_modes must be a whole number >= 1, got {n_modes!r}")
+    if kind not in ("free", "constrained"):
+        raise InputError(f"kind must be 'free' or 'constrained', got {kind!r}")
+    if kind == "constrained":
+        return _constrained(assembly, int(n_modes), int(steps))
+    bare = assembly.scaled_damping(0.0)
+    start = assembly_modes(bare, int(n_modes) + 1, residues=False).omega_rad_s
+    roots = _continue(
+        lambda a, z: determinant(a, z, "free")[0], assembly, start[:n_modes], int(steps)
+    )
+    top = float(0.5 * (start[n_modes - 1] + start[n_modes]))
+    return _certify("free", roots, top, float(start[0]), lambda z: determinant(assembly, z, "free"))
+
+
+def _continue(func: Any, system: Any, w0: FloatArray, steps: int) -> ComplexArray:
+    """Roots of ``func(system scaled by t, s)`` followed from ``j w0`` (t = 0) to t = 1:
+    Newton for a lone root; for a close group, Newton on each with the group's roots
+    already found divided out (deflation), so that no two starts land on one root."""
+    scale = float(w0[0])
+    roots = 1j * w0.astype(complex)
+    groups = _clusters(w0)
+    for t in np.linspace(0.0, 1.0, steps + 1)[1:]:
+        sys_t = system.scaled_damping(float(t))
+
+        def f(z: ComplexArray, sys_t: Any = sys_t) -> ComplexArray:
+            return np.asarray(func(sys_t, z))
+
+        gap = _gaps(roots, scale)
+        lone = np.array([g[0] for g in groups if g.size == 1], dtype=np.int64)
+        if lone.size:
+            try:
+                roots[lone] = newton(
+                    f,
+                    roots[lone],
+                    max_step=0.3 * gap[lone],
+                    h=1e-6 * gap[lone],
+                    tol=1e-12,
+                    max_iter=80,
+                )
+            except ConvergenceError as exc:
+                raise ConvergenceError(
+                    f"damped modes: the continuation lost a mode at t = {t:.3g} ({exc})"
+                ) from exc
+        for g in (g for g in groups if g.size > 1):  # Newton with the found ones deflated
+            done: list[complex] = []
+            for i in g:
+
+                def deflated(
+                    z: ComplexArray, f: Any = f, done: list[complex] = done
+                ) -> ComplexArray:
+                    out = f(z)
+                    for r in done:
+                        out = out / (z - r)
+                    return np.asarray(out)
+
+                spread = float(np.abs(roots[g] - roots[g].mean()).max()) + 1e-6 * scale
+                try:
+                    z = newton(
+                        deflated,
+                        roots[i : i + 1],
+                        max_step=0.3 * gap[i : i + 1],
+                        h=min(1e-6 * float(gap[i]), 1e-3 * spread),
+                        tol=1e-12,
+                        max_iter=120,
+                    )
+                except ConvergenceError as exc:
+                    raise ConvergenceError(
+                        f"damped modes: {g.size} close modes near {abs(roots[i]):.6g} rad/s "
+                        f"lost at t = {t:.3g} ({exc})"
+                    ) from exc
+                roots[i] = z[0]
+                done.append(complex(z[0]))
+    roots = np.where(roots.imag < 0, roots.conj(), roots)
+    return roots[np.argsort(np.abs(roots))]
+
+
+def _certify(
+    kind: Literal["free", "constrained"], roots: ComplexArray, top: float, scale: float, func: Any
+) -> DampedModes:
+    depth = max(1.5 * float(np.max(-roots.real, initial=0.0)), 0.05 * scale)
+    region = Rectangle(-depth, 0.05 * scale, 1e-9 * scale, top)
+    try:
+        poles = int(func(np.array([1j * top]))[1][0]) - int(
+            func(np.array([1j * region.im_min]))[1][0]
+        )
+        expected = argument_count(lambda z: func(z)[0], region) + poles
+    except ConvergenceError:
+        expected = -1
+    distinct = _gaps(roots, scale) > 1e-9 * scale
+    found = int(np.sum(region.contains(roots)))
+    ok = bool(expected == found == roots.size and np.all(distinct))
+    return DampedModes(kind, roots, ok, expected, region)
+
+
+def _constrained(assembly: Any, n_modes: int, steps: int) -> DampedModes:
+    """Each port (each member of it) on its own: its modes are the zeros of its own end
+    system, continued and certified one member at a time, then merged."""
+    from flexdyn.structures.member_ports import _Assembled
+
+    bare = assembly.scaled_damping(0.0)
+    start = assembly_modes(bare, n_modes + 1, kind="constrained", residues=False).omega_rad_s
+    top = float(0.5 * (start[n_modes - 1] + start[n_modes]))
+    scale = float(start[0])
+    roots: list[ComplexArray] = []
+    ok, expected = True, 0
+    for p in assembly.placements:
+        port = p.port
+        if isinstance(port, _Assembled):
+            for fp, _ in port._parts()[0]:
+                w0 = _below(fp.scaled_damping(0.0).constrained_count, top)
+                if not w0.size:
+                    continue
+                r = _continue(lambda a, z: a.pole_function(z)[0], fp, w0, steps)
+                part = _certify("constrained", r, top, scale, fp.pole_function)
+                ok, expected = ok and part.certified, expected + part.expected
+                roots.append(part.roots)
+        elif hasattr(port, "pole_function") and hasattr(port, "damping_ratio"):  # modal
+            w, z = port.omega_rad_s, port.damping_ratio
+            keep = w * np.sqrt(np.maximum(1 - z**2, 0)) < top
+            roots.append((-z * w + 1j * w * np.sqrt(np.maximum(1 - z**2, 0)))[keep])
+            expected += int(keep.sum())
+        elif not hasattr(port, "matrix"):  # a twist port: its appendage's own certified modes
+            ms = port._single().modes("constrained", omega_max_rad_s=top)
+            ok, expected = ok and ms.certified, expected + ms.roots.size
+            roots.append(np.asarray(ms.roots))
+    allr = np.concatenate(roots) if roots else np.zeros(0, dtype=complex)
+    allr = allr[np.argsort(np.abs(allr))][:n_modes]
+    depth = max(1.5 * float(np.max(-allr.real, initial=0.0)), 0.05 * scale)
+    region = Rectangle(-depth, 0.05 * scale, 1e-9 * scale, top)
+    return DampedModes("constrained", allr, bool(ok and allr.size == n_modes), expected, region)
+
+
+def _below(count: Any, top: float) -> FloatArray:
+    """The undamped frequencies below ``top`` of a counting function."""
+    from flexdyn.structures.port_modes import certified_frequencies
+
+    n = int(count(np.array([top]))[0])
+    return certified_frequencies(count, 0, n, top) if n else np.zeros(0)
+
+
+def _clusters(w: FloatArray) -> list[NDArray[np.int64]]:
+    """Runs of frequencies within 1e-3 of each other: followed together (a close pair's two
+    Newton starts could fall on one root)."""
+    out: list[list[int]] = []
+    for i in range(w.size):
+        if out and abs(w[i] - w[out[-1][-1]]) <= 1e-3 * w[i]:
+            out[-1].append(i)
+        else:
+            out.append([i])
+    return [np.asarray(g, dtype=np.int64) for g in out]
+
+
+def _gaps(z: ComplexArray, scale: float) -> FloatArray:
+    if z.size < 2:
+        return np.full(z.size, 0.5 * scale)
+    d = np.where(np.eye(z.size, dtype=bool), np.inf, np.abs(z[:, None] - z[None, :]))
+    return np.maximum(np.min(d, axis=1), 1e-6 * scale)
