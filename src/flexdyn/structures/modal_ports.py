@@ -24,7 +24,7 @@ def modal_port_from_model(
     plane: str = "xz",
     rotary_inertia_kg_m2: ArrayLike | None = None,
 ) -> ModalPort:
-    """A :class:`ModalPort` from a :class:`~flexdyn.structures.modal.ModalModel` of a cantilever.
+    """A :class:`~flexdyn.structures.ports.ModalPort` from a :class:`~flexdyn.structures.modal.ModalModel` of a cantilever.
 
     The model's stations are the port's ``x`` (the attachment at ``x = 0``); its modes
     deflect along ``z`` (``plane="xz"``) or ``y`` (``"xy"``). ``station_mass_kg`` lumps the
@@ -84,7 +84,7 @@ def modal_port_from_run(
     n_modes: int | None = None,
     damping_ratio: float = 0.0,
 ) -> ModalPort:
-    """A :class:`ModalPort` from a Nastran run of an appendage clamped at one grid, in SI.
+    """A :class:`~flexdyn.structures.ports.ModalPort` from a Nastran run of an appendage clamped at one grid, in SI.
 
     Parameters
     ----------
