@@ -150,3 +150,17 @@ position = ["0 m", "0 m", "1 m"]
     (tmp_path / "v.toml").write_text(bad)
     code, _, err = run(capsys, "check", tmp_path / "v.toml")
     assert code == 2 and "station_masses" in err
+
+
+def test_a_damped_spacecraft_reports_its_damped_modes_and_refuses_the_loop(capsys, tmp_path):
+    text = HERMES3.replace(
+        'transverse_tip_spring = "0.05 lbf/ft"        # boom lateral (assumed)',
+        'transverse_tip_spring = "0.05 lbf/ft"\ntip_damper = "0.05 ft*lbf*s/rad"',
+    )
+    (tmp_path / "d.toml").write_text(text)
+    code, out, err = run(capsys, "spacecraft", tmp_path / "d.toml", "--modes", "2", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert all(m["certified"] and "damping_ratio" in m for m in d["free_modes"] + d["modes"])
+    code, _, err = run(capsys, "spacecraft", tmp_path / "d.toml", "--modes", "2", "--loop")
+    assert code == 2 and "undamped" in err and err.count("\n") == 1

@@ -139,63 +139,69 @@ def damped_modes(
 def _continue(func: Any, system: Any, w0: FloatArray, steps: int) -> ComplexArray:
     """Roots of ``func(system scaled by t, s)`` followed from ``j w0`` (t = 0) to t = 1:
     Newton for a lone root; for a close group, Newton on each with the group's roots
-    already found divided out (deflation), so that no two starts land on one root."""
+    already found divided out (deflation), so that no two starts land on one root. A step
+    that fails (or merges two roots) is retried at half the length."""
     scale = float(w0[0])
     roots = 1j * w0.astype(complex)
     groups = _clusters(w0)
-    for t in np.linspace(0.0, 1.0, steps + 1)[1:]:
-        sys_t = system.scaled_damping(float(t))
-
-        def f(z: ComplexArray, sys_t: Any = sys_t) -> ComplexArray:
-            return np.asarray(func(sys_t, z))
-
-        gap = _gaps(roots, scale)
-        lone = np.array([g[0] for g in groups if g.size == 1], dtype=np.int64)
-        if lone.size:
-            try:
-                roots[lone] = newton(
-                    f,
-                    roots[lone],
-                    max_step=0.3 * gap[lone],
-                    h=1e-6 * gap[lone],
-                    tol=1e-12,
-                    max_iter=80,
-                )
-            except ConvergenceError as exc:
+    t_now, dt = 0.0, 1.0 / max(steps, 1)
+    while t_now < 1.0:
+        t_next = min(1.0, t_now + dt)
+        try:
+            new = _step(func, system.scaled_damping(t_next), roots, groups, scale)
+        except ConvergenceError:
+            new = None
+        if new is None or np.any(_gaps(new, scale) < 1e-7 * scale):
+            dt /= 2
+            if dt < 1e-4:
                 raise ConvergenceError(
-                    f"damped modes: the continuation lost a mode at t = {t:.3g} ({exc})"
-                ) from exc
-        for g in (g for g in groups if g.size > 1):  # Newton with the found ones deflated
-            done: list[complex] = []
-            for i in g:
-
-                def deflated(
-                    z: ComplexArray, f: Any = f, done: list[complex] = done
-                ) -> ComplexArray:
-                    out = f(z)
-                    for r in done:
-                        out = out / (z - r)
-                    return np.asarray(out)
-
-                spread = float(np.abs(roots[g] - roots[g].mean()).max()) + 1e-6 * scale
-                try:
-                    z = newton(
-                        deflated,
-                        roots[i : i + 1],
-                        max_step=0.3 * gap[i : i + 1],
-                        h=min(1e-6 * float(gap[i]), 1e-3 * spread),
-                        tol=1e-12,
-                        max_iter=120,
-                    )
-                except ConvergenceError as exc:
-                    raise ConvergenceError(
-                        f"damped modes: {g.size} close modes near {abs(roots[i]):.6g} rad/s "
-                        f"lost at t = {t:.3g} ({exc})"
-                    ) from exc
-                roots[i] = z[0]
-                done.append(complex(z[0]))
+                    f"damped modes: the continuation could not pass t = {t_now:.4g} (modes "
+                    f"near {', '.join(f'{abs(z):.5g}' for z in roots[:4])} rad/s ...)"
+                )
+            continue
+        roots, t_now, dt = new, t_next, min(2 * dt, 0.5)
     roots = np.where(roots.imag < 0, roots.conj(), roots)
     return roots[np.argsort(np.abs(roots))]
+
+
+def _step(
+    func: Any, sys_t: Any, start: ComplexArray, groups: list[NDArray[np.int64]], scale: float
+) -> ComplexArray:
+    """One continuation step: every root from its ``start`` at the new damping scale."""
+
+    def f(z: ComplexArray) -> ComplexArray:
+        return np.asarray(func(sys_t, z))
+
+    roots = start.copy()
+    gap = _gaps(start, scale)
+    lone = np.array([g[0] for g in groups if g.size == 1], dtype=np.int64)
+    if lone.size:
+        roots[lone] = newton(
+            f, start[lone], max_step=0.3 * gap[lone], h=1e-6 * gap[lone], tol=1e-12, max_iter=60
+        )
+    for g in (g for g in groups if g.size > 1):  # Newton with the found ones deflated
+        done: list[complex] = []
+        spread = float(np.abs(start[g] - start[g].mean()).max()) + 1e-6 * scale
+        reach = float(np.min(np.abs(np.delete(start, g) - start[g].mean()), initial=scale))
+        for i in g:
+
+            def deflated(z: ComplexArray, done: list[complex] = done) -> ComplexArray:
+                out = f(z)
+                for r in done:
+                    out = out / (z - r)
+                return np.asarray(out)
+
+            z = newton(
+                deflated,
+                start[i : i + 1],
+                max_step=0.3 * max(reach, spread),
+                h=1e-3 * spread,
+                tol=1e-12,
+                max_iter=120,
+            )
+            roots[i] = z[0]
+            done.append(complex(z[0]))
+    return roots
 
 
 def _certify(
@@ -263,11 +269,11 @@ def _below(count: Any, top: float) -> FloatArray:
 
 
 def _clusters(w: FloatArray) -> list[NDArray[np.int64]]:
-    """Runs of frequencies within 1e-3 of each other: followed together (a close pair's two
+    """Runs of frequencies within 2 % of each other: followed together (a close pair's two
     Newton starts could fall on one root)."""
     out: list[list[int]] = []
     for i in range(w.size):
-        if out and abs(w[i] - w[out[-1][-1]]) <= 1e-3 * w[i]:
+        if out and abs(w[i] - w[out[-1][-1]]) <= 2e-2 * w[i]:
             out[-1].append(i)
         else:
             out.append([i])

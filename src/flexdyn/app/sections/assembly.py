@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from flexdyn import study_spacecraft
-from flexdyn.app.html import figure, note, table
+from flexdyn.app.html import esc, figure, note, table
 from flexdyn.app.plots import to_svg
 from flexdyn.app.vehicle import Vehicle
 from flexdyn.exceptions import InputError
@@ -24,7 +24,10 @@ def assembly_section(v: Vehicle) -> str:
 
     n = int(v.setting("spacecraft", "modes", 8))
     order = int(v.setting("spacecraft", "fit", 6))
-    st = study_spacecraft(v.assembly, n_modes=n, fit_order=order, attitude=v.attitude)
+    undamped = v.assembly.undamped  # the loop's certified poles need an undamped plant
+    st = study_spacecraft(
+        v.assembly, n_modes=n, fit_order=order, attitude=v.attitude if undamped else None
+    )
     c, f = st.constrained, st.free
     held = [
         [
@@ -43,7 +46,8 @@ def assembly_section(v: Vehicle) -> str:
         for k, hz in enumerate(f.frequency_hz)
     ]
     parts = [
-        f"<p>{len(st.names)} exact appendages ({', '.join(st.names)}) on a rigid hub; every "
+        f"<p>{len(st.names)} exact appendages ({esc(', '.join(st.names))}) on a rigid hub; "
+        "every "
         f"frequency below is certified by the Wittrick-Williams count "
         f"({'all' if c.certified.all() and f.certified.all() else 'NOT all'} certified).</p>",
         table(
@@ -92,6 +96,29 @@ def assembly_section(v: Vehicle) -> str:
                 ),
             )
         )
+    if st.damped is not None:
+        rows = [
+            [float(hz), float(z)]
+            for hz, z in zip(st.damped[0].frequency_hz, st.damped[0].damping_ratio, strict=True)
+        ]
+        parts.append(
+            table(
+                ["Hz", "damping ratio"],
+                rows,
+                caption=(
+                    "With the dampers: the free modes (argument principle: "
+                    f"{'certified' if st.damped[0].certified else 'NOT certified'}); the tables above "
+                    "are the undamped modes'"
+                ),
+            )
+        )
+        if v.attitude is not None:
+            parts.append(
+                note(
+                    "The three-axis loop's certified poles need an undamped plant: "
+                    "left out for this damped spacecraft."
+                )
+            )
     if "assumed" in v.title.lower() or "illustrative" in v.source.lower():
         parts.append(
             note(
