@@ -115,11 +115,28 @@ def damped_modes(
         Modes wanted (the free assembly's rigid-body modes not counted).
     kind : {"free", "constrained"}
     steps : int
-        Continuation steps in the damping scale ``t``.
+        Continuation steps in the damping scale ``t`` to start with (a step that fails is
+        retried at half the length).
 
     Returns
     -------
     DampedModes
+        ``certified`` when the argument principle's count in the region (up to midway
+        between the ``n``-th and the next undamped frequency) equals the roots found.
+
+    Examples
+    --------
+    A modal appendage with 2 % damping on a hub: its mode, stiffened by the hub's motion
+    (the state space's eigenvalue ``-0.040930 + 2.022708j``):
+
+    >>> import numpy as np
+    >>> from flexdyn import ModalPort, Placement, PortAssembly, spatial_inertia
+    >>> port = ModalPort(spatial_inertia(1.0, [1.0, 0, 0], np.eye(3) * 0.1),
+    ...                  [[0.5, 0, 0, 0, 0, 0]], [1.0], [2.0], [0.02])
+    >>> sc = PortAssembly(spatial_inertia(10.0, [0, 0, 0], np.eye(3)), (Placement(port),))
+    >>> m = damped_modes(sc, 1)
+    >>> m.certified, complex(np.round(m.roots[0], 6))
+    (True, (-0.04093+2.022708j))
     """
     if not (isinstance(n_modes, int | np.integer) and n_modes >= 1):
         raise InputError(f"n_modes must be a whole number >= 1, got {n_modes!r}")
@@ -128,11 +145,11 @@ def damped_modes(
     if kind == "constrained":
         return _constrained(assembly, int(n_modes), int(steps))
     bare = assembly.scaled_damping(0.0)
-    start = assembly_modes(bare, int(n_modes) + 1, residues=False).omega_rad_s
+    start = assembly_modes(bare, _wanted(assembly, int(n_modes)), residues=False).omega_rad_s
     roots = _continue(
         lambda a, z: determinant(a, z, "free")[0], assembly, start[:n_modes], int(steps)
     )
-    top = float(0.5 * (start[n_modes - 1] + start[n_modes]))
+    top = _top(start, int(n_modes))
     return _certify("free", roots, top, float(start[0]), lambda z: determinant(assembly, z, "free"))
 
 
@@ -228,8 +245,10 @@ def _constrained(assembly: Any, n_modes: int, steps: int) -> DampedModes:
     from flexdyn.structures.member_ports import _Assembled
 
     bare = assembly.scaled_damping(0.0)
-    start = assembly_modes(bare, n_modes + 1, kind="constrained", residues=False).omega_rad_s
-    top = float(0.5 * (start[n_modes - 1] + start[n_modes]))
+    start = assembly_modes(
+        bare, _wanted(assembly, n_modes), kind="constrained", residues=False
+    ).omega_rad_s
+    top = _top(start, n_modes)
     scale = float(start[0])
     roots: list[ComplexArray] = []
     ok, expected = True, 0
@@ -258,6 +277,21 @@ def _constrained(assembly: Any, n_modes: int, steps: int) -> DampedModes:
     depth = max(1.5 * float(np.max(-allr.real, initial=0.0)), 0.05 * scale)
     region = Rectangle(-depth, 0.05 * scale, 1e-9 * scale, top)
     return DampedModes("constrained", allr, bool(ok and allr.size == n_modes), expected, region)
+
+
+def _wanted(assembly: Any, n_modes: int) -> int:
+    """``n_modes + 1`` undamped modes (the next one bounds the region), or all there are."""
+    from flexdyn.structures.port_modes import finite_mode_count
+
+    finite = finite_mode_count(assembly)
+    return n_modes + 1 if finite is None else min(n_modes + 1, finite)
+
+
+def _top(start: FloatArray, n_modes: int) -> float:
+    """Midway between the ``n``-th undamped frequency and the next (twice it if none)."""
+    if start.size > n_modes:
+        return float(0.5 * (start[n_modes - 1] + start[n_modes]))
+    return float(2.0 * start[n_modes - 1])
 
 
 def _below(count: Any, top: float) -> FloatArray:
