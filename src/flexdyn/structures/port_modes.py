@@ -363,7 +363,8 @@ def assembly_modes(
         if not getattr(p.port, "undamped", True):
             raise InputError(
                 f"placement {p.name or type(p.port).__name__}: damped ports have complex "
-                "modes; the Wittrick-Williams count needs an undamped assembly"
+                "modes; the Wittrick-Williams count needs an undamped assembly (damped: "
+                "flexdyn.damped_modes)"
             )
     finite = finite_mode_count(assembly)
     if finite is not None and n_modes > finite:
