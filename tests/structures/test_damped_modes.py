@@ -6,11 +6,12 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from _arrays import ARRAY as BASE_ARRAY
+from _arrays import BOOM_UP, SOUTH
 
 from flexdyn import (
     BeamPort,
     InputError,
-    MembraneArray,
     MembranePort,
     ModalPort,
     Placement,
@@ -22,16 +23,7 @@ from flexdyn import (
 )
 from flexdyn.structures.port_fe import assembly_fe
 
-ARRAY = MembraneArray(
-    tension_n=44.48,
-    area_density_kg_m2=0.034,
-    width_m=1.2954,
-    length_m=7.3152,
-    tip_mass_kg=1.0216,
-    tip_spring_nm_rad=0.03,
-    tip_damper_nms_rad=0.02,
-)
-SOUTH = np.diag([-1.0, -1.0, 1.0])
+ARRAY = replace(BASE_ARRAY, tip_damper_nms_rad=0.02)
 
 
 @pytest.fixture(scope="module")
@@ -39,13 +31,12 @@ def damped_spacecraft():
     arr = MembranePort(ARRAY, transverse_tip_spring_n_m=2.0, transverse_tip_damper_ns_m=0.3)
     boom = BeamPort(3.0, 0.5, 300.0, 450.0, tip_mass_kg=2.0, tip_inertia_kg_m2=(0.01, 0.02, 0.03))
     hub = spatial_inertia(300.0, [0.0, 0.0, 0.0], np.diag([130.0, 90.0, 140.0]))
-    up = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
     return PortAssembly(
         hub,
         (
             Placement(arr, np.eye(3), (0.0, 0.9, 0.0), "north"),
             Placement(arr, SOUTH, (0.0, -0.9, 0.0), "south"),
-            Placement(boom, up, (0.2, 0.1, 1.0), "boom"),
+            Placement(boom, BOOM_UP, (0.2, 0.1, 1.0), "boom"),
         ),
     )
 

@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from _arrays import ARRAY as BASE_ARRAY
 from scipy.optimize import brentq
 
 from flexdyn import InputError, MembraneArray
@@ -14,16 +15,7 @@ from flexdyn.structures.member import Field, member_matrices
 from flexdyn.structures.member_ports import BeamPort, End, FieldPort, MembranePort
 from flexdyn.structures.ports import spatial_inertia
 
-ARRAY = MembraneArray(
-    tension_n=44.48,
-    area_density_kg_m2=0.034,
-    width_m=1.2954,
-    length_m=7.3152,
-    tip_mass_kg=1.0216,
-    tip_spring_nm_rad=0.03,
-    tip_damper_nms_rad=0.02,
-    root_mass_kg=0.3,
-)
+ARRAY = replace(BASE_ARRAY, tip_damper_nms_rad=0.02, root_mass_kg=0.3)
 S = np.array([1e-4j, 0.3j, 2.2j, 17.0j, 400.0j, 0.2 + 1.1j, -0.4 + 9.0j, 300.0 + 2e4j, -2e3 + 5e4j])
 
 

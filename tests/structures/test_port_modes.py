@@ -4,23 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _arrays import ARRAY, BOOM_UP, SOUTH
 
-from flexdyn import InputError, MembraneArray
+from flexdyn import InputError
 from flexdyn.structures.member_ports import BeamPort, MembranePort
 from flexdyn.structures.port_fe import assembly_fe
 from flexdyn.structures.port_modes import assembly_count, assembly_modes
 from flexdyn.structures.ports import ModalPort, Placement, PortAssembly, spatial_inertia
-
-ARRAY = MembraneArray(
-    tension_n=44.48,
-    area_density_kg_m2=0.034,
-    width_m=1.2954,
-    length_m=7.3152,
-    tip_mass_kg=1.0216,
-    tip_spring_nm_rad=0.03,
-)
-SOUTH = np.diag([-1.0, -1.0, 1.0])
-BOOM_UP = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])  # port x along hub z
 
 
 def spacecraft(boom_offset=(0.0, 0.0, 1.0)):
