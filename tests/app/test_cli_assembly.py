@@ -152,7 +152,7 @@ position = ["0 m", "0 m", "1 m"]
     assert code == 2 and "station_masses" in err
 
 
-def test_a_damped_spacecraft_reports_its_damped_modes_and_refuses_the_loop(capsys, tmp_path):
+def test_a_damped_spacecraft_reports_its_damped_modes(capsys, tmp_path):
     text = HERMES3.replace(
         'transverse_tip_spring = "0.05 lbf/ft"        # boom lateral (assumed)',
         'transverse_tip_spring = "0.05 lbf/ft"\ntip_damper = "0.05 ft*lbf*s/rad"',
@@ -162,5 +162,15 @@ def test_a_damped_spacecraft_reports_its_damped_modes_and_refuses_the_loop(capsy
     assert code == 0, err
     d = json.loads(out)
     assert all(m["certified"] and "damping_ratio" in m for m in d["free_modes"] + d["modes"])
-    code, _, err = run(capsys, "spacecraft", tmp_path / "d.toml", "--modes", "2", "--loop")
+    code, _, err = run(
+        capsys,
+        "spacecraft",
+        tmp_path / "d.toml",
+        "--modes",
+        "2",
+        "--fit",
+        "2",
+        "--fit-method",
+        "vector-fitting",
+    )
     assert code == 2 and "undamped" in err and err.count("\n") == 1

@@ -87,3 +87,61 @@ def test_bad_loop_inputs(hermes3):
         ThreeAxisLoop(asm, (PARAMS, PARAMS)).axes  # noqa: B018
     with pytest.raises(InputError, match="n_modes"):
         ThreeAxisLoop(asm, PARAMS).poles(n_modes=0)
+
+
+def test_a_damped_spacecraft_loop_against_the_damped_finite_element_model():
+    """Dampers on the arrays: the exact loop's poles (continued from the undamped loop) and
+    a python-control loop around the damped FE model (the first six unknowns are the hub's
+    motions) with a 10th-order Pade delay agree; both certified and independent."""
+    from flexdyn import (
+        BeamPort,
+        MembraneArray,
+        MembranePort,
+        Placement,
+        PortAssembly,
+        spatial_inertia,
+    )
+    from flexdyn.structures.port_fe import assembly_fe
+
+    arr = MembraneArray(
+        tension_n=44.48,
+        area_density_kg_m2=0.034,
+        width_m=1.2954,
+        length_m=7.3152,
+        tip_mass_kg=1.0216,
+        tip_spring_nm_rad=0.03,
+        tip_damper_nms_rad=0.02,
+    )
+    wing = MembranePort(arr, transverse_tip_spring_n_m=2.0, transverse_tip_damper_ns_m=0.3)
+    boom = BeamPort(3.0, 0.5, 300.0, 450.0, tip_mass_kg=2.0, tip_inertia_kg_m2=(0.01, 0.02, 0.03))
+    up = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
+    asm = PortAssembly(
+        spatial_inertia(300.0, [0, 0, 0], np.diag([130.0, 90.0, 140.0])),
+        (
+            Placement(wing, np.eye(3), (0.0, 0.9, 0.0)),
+            Placement(wing, SOUTH, (0.0, -0.9, 0.0)),
+            Placement(boom, up, (0.2, 0.1, 1.0)),
+        ),
+    )
+    lp = ThreeAxisLoop(asm, PARAMS).poles(n_modes=4)
+    assert lp.certified and lp.expected == lp.poles.size
+    fe = assembly_fe(asm, elements=6, order=12)
+    k, m, c = fe.stiffness.toarray(), fe.mass.toarray(), fe.damping.toarray()
+    n = k.shape[0]
+    minv = np.linalg.inv(m)
+    e = np.zeros((n, 3))
+    e[3:6] = np.eye(3)  # hub torques in, hub rotations out
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
+    plant = control.ss(
+        a,
+        np.vstack([np.zeros((n, 3)), minv @ e]),
+        np.hstack([e.T, np.zeros((3, n))]),
+        np.zeros((3, 3)),
+    )
+    num, den = control.pade(PARAMS.sensor_delay_s, 10)
+    lead = control.tf([PARAMS.acea_tau_s, 1.0], [PARAMS.acea_tau_s, PARAMS.acea_ratio])
+    ctl = control.ss(PARAMS.torque_per_rad * lead * control.tf(num, den))
+    ev = np.linalg.eigvals(control.feedback(plant, control.append(ctl, ctl, ctl)).A)
+    for z in lp.poles:
+        assert np.min(np.abs(ev - z)) < 1e-6 * max(abs(z), 0.05), z
+    assert np.any(lp.poles.real < -0.01 * np.abs(lp.poles))  # the dampers do damp the loop

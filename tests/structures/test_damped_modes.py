@@ -89,14 +89,11 @@ def test_a_damped_modal_appendage_has_its_state_space_eigenvalues():
     np.testing.assert_allclose(got.roots, ref[:3], rtol=1e-10)
 
 
-def test_the_study_reports_damped_modes_and_refuses_the_loop(damped_spacecraft):
+def test_the_study_reports_damped_modes_and_vector_fitting_refuses_them(damped_spacecraft):
     st = study_spacecraft(damped_spacecraft, n_modes=4)
     d = st.to_dict()
     assert all("damping_ratio" in m and m["certified"] for m in d["modes"] + d["free_modes"])
     assert d["free_modes"][0]["damping_ratio"] > 0
-    params = load_vehicle("hermes_3axis").attitude
-    with pytest.raises(InputError, match="undamped"):
-        study_spacecraft(damped_spacecraft, n_modes=2, attitude=params)
     with pytest.raises(InputError, match="undamped"):
         from flexdyn import vector_fit
 

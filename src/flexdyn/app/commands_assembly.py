@@ -120,7 +120,7 @@ def _text(title: str, st: Any) -> str:
             lines.append(f"    {z.real:+.6e} {z.imag:+.6e}j")
         if not lp.stable:
             lines.append(
-                f"  (undamped appendages: structural damping of about {lp.damping_needed:.2g} "
-                "of critical would bring the worst pole to the axis)"
+                f"  (a further structural damping of about {lp.damping_needed:.2g} of critical "
+                "would bring the worst pole to the axis)"
             )
     return "\n".join(lines)

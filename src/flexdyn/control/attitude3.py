@@ -194,6 +194,52 @@ class ThreeAxisLoop:
             max_iter=80,
         )
 
+    def _continue_damping(
+        self, roots: ComplexArray, omega: FloatArray, scale: float
+    ) -> tuple[ComplexArray, ComplexArray]:
+        """The loop's poles and the free modes (``f``'s poles) followed together from the
+        undamped plant to the damped one: each step moves the free modes first (Newton on
+        the assembly's determinant), then every loop pole near a free mode by that mode's
+        move (a weakly coupled mode's pole rides with it), then Newton on ``f``; a step that
+        fails is retried at half the length."""
+        from flexdyn.structures.damped_modes import _clusters, _step, determinant
+
+        poles = 1j * omega.astype(complex)
+        groups = _clusters(omega)
+        t_now, dt = 0.0, 1.0 / 6
+        while t_now < 1.0:
+            t_next = min(1.0, t_now + dt)
+            plant = self.assembly.scaled_damping(t_next)
+            try:
+                new_p = _step(
+                    lambda a, z: determinant(a, z, "free")[0], plant, poles, groups, scale
+                )
+                d = np.abs(roots[:, None] - poles[None, :])
+                k = np.argmin(d, axis=1)
+                rides = d[np.arange(roots.size), k] < 0.05 * scale
+                pred = np.where(rides, roots + (new_p[k] - poles[k]), roots)
+                both = np.concatenate([new_p, new_p.conj()])
+                gap = np.maximum(
+                    np.min(np.abs(pred[:, None] - both[None, :]), axis=1), 1e-12 * scale
+                )
+                new_r = newton(
+                    ThreeAxisLoop(plant, self.parameters).characteristic,
+                    pred,
+                    max_step=np.maximum(0.5 * gap, 1e-6 * scale),
+                    h=np.minimum(1e-7 * scale, 1e-3 * gap),
+                    tol=1e-12,
+                    max_iter=60,
+                )
+            except ConvergenceError:
+                dt /= 2
+                if dt < 1e-4:
+                    raise ConvergenceError(
+                        f"three-axis loop: the damping continuation could not pass t = {t_now:.4g}"
+                    ) from None
+                continue
+            roots, poles, t_now, dt = new_r, new_p, t_next, min(2 * dt, 0.5)
+        return roots, poles
+
     def poles(self, *, n_modes: int = 10, modes: AssemblyModes | None = None) -> ThreeAxisPoles:
         """The closed-loop poles below the ``n_modes``-th free mode, certified.
 
@@ -207,25 +253,26 @@ class ThreeAxisLoop:
         """
         if not (isinstance(n_modes, int | np.integer) and n_modes >= 1):
             raise InputError(f"n_modes must be a whole number >= 1, got {n_modes!r}")
-        if not getattr(self.assembly, "undamped", True):
-            raise InputError(
-                "the three-axis loop's certified poles need an undamped plant (its count of "
-                "the free modes inside the search region); the damped spacecraft's own modes "
-                "are flexdyn.damped_modes"
-            )
+        damped = not getattr(self.assembly, "undamped", True)
+        bare = self.assembly.scaled_damping(0.0) if damped else self.assembly
         fm = (
             modes
             if modes is not None and modes.omega_rad_s.size > n_modes
-            else (assembly_modes(self.assembly, int(n_modes) + 1))
+            else (assembly_modes(bare, int(n_modes) + 1))
         )
         w = fm.omega_rad_s
         top = float(0.5 * (w[n_modes - 1] + w[n_modes]))
         scale = float(max(w[0], max(p.acea_ratio / p.acea_tau_s for p in self.axes)))
-        polished = self._loop_poles(fm, int(n_modes), top, scale)
+        fpoles = np.zeros(0, dtype=complex)
+        if damped:  # the undamped loop's poles, continued with the damping
+            base = ThreeAxisLoop(bare, self.parameters).poles(n_modes=int(n_modes), modes=fm)
+            polished, fpoles = self._continue_damping(base.poles, w[: int(n_modes) + 1], scale)
+        else:
+            polished = self._loop_poles(fm, int(n_modes), top, scale)
         polished = np.where(np.abs(polished.imag) < 1e-10 * scale, polished.real + 0j, polished)
         found = _distinct(polished, 1e-8 * scale)
         found = found[np.abs(found.imag) < top]
-        depth = 1.5 * float(np.max(-found.real, initial=0.1 * scale))
+        depth = 1.5 * float(np.max(-np.r_[found.real, fpoles.real], initial=0.1 * scale))
         right = max(0.3 * scale, 1.5 * float(np.max(found.real, initial=0.0)))
         thin = 1e-9 * scale
         region = Rectangle(-depth, right, thin, top)

@@ -189,11 +189,6 @@ def study_spacecraft(
             raise InputError(f"fit_method must be 'modal' or 'vector-fitting', got {fit_method!r}")
         trunc = truncation_errors(plant, max(int(fit_order), 4), axes=axes)
     loop = coupling = None
-    if attitude is not None and damped:
-        raise InputError(
-            "the three-axis loop's certified poles need an undamped spacecraft: leave the "
-            "loop out, or the dampers"
-        )
     if attitude is not None and free.omega_rad_s.size < 2:
         raise InputError("the three-axis loop needs at least two free modes")
     if attitude is not None:

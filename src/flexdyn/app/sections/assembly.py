@@ -24,10 +24,7 @@ def assembly_section(v: Vehicle) -> str:
 
     n = int(v.setting("spacecraft", "modes", 8))
     order = int(v.setting("spacecraft", "fit", 6))
-    undamped = v.assembly.undamped  # the loop's certified poles need an undamped plant
-    st = study_spacecraft(
-        v.assembly, n_modes=n, fit_order=order, attitude=v.attitude if undamped else None
-    )
+    st = study_spacecraft(v.assembly, n_modes=n, fit_order=order, attitude=v.attitude)
     c, f = st.constrained, st.free
     held = [
         [
@@ -112,13 +109,6 @@ def assembly_section(v: Vehicle) -> str:
                 ),
             )
         )
-        if v.attitude is not None:
-            parts.append(
-                note(
-                    "The three-axis loop's certified poles need an undamped plant: "
-                    "left out for this damped spacecraft."
-                )
-            )
     if "assumed" in v.title.lower() or "illustrative" in v.source.lower():
         parts.append(
             note(
