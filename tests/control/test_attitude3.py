@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import control
 import numpy as np
 import pytest
 
+from _arrays import ARRAY, BOOM_UP, SOUTH
 from flexdyn import (
     Accelerometer,
     AttitudeLoop,
@@ -19,7 +22,6 @@ from flexdyn import (
 )
 
 PARAMS = AttitudeParameters(57.2958, 0.25, 2.5, 105.0, 10.0, 0.05, 127.0, 0.0542327)
-SOUTH = np.diag([-1.0, -1.0, 1.0])
 
 
 @pytest.fixture(scope="module")
@@ -95,7 +97,6 @@ def test_a_damped_spacecraft_loop_against_the_damped_finite_element_model():
     motions) with a 10th-order Pade delay agree; both certified and independent."""
     from flexdyn import (
         BeamPort,
-        MembraneArray,
         MembranePort,
         Placement,
         PortAssembly,
@@ -103,24 +104,15 @@ def test_a_damped_spacecraft_loop_against_the_damped_finite_element_model():
     )
     from flexdyn.structures.port_fe import assembly_fe
 
-    arr = MembraneArray(
-        tension_n=44.48,
-        area_density_kg_m2=0.034,
-        width_m=1.2954,
-        length_m=7.3152,
-        tip_mass_kg=1.0216,
-        tip_spring_nm_rad=0.03,
-        tip_damper_nms_rad=0.02,
-    )
+    arr = replace(ARRAY, tip_damper_nms_rad=0.02)
     wing = MembranePort(arr, transverse_tip_spring_n_m=2.0, transverse_tip_damper_ns_m=0.3)
     boom = BeamPort(3.0, 0.5, 300.0, 450.0, tip_mass_kg=2.0, tip_inertia_kg_m2=(0.01, 0.02, 0.03))
-    up = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
     asm = PortAssembly(
         spatial_inertia(300.0, [0, 0, 0], np.diag([130.0, 90.0, 140.0])),
         (
             Placement(wing, np.eye(3), (0.0, 0.9, 0.0)),
             Placement(wing, SOUTH, (0.0, -0.9, 0.0)),
-            Placement(boom, up, (0.2, 0.1, 1.0)),
+            Placement(boom, BOOM_UP, (0.2, 0.1, 1.0)),
         ),
     )
     lp = ThreeAxisLoop(asm, PARAMS).poles(n_modes=4)

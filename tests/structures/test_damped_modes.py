@@ -6,9 +6,9 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+
 from _arrays import ARRAY as BASE_ARRAY
 from _arrays import BOOM_UP, SOUTH
-
 from flexdyn import (
     BeamPort,
     InputError,
@@ -98,5 +98,4 @@ def test_the_study_reports_damped_modes_and_vector_fitting_refuses_them(damped_s
         from flexdyn import vector_fit
 
         vector_fit(damped_spacecraft, 3)
-    bare = replace(damped_spacecraft)  # a frozen value: scaling returns new ones
-    assert damped_spacecraft.scaled_damping(0.0).undamped and not bare.undamped
+    assert damped_spacecraft.scaled_damping(0.0).undamped and not damped_spacecraft.undamped

@@ -202,43 +202,36 @@ class ThreeAxisLoop:
         the assembly's determinant), then every loop pole near a free mode by that mode's
         move (a weakly coupled mode's pole rides with it), then Newton on ``f``; a step that
         fails is retried at half the length."""
-        from flexdyn.structures.damped_modes import _clusters, _step, determinant
+        from flexdyn.structures.damped_modes import _clusters, _step, adaptive, determinant
 
-        poles = 1j * omega.astype(complex)
         groups = _clusters(omega)
-        t_now, dt = 0.0, 1.0 / 6
-        while t_now < 1.0:
-            t_next = min(1.0, t_now + dt)
-            plant = self.assembly.scaled_damping(t_next)
-            try:
-                new_p = _step(
-                    lambda a, z: determinant(a, z, "free")[0], plant, poles, groups, scale
-                )
-                d = np.abs(roots[:, None] - poles[None, :])
-                k = np.argmin(d, axis=1)
-                rides = d[np.arange(roots.size), k] < 0.05 * scale
-                pred = np.where(rides, roots + (new_p[k] - poles[k]), roots)
-                both = np.concatenate([new_p, new_p.conj()])
-                gap = np.maximum(
-                    np.min(np.abs(pred[:, None] - both[None, :]), axis=1), 1e-12 * scale
-                )
-                new_r = newton(
-                    ThreeAxisLoop(plant, self.parameters).characteristic,
-                    pred,
-                    max_step=np.maximum(0.5 * gap, 1e-6 * scale),
-                    h=np.minimum(1e-7 * scale, 1e-3 * gap),
-                    tol=1e-12,
-                    max_iter=60,
-                )
-            except ConvergenceError:
-                dt /= 2
-                if dt < 1e-4:
-                    raise ConvergenceError(
-                        f"three-axis loop: the damping continuation could not pass t = {t_now:.4g}"
-                    ) from None
-                continue
-            roots, poles, t_now, dt = new_r, new_p, t_next, min(2 * dt, 0.5)
-        return roots, poles
+
+        def advance(
+            state: tuple[ComplexArray, ComplexArray], t: float
+        ) -> tuple[ComplexArray, ComplexArray]:
+            roots, poles = state
+            plant = self.assembly.scaled_damping(t)
+            new_p = _step(lambda a, z: determinant(a, z, "free")[0], plant, poles, groups, scale)
+            d = np.abs(roots[:, None] - poles[None, :])
+            k = np.argmin(d, axis=1)
+            rides = d[np.arange(roots.size), k] < 0.05 * scale
+            pred = np.where(rides, roots + (new_p[k] - poles[k]), roots)
+            both = np.concatenate([new_p, new_p.conj()])
+            gap = np.maximum(np.min(np.abs(pred[:, None] - both[None, :]), axis=1), 1e-12 * scale)
+            new_r = newton(
+                ThreeAxisLoop(plant, self.parameters).characteristic,
+                pred,
+                max_step=np.maximum(0.5 * gap, 1e-6 * scale),
+                h=np.minimum(1e-7 * scale, 1e-3 * gap),
+                tol=1e-12,
+                max_iter=60,
+            )
+            return new_r, new_p
+
+        out: tuple[ComplexArray, ComplexArray] = adaptive(
+            advance, (roots, 1j * omega.astype(complex)), 6, "three-axis loop"
+        )
+        return out
 
     def poles(self, *, n_modes: int = 10, modes: AssemblyModes | None = None) -> ThreeAxisPoles:
         """The closed-loop poles below the ``n_modes``-th free mode, certified.

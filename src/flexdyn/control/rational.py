@@ -153,8 +153,12 @@ class RationalModel:
         }
 
 
-def _relative_error(assembly: Any, system: Any, w: FloatArray, axes: Sequence[str]) -> FloatArray:
-    exact = plant_response(assembly, 1j * w, axes)
+def _relative_error(
+    assembly: Any, system: Any, w: FloatArray, axes: Sequence[str], exact: Any = None
+) -> FloatArray:
+    """``||P_fit - P|| / ||P||`` on the grid (``exact``: ``P`` there, if already known)."""
+    if exact is None:
+        exact = plant_response(assembly, 1j * w, axes)
     fit = np.moveaxis(np.asarray(system(1j * w)), -1, 0).reshape(exact.shape)
     num = np.linalg.norm(fit - exact, ord=2, axis=(-2, -1))
     den = np.linalg.norm(exact, ord=2, axis=(-2, -1))
@@ -252,7 +256,7 @@ def modal_truncation(
     -------
     RationalModel
     """
-    idx = _axes(axes)
+    _axes(axes)  # a bad axis is named before any mode is computed
     if not (isinstance(n_modes, int | np.integer) and n_modes >= 1):
         raise InputError(f"n_modes must be a whole number >= 1, got {n_modes!r}")
     try:
@@ -262,14 +266,22 @@ def modal_truncation(
     if not np.all(np.isfinite(zeta) & (zeta >= 0) & (zeta < 1)):
         raise InputError(f"damping_ratio must be in [0, 1), got {damping_ratio!r}")
     fm = _modes_for(assembly, int(n_modes), modes)
-    omega = fm.omega_rad_s[:n_modes]
-    res = fm.residues[:n_modes][:, idx][:, :, idx]  # R = -w^2 phi phi^T
-    rigid = np.linalg.inv(assembly.rigid_mass)[np.ix_(idx, idx)]
-    system = _second_order_system(rigid, _blocks_from_residues(omega, res, zeta), axes)
+    system = _modal_system(assembly, fm, int(n_modes), zeta, axes)
     band = band_rad_s or _default_band(fm.omega_rad_s, int(n_modes))
     grid = frequency_grid_from_modes(fm.omega_rad_s, band)
     err = _relative_error(assembly, system, grid, axes)
     return RationalModel(system, "modal", int(n_modes), tuple(axes), band, grid, err)
+
+
+def _modal_system(
+    assembly: Any, fm: AssemblyModes, n_modes: int, zeta: Any, axes: Sequence[str]
+) -> Any:
+    """The StateSpace of the first ``n_modes`` of ``fm`` with the static correction."""
+    idx = _axes(axes)
+    omega = fm.omega_rad_s[:n_modes]
+    res = fm.residues[:n_modes][:, idx][:, :, idx]  # R = -w^2 phi phi^T
+    rigid = np.linalg.inv(assembly.rigid_mass)[np.ix_(idx, idx)]
+    return _second_order_system(rigid, _blocks_from_residues(omega, res, zeta), axes)
 
 
 def truncation_errors(
@@ -278,21 +290,28 @@ def truncation_errors(
     *,
     axes: Sequence[str] = ("roll", "pitch", "yaw"),
     band_rad_s: tuple[float, float] | None = None,
+    modes: AssemblyModes | None = None,
 ) -> tuple[NDArray[np.int64], FloatArray]:
     """The modal truncation's largest error over one band for ``N = 1 .. n_max`` modes.
 
     The band (default: ``0.05 w_1`` to ``sqrt(w_m w_{m+1})`` with ``m = n_max // 4``, the
     lowest quarter of the modes) is the same for every ``N``, so the curve shows what each
-    further mode buys: ``O(1)`` while a mode in the band is missing, then falling.
+    further mode buys: ``O(1)`` while a mode in the band is missing, then falling. The
+    exact plant is evaluated on the band's grid once. ``modes``: free modes already found
+    (at least ``n_max + 1``).
     """
-    fm = assembly_modes(_undamped(assembly), int(n_max) + 1)
+    fm = _modes_for(assembly, int(n_max) + 1, modes)
     m = max(1, int(n_max) // 4)
     w = fm.omega_rad_s
     band = band_rad_s or (0.05 * float(w[0]), float(np.sqrt(w[m - 1] * w[m])))
+    grid = frequency_grid_from_modes(w, band)
+    exact = plant_response(assembly, 1j * grid, axes)
     ns = np.arange(1, int(n_max) + 1)
     errs = np.array(
         [
-            modal_truncation(assembly, int(n), axes=axes, band_rad_s=band, modes=fm).fit_error
+            _relative_error(
+                assembly, _modal_system(assembly, fm, int(n), 0.0, axes), grid, axes, exact
+            ).max()
             for n in ns
         ]
     )

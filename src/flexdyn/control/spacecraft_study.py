@@ -187,7 +187,7 @@ def study_spacecraft(
             fit = vector_fit(plant, int(fit_order), axes=axes, modes=free)
         else:
             raise InputError(f"fit_method must be 'modal' or 'vector-fitting', got {fit_method!r}")
-        trunc = truncation_errors(plant, max(int(fit_order), 4), axes=axes)
+        trunc = truncation_errors(plant, max(int(fit_order), 4), axes=axes, modes=free)
     loop = coupling = None
     if attitude is not None and free.omega_rad_s.size < 2:
         raise InputError("the three-axis loop needs at least two free modes")

@@ -28,9 +28,9 @@ from numpy.typing import NDArray
 from flexdyn.exceptions import ConvergenceError, InputError
 from flexdyn.numerics.contour import Rectangle, argument_count
 from flexdyn.numerics.roots import newton
-from flexdyn.structures.port_modes import assembly_modes
+from flexdyn.structures.port_modes import assembly_modes, runs
 
-__all__ = ["DampedModes", "damped_modes", "determinant"]
+__all__ = ["DampedModes", "adaptive", "damped_modes", "determinant"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -153,30 +153,44 @@ def damped_modes(
     return _certify("free", roots, top, float(start[0]), lambda z: determinant(assembly, z, "free"))
 
 
+def adaptive(advance: Any, state: Any, steps: int, what: str) -> Any:
+    """Carry ``state`` from ``t = 0`` to ``1`` by ``advance(state, t) -> state``, in
+    ``steps`` steps to begin with; a step whose ``advance`` raises ``ConvergenceError`` is
+    retried at half the length (down to 1e-4), a good one lets the next grow."""
+    t_now, dt = 0.0, 1.0 / max(steps, 1)
+    while t_now < 1.0:
+        t_next = min(1.0, t_now + dt)
+        try:
+            state = advance(state, t_next)
+        except ConvergenceError:
+            dt /= 2
+            if dt < 1e-4:
+                raise ConvergenceError(
+                    f"{what}: the continuation could not pass t = {t_now:.4g}"
+                ) from None
+            continue
+        t_now, dt = t_next, min(2 * dt, 0.5)
+    return state
+
+
 def _continue(func: Any, system: Any, w0: FloatArray, steps: int) -> ComplexArray:
     """Roots of ``func(system scaled by t, s)`` followed from ``j w0`` (t = 0) to t = 1:
     Newton for a lone root; for a close group, Newton on each with the group's roots
     already found divided out (deflation), so that no two starts land on one root. A step
     that fails (or merges two roots) is retried at half the length."""
     scale = float(w0[0])
-    roots = 1j * w0.astype(complex)
     groups = _clusters(w0)
-    t_now, dt = 0.0, 1.0 / max(steps, 1)
-    while t_now < 1.0:
-        t_next = min(1.0, t_now + dt)
-        try:
-            new = _step(func, system.scaled_damping(t_next), roots, groups, scale)
-        except ConvergenceError:
-            new = None
-        if new is None or np.any(_gaps(new, scale) < 1e-7 * scale):
-            dt /= 2
-            if dt < 1e-4:
-                raise ConvergenceError(
-                    f"damped modes: the continuation could not pass t = {t_now:.4g} (modes "
-                    f"near {', '.join(f'{abs(z):.5g}' for z in roots[:4])} rad/s ...)"
-                )
-            continue
-        roots, t_now, dt = new, t_next, min(2 * dt, 0.5)
+
+    def advance(roots: ComplexArray, t: float) -> ComplexArray:
+        new = _step(func, system.scaled_damping(t), roots, groups, scale)
+        if np.any(_gaps(new, scale) < 1e-7 * scale):
+            raise ConvergenceError("two roots merged")
+        return new
+
+    near = ", ".join(f"{w:.5g}" for w in w0[:4])
+    roots = adaptive(
+        advance, 1j * w0.astype(complex), steps, f"damped modes (near {near} rad/s ...)"
+    )
     roots = np.where(roots.imag < 0, roots.conj(), roots)
     return roots[np.argsort(np.abs(roots))]
 
@@ -305,13 +319,7 @@ def _below(count: Any, top: float) -> FloatArray:
 def _clusters(w: FloatArray) -> list[NDArray[np.int64]]:
     """Runs of frequencies within 2 % of each other: followed together (a close pair's two
     Newton starts could fall on one root)."""
-    out: list[list[int]] = []
-    for i in range(w.size):
-        if out and abs(w[i] - w[out[-1][-1]]) <= 2e-2 * w[i]:
-            out[-1].append(i)
-        else:
-            out.append([i])
-    return [np.asarray(g, dtype=np.int64) for g in out]
+    return runs(w, 2e-2)
 
 
 def _gaps(z: ComplexArray, scale: float) -> FloatArray:

@@ -39,26 +39,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from flexdyn.exceptions import InputError
 from flexdyn.structures.member import Field, member_matrices
-from flexdyn.structures.ports import spatial_inertia
+from flexdyn.structures.ports import derivative, spatial_inertia
 
-__all__ = ["BeamPort", "End", "FieldPort", "MembranePort", "derivative"]
+__all__ = ["BeamPort", "End", "FieldPort", "MembranePort"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
 IntArray = NDArray[np.int64]
-
-
-def derivative(func: Any, s: ArrayLike, scale: float) -> ComplexArray:
-    """``d func / ds`` of a matrix function (``s.shape + (k, k)``) by the fourth-order central difference, step ``1e-3 max(|s|, scale)``.
-
-    About 1e-12 relative where ``func`` is smooth on the scale of ``|s|`` (away from poles).
-    """
-    sv = np.asarray(s, dtype=complex)
-    h = 1e-3 * np.maximum(np.abs(sv), scale)
-    hh = h[..., None, None]
-    f1, f2 = func(sv + h), func(sv - h)
-    g1, g2 = func(sv + 2 * h), func(sv - 2 * h)
-    return np.asarray((8 * (f1 - f2) - (g1 - g2)) / (12 * hh))
 
 
 @dataclass(frozen=True)
@@ -183,9 +170,7 @@ class FieldPort:
         sv = np.array([s], dtype=complex)
         mm = member_matrices(self.member, sv)
         f = lay["free"]
-        z = (mm.d[0][np.ix_(f, f)] + lay["coupling"][np.ix_(f, f)]) + np.diag(
-            s**2 * lay["mass"][f] + s * lay["damper"][f] + lay["spring"][f]
-        )
+        z = self._nodal(mm, sv)[0]
         ends = np.zeros(2 * self.member.n, dtype=complex)
         rho_hat = s**2 * np.asarray(rho, dtype=complex)
         if own:

@@ -226,22 +226,28 @@ def _circle_residue(
     return np.asarray((vals * ring[..., None, None]).mean(axis=1))
 
 
+def runs(omega: FloatArray, rel: float) -> list[NDArray[np.int64]]:
+    """Indices of the runs of ascending frequencies each within ``rel`` of the one before."""
+    out: list[list[int]] = []
+    for i, w in enumerate(omega):
+        if out and abs(w - omega[out[-1][-1]]) <= rel * w:
+            out[-1].append(i)
+        else:
+            out.append([i])
+    return [np.asarray(g, dtype=np.int64) for g in out]
+
+
 def _groups(omega: FloatArray) -> tuple[list[NDArray[np.int64]], FloatArray, FloatArray]:
     """Coincident frequencies (within 1e-9 relative) grouped; each group's centre and the
     radius of its circle: a tenth of the distance to the nearest other group (or zero), so
     that 16 trapezoid points give the residue to ``0.1^16``."""
-    out: list[list[int]] = []
-    for i, w in enumerate(omega):
-        if out and abs(w - omega[out[-1][-1]]) <= 1e-9 * w:
-            out[-1].append(i)
-        else:
-            out.append([i])
+    out = runs(omega, 1e-9)
     centre = np.array([omega[g].mean() for g in out]) if out else np.zeros(0)
     radius = np.empty(centre.size)
     for i, c in enumerate(centre):
         others = np.abs(np.delete(centre, i) - c)
         radius[i] = 0.1 * min(others.min() if others.size else np.inf, c)
-    return [np.asarray(g, dtype=np.int64) for g in out], centre, radius
+    return out, centre, radius
 
 
 @dataclass(frozen=True, eq=False)

@@ -47,6 +47,7 @@ __all__ = [
     "PortAssembly",
     "RigidPort",
     "TwistPort",
+    "derivative",
     "placement_map",
     "spatial_inertia",
 ]
@@ -113,6 +114,19 @@ def placement_map(rotation: ArrayLike, offset_m: ArrayLike) -> FloatArray:
     phi[:3, 3:] = -rot.T @ _skew(r)
     phi[3:, 3:] = rot.T
     return phi
+
+
+def derivative(func: Any, s: ArrayLike, scale: float) -> ComplexArray:
+    """``d func / ds`` of a matrix function (``s.shape + (k, k)``) by the fourth-order central difference, step ``1e-3 max(|s|, scale)``.
+
+    About 1e-12 relative where ``func`` is smooth on the scale of ``|s|`` (away from poles).
+    """
+    sv = np.asarray(s, dtype=complex)
+    h = 1e-3 * np.maximum(np.abs(sv), scale)
+    hh = h[..., None, None]
+    f1, f2 = func(sv + h), func(sv - h)
+    g1, g2 = func(sv + 2 * h), func(sv - 2 * h)
+    return np.asarray((8 * (f1 - f2) - (g1 - g2)) / (12 * hh))
 
 
 def _broadcast(s: ArrayLike, m: FloatArray) -> ComplexArray:
@@ -301,8 +315,8 @@ class TwistPort:
 
     ``appendage`` has the :class:`~flexdyn.structures.spacecraft.Appendage` protocol
     (a :class:`~flexdyn.structures.membrane.MembraneArray` in symmetric twist): its
-    ``inertance(s)`` is the 6x6's rotational entry about ``axis``; the derivative is a
-    central difference with step ``1e-6 max(1, |s|)`` (about 1e-9 relative).
+    ``inertance(s)`` is the 6x6's rotational entry about ``axis``; the derivative is
+    :func:`derivative`'s fourth-order difference.
     """
 
     appendage: Any
@@ -369,12 +383,7 @@ class TwistPort:
         return out
 
     def dynamic_mass_derivative(self, s: ArrayLike) -> ComplexArray:
-        sv = np.asarray(s, dtype=complex)
-        h = 1e-6 * np.maximum(1.0, np.abs(sv))
-        d = (self.appendage.inertance(sv + h) - self.appendage.inertance(sv - h)) / (2 * h)
-        out = np.zeros((*sv.shape, 6, 6), dtype=complex)
-        out[..., 3 + self.axis, 3 + self.axis] = d
-        return out
+        return derivative(self.dynamic_mass, s, 1.0 / self.time_scale_s)
 
 
 @dataclass(frozen=True, eq=False)
