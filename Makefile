@@ -26,7 +26,7 @@ demo: $(VENV)/.installed
 	$(PY) examples/blending_demo.py --out $(OUT)/blending_demo.png
 
 lint: $(VENV)/.installed-test
-	$(VENV)/bin/ruff check src tests benchmarks examples docs
+	$(VENV)/bin/ruff check --no-cache src tests benchmarks examples docs
 
 typecheck: $(VENV)/.installed-test
 	$(VENV)/bin/mypy

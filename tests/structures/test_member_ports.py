@@ -7,9 +7,9 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from _arrays import ARRAY as BASE_ARRAY
 from scipy.optimize import brentq
 
+from _arrays import ARRAY as BASE_ARRAY
 from flexdyn import InputError, MembraneArray
 from flexdyn.structures.member import Field, member_matrices
 from flexdyn.structures.member_ports import BeamPort, End, FieldPort, MembranePort

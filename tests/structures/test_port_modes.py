@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from _arrays import ARRAY, BOOM_UP, SOUTH
 
+from _arrays import ARRAY, BOOM_UP, SOUTH
 from flexdyn import InputError
 from flexdyn.structures.member_ports import BeamPort, MembranePort
 from flexdyn.structures.port_fe import assembly_fe
