@@ -282,22 +282,19 @@ def simulate(
 
     # a whole sample of a pulse of width w then rest, fused into one step:
     # x+ = Phi(dt) x + Phi(dt - w) Gamma(w) T_on + Gamma(dt - w) T_off
+    # with the next attitude c Phi(dt) x from the same product (a row appended to Phi)
     phi_dt = propagator(dt)[0]
-    fused: dict[float, tuple[FloatArray, FloatArray]] = {}
+    phi_theta = np.vstack([phi_dt, c[0] @ phi_dt])
+    fused: dict[float, tuple[FloatArray, FloatArray, float, float]] = {}
 
-    def sample_step(x: FloatArray, w: float, t_on: float, t_off: float) -> FloatArray:
+    def fused_inputs(w: float) -> tuple[FloatArray, FloatArray, float, float]:
         key = round(w, 12)
-        g = fused.get(key)
-        if g is None:
-            p_rest, g_rest = propagator(dt - key) if key < dt else (np.eye(nx), np.zeros(nx))
-            g_on = propagator(key)[1] if key > 0 else np.zeros(nx)
-            g = fused[key] = (p_rest @ g_on, g_rest)
-        out = phi_dt @ x
-        if t_on:
-            out += g[0] * t_on
-        if t_off:
-            out += g[1] * t_off
-        return out
+        p_rest, g_rest = propagator(dt - key) if key < dt else (np.eye(nx), np.zeros(nx))
+        g_on = propagator(key)[1] if key > 0 else np.zeros(nx)
+        g_on = p_rest @ g_on
+        # quantised widths repeat exactly: keyed by w
+        g = fused[w] = (g_on, g_rest, float(c[0] @ g_on), float(c[0] @ g_rest))
+        return g
 
     # thruster schedule
     spacing = settings.pulse_spacing_s or (2 * math.pi / float(plant.omega_rad_s[0]))
@@ -376,9 +373,11 @@ def simulate(
     hist_x = np.zeros((n_samples, nx))
     hist_tp = np.zeros(n_samples)  # the torque of the last piece before each reading
     need_acc = kbar != 0
+    theta_next: float | None = None  # c x at the next sample, when the fused step gave it
+    average = settings.pwm_average
     for k in range(n_samples):  # the controller is sequential by nature: one sample at a time
         t = k * dt
-        theta = float(c_theta @ x)
+        theta = float(c_theta @ x) if theta_next is None else theta_next
         if not abs(theta) < 1e100 or (k % 64 == 0 and not np.all(np.abs(x) < 1e100)):
             # an explosively unstable loop: say so, do not overflow
             raise ConvergenceError(
@@ -397,19 +396,21 @@ def simulate(
         err = -gain_s * (delayed + noise[k])
         y = b0 * err + b1 * e_prev - a1 * y_prev
         e_prev, y_prev = err, y
-        v = acc / g_milli
-        for zi, (s0, s1, s2, _, r1, r2) in zip(zst, sections, strict=True):
-            out = s0 * v + zi[0]
-            zi[0] = s1 * v - r1 * out + zi[1]
-            zi[1] = s2 * v - r2 * out
-            v = out
-        acc_ring[k % n_acc] = v
-        u = y + kbar * acc_ring[(k - n_delay_t) % n_acc]
+        u = y
+        if need_acc:  # the filtered, delayed acceleration (skipped when not fed back)
+            v = acc / g_milli
+            for zi, (s0, s1, s2, _, r1, r2) in zip(zst, sections, strict=True):
+                out = s0 * v + zi[0]
+                zi[0] = s1 * v - r1 * out + zi[1]
+                zi[1] = s2 * v - r2 * out
+                v = out
+            acc_ring[k % n_acc] = v
+            u += kbar * acc_ring[(k - n_delay_t) % n_acc]
         hist_u[k] = u
         saturated = abs(u) > u_max
         u_sat = min(max(u, -u_max), u_max)
         # modulator -> wheel torque pieces over this sample
-        if settings.pwm_average:
+        if average:
             pieces: tuple[tuple[float, float], ...] = ((dt, kt_avg * u_sat),)
         else:
             width = abs(u_sat) / u_max * dt
@@ -423,6 +424,10 @@ def simulate(
         applied = [0.0, 0.0]
         for i_piece, (h_piece, wheel_raw) in enumerate(pieces):
             if h_piece <= 0:
+                continue
+            if wheel_raw == 0.0 and quiet:  # the rest of a pulse: nothing to limit or split
+                torque_prev = 0.0
+                t += h_piece
                 continue
             wheel_tq = min(max(wheel_raw, -tq_max), tq_max)
             if abs(wheel_tq) < abs(wheel_raw) - 1e-15:
@@ -440,7 +445,20 @@ def simulate(
                     torque_prev = wheel_tq + thr
             t += h_piece
         if quiet:  # the whole sample in one step: pulse, then rest
-            x = sample_step(x, pieces[0][0], applied[0], applied[1])
+            w = pieces[0][0]
+            g_on, g_off, c_on, c_off = fused.get(w) or fused_inputs(w)
+            t_on, t_off = applied
+            y_next = phi_theta @ x
+            x = y_next[:nx]
+            theta_next = float(y_next[nx])
+            if t_on:
+                x += g_on * t_on
+                theta_next += c_on * t_on
+            if t_off:
+                x += g_off * t_off
+                theta_next += c_off * t_off
+        else:
+            theta_next = None
         hist_tq[k] = tq_sum / dt
         hist_h[k] = h_wheel
         sat[k] = saturated
