@@ -3,7 +3,9 @@
 The peer of 2 workers is 1 worker (same study, same chunks, same process start-up,
 alternating runs, median of 3); the rows print cases per second per worker. A plain
 per-case Python loop over the same evaluator and a 2-worker Dask LocalCluster are
-information.
+information, and so is the machine's own 2-process scaling at the time (pure Python work
+in a warm pool, no start-up, no I/O: the most any sweep can reach there; on a shared
+2-vCPU machine it varies from about 1.3x to 1.9x from minute to minute).
 
     python benchmarks/bench_sweep.py
 """
@@ -12,6 +14,7 @@ from __future__ import annotations
 
 import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 
 from _common import Row, alternate
@@ -22,6 +25,26 @@ from flexdyn import load_study, run_sweep
 def _timed_sweep(study, **kw) -> None:
     with tempfile.TemporaryDirectory() as d:
         run_sweep(study, d, **kw)
+
+
+def _spin(n: int) -> int:
+    """Pure Python work: no memory traffic, no I/O, no library call."""
+    s = 0
+    for i in range(n):
+        s += i
+    return s
+
+
+def machine_scaling(rounds: int = 3, n: int = 2_000_000) -> float:
+    """This machine's speed-up of 2 processes over 1 on pure Python work, warm pool."""
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        list(pool.map(_spin, [1000, 1000]))  # start both workers first
+        med, _ = alternate(
+            rounds,
+            two=lambda: list(pool.map(_spin, [n] * 4)),
+            one=lambda: [_spin(n) for _ in range(4)],
+        )
+    return med["one"] / med["two"]
 
 
 def main() -> list[Row]:
@@ -50,6 +73,7 @@ def main() -> list[Row]:
             )
         )
         print(rows[-1].line())
+        print(f"  (info) this machine's own 2-process scaling just after: {machine_scaling():.2f} x")
     study = replace(base, n_samples=100_000, chunk_size=25_000)
     cols = study.draw(0)
     n_loop = 2000

@@ -223,8 +223,12 @@ def run_sweep(
     if stop_after is not None:
         todo = todo[:stop_after]
     try:
-        import pyarrow.parquet  # noqa: F401  (before the workers start: they inherit it)
+        import pyarrow as pa
+        import pyarrow.parquet  # (before the workers start: they inherit it)
 
+        # pyarrow imports pandas (when installed) on its first array, about 0.3 s: done here
+        # once, so that forked workers inherit it instead of each paying it again
+        pa.array([0.0])
         parquet = True
     except ImportError:
         parquet = False
