@@ -45,7 +45,7 @@ def test_closed_form_loop_is_the_state_space_loop(big):
 def test_continued_roots_equal_the_eigenvalues_at_every_gain(big):
     a, b, c = big.matrices()
     gains = np.concatenate([[0.0], np.geomspace(1e-3, 50.0, 300)])
-    cont, n_eig = continued_eigenvalues(a, b, c, gains, big.loop_and_derivative)
+    cont, sep, n_eig = continued_eigenvalues(a, b, c, gains, big.loop_and_derivative)
     assert n_eig < 20  # continued almost everywhere
     eig = closed_loop_eigenvalues(a, b, c, gains)
     for k in range(gains.size):
@@ -54,6 +54,9 @@ def test_continued_roots_equal_the_eigenvalues_at_every_gain(big):
     for k in range(1, gains.size):  # a set, not just near points (gain 0 has a double root)
         match = np.argmin(np.abs(cont[k][:, None] - eig[k][None, :]), axis=1)
         assert np.unique(match).size == a.shape[0], k
+        # each root's separation is its distance to the nearest other eigenvalue
+        d = np.abs(eig[k][:, None] - eig[k][None, :]) + np.diag(np.full(a.shape[0], np.inf))
+        np.testing.assert_allclose(sep[k], d.min(axis=1)[match], rtol=1e-6, atol=1e-9)
 
 
 def test_root_locus_with_and_without_continuation_agree(big):

@@ -211,10 +211,11 @@ def root_locus(
     if loop is not None:
         from flexdyn.control.rootlocus_continuation import continued_eigenvalues
 
-        eig, _ = continued_eigenvalues(am, bv, cv, g, loop)
+        eig, sep, _ = continued_eigenvalues(am, bv, cv, g, loop)
     else:
         eig = closed_loop_eigenvalues(am, bv, cv, g)
-    ratio = _move_ratio(eig[:-1], eig[1:], move_fraction, scale)
+        sep = _separation(eig)
+    ratio = _move_ratio(eig[:-1], eig[1:], sep[:-1], sep[1:], move_fraction, scale)
     for _ in range(60):
         ratio[np.diff(g) <= 1e-9 * g[-1]] = 0.0  # stop splitting at this width
         # an interval where a pair meets on the real axis (the number of real roots
@@ -240,15 +241,16 @@ def root_locus(
         em = closed_loop_eigenvalues(am, bv, cv, mids)
         new_g = np.insert(g, at + 1, mids)
         eig = np.insert(eig, at + 1, em, axis=0)
+        sep = np.insert(sep, at + 1, _separation(em), axis=0)
         fresh_point = np.insert(np.zeros(g.size, dtype=bool), at + 1, True)
         g = new_g
         fresh = fresh_point[:-1] | fresh_point[1:]  # intervals touching a new gain
         ratio = np.zeros(g.size - 1)
         j = np.flatnonzero(fresh)
-        ratio[j] = _move_ratio(eig[j], eig[j + 1], move_fraction, scale)
+        ratio[j] = _move_ratio(eig[j], eig[j + 1], sep[j], sep[j + 1], move_fraction, scale)
     else:  # pragma: no cover - safety net
         raise ConvergenceError("root locus refinement did not settle")
-    ordered = _track(eig)
+    ordered = _track(eig, sep)
     names = _labels(ordered[0], labels, label_poles, n)
     crossings = _crossings(am, bv, cv, g, ordered, names)
     return RootLocus(gains=g, roots=ordered, labels=names, crossings=crossings)
@@ -289,6 +291,24 @@ def _match(e0: ComplexArray, e1: ComplexArray) -> tuple[NDArray[np.intp], FloatA
     return cols, step
 
 
+def _match_rows(
+    e0: ComplexArray, e1: ComplexArray, sep0: FloatArray, sep1: FloatArray
+) -> tuple[NDArray[np.intp], FloatArray]:
+    """:func:`_match`, settled in ``O(n)`` for the rows whose roots keep their order.
+
+    Where every root moves by less than half its distance to the nearest other root of
+    either row, each root's nearest neighbour across the interval is the root in the same
+    column, one to one (the triangle inequality), so the matching is the identity; only
+    the other rows are matched pair by pair.
+    """
+    step = np.abs(e1 - e0)
+    cols = np.broadcast_to(np.arange(e0.shape[1]), e0.shape).copy()
+    other = np.flatnonzero(~np.all(2.0 * step < np.minimum(sep0, sep1), axis=1))
+    if other.size:
+        cols[other], step[other] = _match(e0[other], e1[other])
+    return cols, step
+
+
 def _separation(e: ComplexArray) -> FloatArray:
     """Distance from each root to the nearest other root of its row, ``(K, n)``."""
     k_rows, n = e.shape
@@ -306,18 +326,30 @@ def _separation(e: ComplexArray) -> FloatArray:
     return out
 
 
-def _track(eig: ComplexArray) -> ComplexArray:
+def _track(eig: ComplexArray, sep: FloatArray) -> ComplexArray:
     """Order each row's roots to continue the previous row's (matching consecutive rows)."""
     first = np.lexsort((eig[0].imag, eig[0].real))
-    cols, _ = _match(eig[:-1], eig[1:])  # raw row i -> raw row i+1, all rows at once
+    cols, _ = _match_rows(eig[:-1], eig[1:], sep[:-1], sep[1:])  # raw row i -> raw row i+1
     idx = np.empty(eig.shape, dtype=np.intp)
-    idx[0] = first
-    for i in range(1, eig.shape[0]):  # compose: sequential by nature, a gather per row
-        idx[i] = cols[i - 1][idx[i - 1]]
+    # compose the permutations: sequential by nature, but the order only changes at the
+    # rows whose matching is not the identity
+    start, cur = 0, first
+    for i in np.flatnonzero(np.any(cols != np.arange(eig.shape[1]), axis=1)) + 1:
+        idx[start:i] = cur
+        cur = cols[i - 1][cur]
+        start = int(i)
+    idx[start:] = cur
     return np.take_along_axis(eig, idx, axis=1)
 
 
-def _move_ratio(e0: ComplexArray, e1: ComplexArray, fraction: float, scale: float) -> FloatArray:
+def _move_ratio(
+    e0: ComplexArray,
+    e1: ComplexArray,
+    sep0: FloatArray,
+    sep1: FloatArray,
+    fraction: float,
+    scale: float,
+) -> FloatArray:
     """For each interval, how many times too far its roots move to be tracked safely.
 
     A root may move at most ``fraction`` of its distance to the nearest other root
@@ -327,8 +359,7 @@ def _move_ratio(e0: ComplexArray, e1: ComplexArray, fraction: float, scale: floa
     branch point, where the roots leaving it are interchangeable) are accepted (0).
     """
     floor, branch = 1e-9 * scale, 1e-6 * scale
-    cols, step = _match(e0, e1)
-    sep0, sep1 = _separation(e0), _separation(e1)
+    cols, step = _match_rows(e0, e1, sep0, sep1)
     sep1 = np.take_along_axis(sep1, cols, axis=1)
     near_branch = np.minimum(sep0.min(axis=1), sep1.min(axis=1)) < branch
     allowed = np.maximum(fraction * np.maximum(sep0, sep1), floor)
