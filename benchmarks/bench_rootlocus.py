@@ -8,7 +8,8 @@ Median of 5 alternating runs.
 
 1. The booster's loop: 8 states (two bending modes).
 2. The same loop with 40 bending modes: 84 states (flexdyn continues the roots on the
-   closed-form ``1 + x L(s)`` instead of one eigen-solve per gain). Here the locus's own
+   closed-form ``1 + x L(s)`` instead of one eigen-solve per gain, and solves the gains its
+   refinement inserts and the axis crossings the same way). Here the locus's own
    roots are also checked at 10 gains against a 60-digit reference (mpmath: secant iteration on the loop's
    characteristic function written as products of its blocks, started from each double
    root), flexdyn's and python-control's (whose roots come from a degree-84 polynomial).

@@ -87,3 +87,51 @@ def test_zero_error_coefficients_take_the_eigenvalue_path(big):
     locus = nominal.root_locus(x_max=5.0)
     bend = [k for k, n in enumerate(locus.labels) if n == "bending 1"]
     np.testing.assert_allclose(locus.roots[:, bend[0]], locus.roots[0, bend[0]])
+
+
+def test_polished_rows_are_the_eigenvalues_and_refuse_a_lost_root(big):
+    """Interpolated guesses polished at once give the eigenvalues; a guess that sends two
+    Newton runs to one root (a root lost) is refused, not kept."""
+    from flexdyn.control.rootlocus_continuation import polished_rows
+
+    a, b, c = big.matrices()
+    ends = closed_loop_eigenvalues(a, b, c, np.array([0.30, 0.32, 2.0, 2.05]))
+    e0, e1 = ends[[0, 2]], ends[[1, 3]]
+    cols = np.argmin(np.abs(e0[:, :, None] - e1[:, None, :]), axis=2)
+    guess = 0.5 * (e0 + np.take_along_axis(e1, cols, axis=1))
+    mids = np.array([0.31, 2.025])
+    z, sep, ok = polished_rows(a, b, c, mids, guess, big.loop_and_derivative)
+    assert ok.all()
+    ref = closed_loop_eigenvalues(a, b, c, mids)
+    for k in range(2):
+        d = np.min(np.abs(z[k][:, None] - ref[k][None, :]), axis=1)
+        assert np.all(d <= 1e-10 * np.maximum(np.abs(ref[k]), 1.0))
+        brute = np.abs(z[k][:, None] - z[k][None, :]) + np.diag(np.full(z.shape[1], np.inf))
+        np.testing.assert_allclose(sep[k], brute.min(axis=1), rtol=1e-12)
+    lost = guess.copy()
+    lost[0, 1] = lost[0, 0]  # two guesses on one root
+    _, _, ok = polished_rows(a, b, c, mids, lost, big.loop_and_derivative)
+    assert not ok[0] and ok[1]
+
+
+def test_branch_roots_follow_the_nearest_eigenvalue(big):
+    from flexdyn.control.rootlocus_continuation import branch_roots
+
+    a, b, c = big.matrices()
+    x = np.array([0.5, 1.0, 3.0])
+    ev = closed_loop_eigenvalues(a, b, c, x)
+    pick = ev[np.arange(3), [0, 3, 10]]  # three bending roots, at 102 to 137 rad/s
+    # each sits within 3e-4 rad/s of its pole: start a tenth of that away
+    poles, _ = big.open_loop_poles()
+    dist = np.min(np.abs(pick[:, None] - poles[None, :]), axis=1)
+    z, ok = branch_roots(x, pick + 0.1 * dist * np.exp(0.7j), big.loop_and_derivative)
+    assert ok.all()
+    np.testing.assert_allclose(z, pick, rtol=1e-12)
+
+
+def test_separations_of_a_single_root_and_of_pairs():
+    from flexdyn.control.rootlocus_continuation import separations
+
+    np.testing.assert_array_equal(separations(np.array([[1 + 1j], [2.0]])), np.inf)
+    e = np.array([[0.0, 3.0, 3 + 4j], [1j, -1j, 5.0]])
+    np.testing.assert_allclose(separations(e), [[3.0, 3.0, 4.0], [2.0, 2.0, np.sqrt(26.0)]])

@@ -16,6 +16,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flexdyn.control.rootlocus_continuation import (
+    CHUNK_ELEMENTS,
+    branch_roots,
+    continued_eigenvalues,
+    polished_rows,
+    separations,
+)
 from flexdyn.display import Displayable
 from flexdyn.exceptions import ConvergenceError, InputError
 
@@ -209,12 +216,10 @@ def root_locus(
         g = np.unique(np.concatenate([g, [1.0]]))
     scale = max(1.0, float(np.max(np.abs(np.linalg.eigvals(am)))))
     if loop is not None:
-        from flexdyn.control.rootlocus_continuation import continued_eigenvalues
-
         eig, sep, _ = continued_eigenvalues(am, bv, cv, g, loop)
     else:
         eig = closed_loop_eigenvalues(am, bv, cv, g)
-        sep = _separation(eig)
+        sep = separations(eig)
     ratio = _move_ratio(eig[:-1], eig[1:], sep[:-1], sep[1:], move_fraction, scale)
     for _ in range(60):
         ratio[np.diff(g) <= 1e-9 * g[-1]] = 0.0  # stop splitting at this width
@@ -238,10 +243,10 @@ def root_locus(
         at = np.repeat(bad, pieces - 1)
         frac = np.concatenate([np.arange(1, m) / m for m in pieces])
         mids = g[at] + frac * (g[at + 1] - g[at])
-        em = closed_loop_eigenvalues(am, bv, cv, mids)
+        em, sm = _solve_inserted(am, bv, cv, g, eig, sep, bad, pieces, frac, mids, loop)
         new_g = np.insert(g, at + 1, mids)
         eig = np.insert(eig, at + 1, em, axis=0)
-        sep = np.insert(sep, at + 1, _separation(em), axis=0)
+        sep = np.insert(sep, at + 1, sm, axis=0)
         fresh_point = np.insert(np.zeros(g.size, dtype=bool), at + 1, True)
         g = new_g
         fresh = fresh_point[:-1] | fresh_point[1:]  # intervals touching a new gain
@@ -252,8 +257,68 @@ def root_locus(
         raise ConvergenceError("root locus refinement did not settle")
     ordered = _track(eig, sep)
     names = _labels(ordered[0], labels, label_poles, n)
-    crossings = _crossings(am, bv, cv, g, ordered, names)
+    crossings = _crossings(am, bv, cv, g, ordered, names, loop)
     return RootLocus(gains=g, roots=ordered, labels=names, crossings=crossings)
+
+
+def _solve_inserted(
+    a: FloatArray,
+    b: FloatArray,
+    c: FloatArray,
+    g: FloatArray,
+    eig: ComplexArray,
+    sep: FloatArray,
+    bad: NDArray[np.intp],
+    pieces: NDArray[np.intp],
+    frac: FloatArray,
+    mids: FloatArray,
+    loop: Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None,
+) -> tuple[ComplexArray, FloatArray]:
+    """Roots and separations at the gains inserted into the intervals ``bad``.
+
+    With the closed-form loop, by Newton from the roots interpolated across each interval
+    (its ends matched first), every row checked; eigenvalues for the rest.
+    """
+    out = np.empty((mids.size, a.shape[0]), dtype=complex)
+    sm = np.empty(out.shape)
+    todo = np.arange(mids.size)
+    if loop is not None and mids.size:
+        cols, _ = _match_rows(eig[bad], eig[bad + 1], sep[bad], sep[bad + 1])
+        e0 = np.repeat(eig[bad], pieces - 1, axis=0)
+        e1 = np.repeat(np.take_along_axis(eig[bad + 1], cols, axis=1), pieces - 1, axis=0)
+        z, s, ok = polished_rows(a, b, c, mids, e0 + frac[:, None] * (e1 - e0), loop)
+        out[ok], sm[ok] = z[ok], s[ok]
+        todo = np.flatnonzero(~ok)
+    if todo.size:
+        out[todo] = closed_loop_eigenvalues(a, b, c, mids[todo])
+        sm[todo] = separations(out[todo])
+    return out, sm
+
+
+def _branch_root(
+    a: FloatArray,
+    b: FloatArray,
+    c: FloatArray,
+    x: FloatArray,
+    near: ComplexArray,
+    start: ComplexArray,
+    reach: FloatArray,
+    loop: Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None,
+) -> ComplexArray:
+    """The root at each gain ``x`` of the branch last seen at ``near``: by Newton from it with
+    the closed-form loop where it lands within ``reach`` of the branch's bracket root
+    ``start``, otherwise the nearest eigenvalue."""
+    out = np.empty(x.size, dtype=complex)
+    todo = np.arange(x.size)
+    if loop is not None:
+        z, ok = branch_roots(x, near, loop)
+        ok &= np.abs(z - start) < reach
+        out[ok] = z[ok]
+        todo = np.flatnonzero(~ok)
+    if todo.size:
+        ev = closed_loop_eigenvalues(a, b, c, x[todo])
+        out[todo] = ev[np.arange(todo.size), np.argmin(np.abs(ev - near[todo, None]), axis=1)]
+    return out
 
 
 def linear_sum_assignment(cost: NDArray[np.float64]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
@@ -262,10 +327,6 @@ def linear_sum_assignment(cost: NDArray[np.float64]) -> tuple[NDArray[np.intp], 
 
     rows, cols = lsa(cost)
     return rows, cols
-
-
-#: Rows of (rows, n, n) distance stacks handled at once (bounds the memory at ~64 MB).
-_CHUNK_ELEMENTS = 1 << 22
 
 
 def _match(e0: ComplexArray, e1: ComplexArray) -> tuple[NDArray[np.intp], FloatArray]:
@@ -278,7 +339,7 @@ def _match(e0: ComplexArray, e1: ComplexArray) -> tuple[NDArray[np.intp], FloatA
     k_rows, n = e0.shape
     cols = np.empty((k_rows, n), dtype=np.intp)
     step = np.empty((k_rows, n))
-    per = max(1, _CHUNK_ELEMENTS // max(1, n * n))
+    per = max(1, CHUNK_ELEMENTS // max(1, n * n))
     for lo in range(0, k_rows, per):
         hi = min(k_rows, lo + per)
         cost = np.abs(e0[lo:hi, :, None] - e1[lo:hi, None, :])
@@ -307,23 +368,6 @@ def _match_rows(
     if other.size:
         cols[other], step[other] = _match(e0[other], e1[other])
     return cols, step
-
-
-def _separation(e: ComplexArray) -> FloatArray:
-    """Distance from each root to the nearest other root of its row, ``(K, n)``."""
-    k_rows, n = e.shape
-    out = np.empty((k_rows, n))
-    if n == 1:
-        out.fill(np.inf)
-        return out
-    per = max(1, _CHUNK_ELEMENTS // max(1, n * n))
-    diag = np.arange(n)
-    for lo in range(0, k_rows, per):
-        hi = min(k_rows, lo + per)
-        d = np.abs(e[lo:hi, :, None] - e[lo:hi, None, :])
-        d[:, diag, diag] = np.inf
-        out[lo:hi] = d.min(axis=2)
-    return out
 
 
 def _track(eig: ComplexArray, sep: FloatArray) -> ComplexArray:
@@ -389,12 +433,21 @@ def _crossings(
     g: FloatArray,
     ordered: ComplexArray,
     names: tuple[str, ...],
+    loop: Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None = None,
 ) -> tuple[BranchCrossing, ...]:
     re = ordered.real
     sg = np.sign(re)
     rows, branches = np.nonzero(sg[:-1] * sg[1:] < 0)  # every (interval, branch) that crosses
     if rows.size == 0:
         return ()
+    # how far a crossing branch's root may be from its bracket's: half its distance to the
+    # other roots at either end (the refinement keeps every step below a third of that)
+    others = np.abs(ordered[rows] - ordered[rows, branches][:, None])
+    others[np.arange(rows.size), branches] = np.inf
+    others_hi = np.abs(ordered[rows + 1] - ordered[rows + 1, branches][:, None])
+    others_hi[np.arange(rows.size), branches] = np.inf
+    reach = 0.5 * np.minimum(others.min(axis=1), others_hi.min(axis=1))
+    z_start = ordered[rows, branches]
     # Illinois (regula falsi that halves a stale end) on Re z(x) of every crossing at
     # once, following each branch by its nearest root: superlinear, and always bracketed
     lo, hi = g[rows].copy(), g[rows + 1].copy()
@@ -411,8 +464,7 @@ def _crossings(
         xt = (lo[w] * f_hi[w] - hi[w] * f_lo[w]) / (f_hi[w] - f_lo[w])
         bad = ~((xt > lo[w]) & (xt < hi[w]))
         xt[bad] = 0.5 * (lo[w] + hi[w])[bad]
-        z = closed_loop_eigenvalues(a, b, c, xt)
-        zm = z[np.arange(w.size), np.argmin(np.abs(z - z_last[w, None]), axis=1)]
+        zm = _branch_root(a, b, c, xt, z_last[w], z_start[w], reach[w], loop)
         fm = zm.real
         z_last[w] = zm
         same = np.sign(fm) == np.sign(f_lo[w])

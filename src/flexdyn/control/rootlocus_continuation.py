@@ -19,7 +19,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["continued_eigenvalues"]
+__all__ = ["branch_roots", "continued_eigenvalues", "polished_rows", "separations"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -73,17 +73,42 @@ def continued_eigenvalues(
             n_eig += 1
             if k > 0:  # keep the rows in the previous row's order (nearest, greedy)
                 z = _follow(out[k - 1], z)
-            sep[k] = _nearest_other(z)
+            sep[k] = separations(z[None])[0]
             partner = np.argmin(np.abs(z[:, None] - np.conj(z)[None, :]), axis=1)
         out[k] = z
     return out, sep, n_eig
 
 
-def _nearest_other(z: ComplexArray) -> FloatArray:
-    """Each root's distance to the nearest other root of the set."""
-    d = np.abs(z[:, None] - z[None, :])
-    d[np.diag_indices_from(d)] = np.inf
-    return np.asarray(d.min(axis=1))
+#: Rows of (rows, n, n) distance stacks handled at once (bounds the memory at ~64 MB).
+CHUNK_ELEMENTS = 1 << 22
+
+
+def separations(e: ComplexArray) -> FloatArray:
+    """Distance from each root to the nearest other root of its row.
+
+    Parameters
+    ----------
+    e : ndarray of complex, shape (k, n)
+
+    Returns
+    -------
+    ndarray, shape (k, n)
+        ``inf`` where a row has one root.
+    """
+    k_rows, n = e.shape
+    out = np.full((k_rows, n), np.inf)
+    if n == 1:
+        return out
+    per = max(1, CHUNK_ELEMENTS // (n * n))
+    diag = np.arange(n)
+    for lo in range(0, k_rows, per):
+        x, y = e[lo : lo + per].real, e[lo : lo + per].imag
+        dx = x[:, :, None] - x[:, None, :]
+        dy = y[:, :, None] - y[:, None, :]
+        d2 = dx * dx + dy * dy  # squared: one square root per root, not per pair
+        d2[:, diag, diag] = np.inf
+        out[lo : lo + per] = np.sqrt(d2.min(axis=2))
+    return out
 
 
 def _newton(
@@ -118,7 +143,7 @@ def _newton(
         else:
             return None
     # distinct (no two Newton runs on one root) and complete (the sum of the roots is the trace)
-    sep = _nearest_other(z)
+    sep = separations(z[None])[0]
     if np.min(sep) < 1e-7 * scale:
         return None
     if abs(np.sum(z) - trace) > 1e-9 * (float(np.sum(np.abs(z))) + scale):
@@ -128,6 +153,92 @@ def _newton(
     if np.max(np.abs(z - np.conj(z[partner]))) > 1e-8 * scale:
         return None
     return z, sep
+
+
+def polished_rows(
+    a: FloatArray,
+    b: FloatArray,
+    c: FloatArray,
+    gains: FloatArray,
+    guesses: ComplexArray,
+    loop: Loop,
+) -> tuple[ComplexArray, FloatArray, NDArray[np.bool_]]:
+    """Newton on every row of ``guesses`` at its gain, all rows at once, with the checks of
+    :func:`continued_eigenvalues`.
+
+    Parameters
+    ----------
+    a, b, c : ndarray
+        The open loop, shapes ``(n, n)``, ``(n,)``, ``(n,)``.
+    gains : ndarray, shape (k,)
+        Gains above 0.
+    guesses : ndarray of complex, shape (k, n)
+        A guess of every root at each gain (e.g. interpolated between two solved gains).
+    loop : callable
+        ``L(s)`` and ``dL/ds`` in closed form.
+
+    Returns
+    -------
+    roots, separation : ndarray, shape (k, n)
+        The roots (in the guesses' order) and each one's distance to the nearest other.
+    ok : ndarray of bool, shape (k,)
+        Rows that converged and passed every check; the others are not to be used.
+    """
+    scale = max(1.0, float(np.max(np.abs(guesses)))) if guesses.size else 1.0
+    z, ok = _newton_all(guesses, gains, loop, scale)
+    trace = float(np.trace(a)) - gains * float(c @ b)
+    ok &= np.abs(np.sum(z, axis=1) - trace) <= 1e-9 * (np.sum(np.abs(z), axis=1) + scale)
+    sep = separations(z)
+    mirror = np.abs(z[:, :, None] - np.conj(z)[:, None, :]).min(axis=2).max(axis=1)
+    ok &= (sep.min(axis=1) >= 1e-7 * scale) & (mirror <= 1e-8 * scale)
+    return z, sep, ok
+
+
+def branch_roots(
+    gains: FloatArray, guesses: ComplexArray, loop: Loop
+) -> tuple[ComplexArray, NDArray[np.bool_]]:
+    """One root of ``1 + x L(s)`` per gain, by Newton from each guess; and which converged.
+
+    The caller decides whether the root found is the branch it follows (by its distance
+    from the guess against the branch's separation).
+    """
+    scale = max(1.0, float(np.max(np.abs(guesses)))) if guesses.size else 1.0
+    z, ok = _newton_all(guesses[:, None], gains, loop, scale)
+    return z[:, 0], ok
+
+
+def _newton_all(
+    z0: ComplexArray, x: FloatArray, loop: Loop, scale: float
+) -> tuple[ComplexArray, NDArray[np.bool_]]:
+    """Newton on ``1 + x L(s)`` from rows ``z0`` at gains ``x``, every root at once, each until
+    its step is at round-off; returns the roots and which rows converged entirely."""
+    z = z0.reshape(-1).copy()
+    xs = np.repeat(x, z0.shape[1])
+    eps = np.finfo(float).eps
+    live = np.arange(z.size)
+    bad = np.zeros(z.size, dtype=bool)
+    last = np.zeros(z.size)  # the previous step of each root (0: none yet)
+    with np.errstate(all="ignore"):
+        for it in range(12):
+            zl, xl = z[live], xs[live]
+            lv, dl = loop(zl)
+            step = (1.0 + xl * lv) / (xl * dl)
+            size = np.abs(step)
+            finite = np.isfinite(step)
+            zl = zl - np.where(finite, step, 0.0)
+            z[live] = zl
+            unit = eps * np.maximum(np.abs(zl), 1e-3 * scale)
+            prev = last[live]
+            done = (size <= 8 * unit) | ((it > 0) & (size**3 <= 4 * unit * prev**2))
+            # failed: not finite, or converging only linearly (a double root near) or not at all
+            fail = ~finite | ((it >= 3) & (size > 0.5 * prev))
+            bad[live[fail]] = True
+            last[live] = size
+            live = live[~(done | fail)]
+            if live.size == 0:
+                break
+    bad[live] = True  # still moving after the last step
+    return np.asarray(z.reshape(z0.shape)), np.asarray(~bad.reshape(z0.shape).any(axis=1))
 
 
 def _follow(prev: ComplexArray, z: ComplexArray) -> ComplexArray:
