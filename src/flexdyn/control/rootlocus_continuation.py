@@ -4,12 +4,15 @@ The roots of ``A - x b c^T`` are the zeros of ``1 + x L(s)``. Given ``L`` and ``
 closed form (``O(n)`` per point), Newton's method from a linear predictor moves every
 root from one gain to the next in ``O(n^2)``, against ``O(n^3)`` for an eigen-solve: at 84
 states, one gain costs a few Newton steps on an ``(84, 40)`` array instead of an 84 x 84
-``geev``.
+``geev``. Each root is iterated until its step is at round-off, or until quadratic
+convergence has set in and the error left (about ``step^3 / previous step^2``) is.
 
-Every gain's root set is checked before it is kept: each root converged to round-off,
-the roots are distinct, and their sum equals the trace of ``A - x b c^T`` (a root lost to
-its neighbour fails that). A gain that fails any check, and the first two gains (no predictor
-yet), are solved by ``eigvals`` instead, its roots put in the previous row's order.
+Every gain's root set is checked before it is kept: each root converged, the roots are
+distinct, their sum equals the trace of ``A - x b c^T`` (a root lost to its neighbour fails
+that) and the set is its own conjugate. A gain that fails any check, and the first two
+gains (no predictor yet), are solved by ``eigvals`` instead, its roots put in the previous
+row's order. :func:`polished_rows` does the same for any rows of guesses at once (the
+gains a root locus inserts), :func:`branch_roots` for one root per gain (a crossing).
 """
 
 from __future__ import annotations
@@ -65,9 +68,10 @@ def continued_eigenvalues(
         if k >= 2 and x > 0:  # two rows in one order give a linear predictor
             x1, x2 = gains[k - 1], gains[k - 2]
             guess = out[k - 1] + (out[k - 1] - out[k - 2]) * ((x - x1) / (x1 - x2))
-            found = _newton(guess, float(x), loop, trace_a - x * cb, scale, partner)
-            if found is not None:
-                z, sep[k] = found
+            zk, ok = _newton_all(guess[None], gains[k : k + 1], loop, scale)
+            sk, checked = _verified(zk, trace_a - gains[k : k + 1] * cb, scale, partner[None])
+            if ok[0] and checked[0]:
+                z, sep[k] = zk[0], sk[0]
         if z is None:
             z = np.linalg.eigvals(a - x * bc).astype(complex)
             n_eig += 1
@@ -111,48 +115,24 @@ def separations(e: ComplexArray) -> FloatArray:
     return out
 
 
-def _newton(
-    z0: ComplexArray,
-    x: float,
-    loop: Loop,
-    trace: float,
-    scale: float,
-    partner: NDArray[np.intp],
-) -> tuple[ComplexArray, FloatArray] | None:
-    """Newton on ``1 + x L(s)`` from ``z0``: the roots and their separations, or None unless
-    the result passes every check."""
-    z = z0.copy()
-    eps = np.finfo(float).eps
-    last = None
-    with np.errstate(all="ignore"):
-        for _ in range(12):
-            lv, dl = loop(z)
-            step = (1.0 + x * lv) / (x * dl)
-            if not np.all(np.isfinite(step)):
-                return None
-            z = z - step
-            size = np.abs(step)
-            unit = eps * np.maximum(np.abs(z), 1e-3 * scale)
-            # at round-off, or quadratic convergence under way and the error left after this
-            # step (about step^3 / previous step^2) at round-off
-            if np.all(size <= 8 * unit) or (
-                last is not None and np.all(size**3 <= 4 * unit * last**2)
-            ):
-                break
-            last = size
-        else:
-            return None
-    # distinct (no two Newton runs on one root) and complete (the sum of the roots is the trace)
-    sep = separations(z[None])[0]
-    if np.min(sep) < 1e-7 * scale:
-        return None
-    if abs(np.sum(z) - trace) > 1e-9 * (float(np.sum(np.abs(z))) + scale):
-        return None
-    # conjugate symmetry of a real loop: each root's conjugate is its partner's (the
-    # pairing of the last eigen-solved row; a pair meeting on the real axis fails here)
-    if np.max(np.abs(z - np.conj(z[partner]))) > 1e-8 * scale:
-        return None
-    return z, sep
+def _verified(
+    z: ComplexArray, trace: FloatArray, scale: float, partner: NDArray[np.intp] | None = None
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Separations of rows of roots, and which rows are complete root sets.
+
+    A row passes when its roots are distinct (no two Newton runs on one root), sum to the
+    trace (none lost to a neighbour) and form a conjugate-symmetric set (a real loop): each
+    root's conjugate is its ``partner``'s (the pairing of the last eigen-solved row: a pair
+    meeting on the real axis fails), or, without partners, some root's.
+    """
+    sep = separations(z)
+    ok = np.abs(np.sum(z, axis=1) - trace) <= 1e-9 * (np.sum(np.abs(z), axis=1) + scale)
+    ok &= sep.min(axis=1) >= 1e-7 * scale
+    if partner is not None:
+        mirror = np.abs(z - np.conj(np.take_along_axis(z, partner, axis=1))).max(axis=1)
+    else:
+        mirror = np.abs(z[:, :, None] - np.conj(z)[:, None, :]).min(axis=2).max(axis=1)
+    return sep, ok & (mirror <= 1e-8 * scale)
 
 
 def polished_rows(
@@ -186,12 +166,8 @@ def polished_rows(
     """
     scale = max(1.0, float(np.max(np.abs(guesses)))) if guesses.size else 1.0
     z, ok = _newton_all(guesses, gains, loop, scale)
-    trace = float(np.trace(a)) - gains * float(c @ b)
-    ok &= np.abs(np.sum(z, axis=1) - trace) <= 1e-9 * (np.sum(np.abs(z), axis=1) + scale)
-    sep = separations(z)
-    mirror = np.abs(z[:, :, None] - np.conj(z)[:, None, :]).min(axis=2).max(axis=1)
-    ok &= (sep.min(axis=1) >= 1e-7 * scale) & (mirror <= 1e-8 * scale)
-    return z, sep, ok
+    sep, checked = _verified(z, float(np.trace(a)) - gains * float(c @ b), scale)
+    return z, sep, ok & checked
 
 
 def branch_roots(
