@@ -243,7 +243,7 @@ def root_locus(
         at = np.repeat(bad, pieces - 1)
         frac = np.concatenate([np.arange(1, m) / m for m in pieces])
         mids = g[at] + frac * (g[at + 1] - g[at])
-        em, sm = _solve_inserted(am, bv, cv, g, eig, sep, bad, pieces, frac, mids, loop)
+        em, sm = _solve_inserted(am, bv, cv, eig, sep, bad, pieces, frac, mids, loop)
         new_g = np.insert(g, at + 1, mids)
         eig = np.insert(eig, at + 1, em, axis=0)
         sep = np.insert(sep, at + 1, sm, axis=0)
@@ -265,7 +265,6 @@ def _solve_inserted(
     a: FloatArray,
     b: FloatArray,
     c: FloatArray,
-    g: FloatArray,
     eig: ComplexArray,
     sep: FloatArray,
     bad: NDArray[np.intp],
@@ -357,8 +356,8 @@ def _match_rows(
 ) -> tuple[NDArray[np.intp], FloatArray]:
     """:func:`_match`, settled in ``O(n)`` for the rows whose roots keep their order.
 
-    Where every root moves by less than half its distance to the nearest other root of
-    either row, each root's nearest neighbour across the interval is the root in the same
+    Where every root moves by less than half its distance to the nearest other root (in
+    both rows), each root's nearest neighbour across the interval is the root in the same
     column, one to one (the triangle inequality), so the matching is the identity; only
     the other rows are matched pair by pair.
     """
@@ -441,13 +440,13 @@ def _crossings(
     if rows.size == 0:
         return ()
     # how far a crossing branch's root may be from its bracket's: half its distance to the
-    # other roots at either end (the refinement keeps every step below a third of that)
-    others = np.abs(ordered[rows] - ordered[rows, branches][:, None])
-    others[np.arange(rows.size), branches] = np.inf
-    others_hi = np.abs(ordered[rows + 1] - ordered[rows + 1, branches][:, None])
-    others_hi[np.arange(rows.size), branches] = np.inf
-    reach = 0.5 * np.minimum(others.min(axis=1), others_hi.min(axis=1))
+    # other roots at either end (the refinement keeps its step within move_fraction of that)
     z_start = ordered[rows, branches]
+    reach = np.full(rows.size, np.inf)
+    for r in (rows, rows + 1):
+        d = np.abs(ordered[r] - ordered[r, branches][:, None])
+        d[np.arange(rows.size), branches] = np.inf
+        reach = np.minimum(reach, 0.5 * d.min(axis=1))
     # Illinois (regula falsi that halves a stale end) on Re z(x) of every crossing at
     # once, following each branch by its nearest root: superlinear, and always bracketed
     lo, hi = g[rows].copy(), g[rows + 1].copy()
