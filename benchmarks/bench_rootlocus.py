@@ -4,9 +4,14 @@ Peer: python-control's ``root_locus_map`` on the same ``StateSpace`` and the sam
 gains (what a python-control user calls; it returns the root sets only, no branch
 tracking, no crossings). flexdyn's ``PitchLoop.root_locus`` also tracks every branch,
 refines the grid where a branch moves fast and locates each imaginary-axis crossing.
-Median of 5 alternating runs.
+Median of 5 alternating runs (wall and CPU time, the load printed beside).
 
-1. The booster's loop: 8 states (two bending modes).
+1. The booster's loop: 8 states (two bending modes), with ``engine="numba"`` (the
+   compiled pass of ``flexdyn.control.rootlocus_fast``: Aberth-Ehrlich on the loop's
+   product form gain by gain, refinement, tracking and crossings in one pass; numba is the
+   optional ``fast`` extra). The numpy path (the default, and the reference the tests
+   compare against) is timed beside it, and a new process's first call (numba's import and
+   the kernels' load from numba's disk cache) is printed: the compiled pass pays in a loop.
 2. The same loop with 40 bending modes: 84 states (flexdyn continues the roots on the
    closed-form ``1 + x L(s)`` instead of one eigen-solve per gain, and solves the gains its
    refinement inserts and the axis crossings the same way). Here the locus's own
@@ -19,11 +24,16 @@ Median of 5 alternating runs.
 
 from __future__ import annotations
 
+import os
+import statistics
+import subprocess
+import sys
+import time
 from dataclasses import replace
 
 import control
 import numpy as np
-from _common import Row, alternate
+from _common import Row
 
 from flexdyn import PitchLoop, PitchLoopParameters, load_vehicle
 
@@ -86,6 +96,42 @@ def reference_roots(
     return np.array(out)
 
 
+def alternate_cpu(runs: int, **functions):
+    """Median wall and CPU (``time.process_time``) time of each function over ``runs``
+    alternating rounds, and its last result."""
+    wall: dict[str, list[float]] = {k: [] for k in functions}
+    cpu: dict[str, list[float]] = {k: [] for k in functions}
+    last = {}
+    for _ in range(runs):
+        for name, fn in functions.items():
+            t0, c0 = time.perf_counter(), time.process_time()
+            last[name] = fn()
+            cpu[name].append(time.process_time() - c0)
+            wall[name].append(time.perf_counter() - t0)
+    med = {k: statistics.median(v) for k, v in wall.items()}
+    med_cpu = {k: statistics.median(v) for k, v in cpu.items()}
+    return med, med_cpu, last
+
+
+FIRST_CALL = """
+import time, numpy as np
+from flexdyn import PitchLoop, load_vehicle
+loop = PitchLoop(load_vehicle("booster").autopilot, (-0.00204, -0.00274))
+t0 = time.process_time()
+loop.root_locus(gains=np.geomspace(1e-3, 50.0, 500), engine="numba")
+print(time.process_time() - t0)
+"""
+
+
+def first_call_s() -> float:
+    """CPU time of the compiled pass's first call in a new process (numba's import and the
+    kernels' load from its disk cache, or their compilation if there is none yet)."""
+    out = subprocess.run(
+        [sys.executable, "-c", FIRST_CALL], check=True, capture_output=True, text=True
+    )
+    return float(out.stdout.split()[-1])
+
+
 def main() -> list[Row]:
     booster = load_vehicle("booster").autopilot
     gains = np.geomspace(1e-3, 50.0, 500)
@@ -95,14 +141,48 @@ def main() -> list[Row]:
         ("root locus, 500 gains, 84 states", *forty_modes(booster)),
     ):
         loop = PitchLoop(params, a)
-        sys = loop.open_loop()
-        med, last = alternate(
-            5,
-            flexdyn=lambda loop=loop: loop.root_locus(gains=gains),
-            pc=lambda sys=sys: control.root_locus_map(sys, gains=gains),
-        )
-        rl, pz = last["flexdyn"], last["pc"]
-        note = f"{rl.gains.size} gains after refinement, {len(rl.crossings)} crossings refined"
+        sys_ = loop.open_loop()
+        load = os.getloadavg()[0]
+        if params.n_modes == 2:
+            compiled = first_call_s()  # compiles once if numba's cache is empty
+            first = first_call_s()
+            med, cpu, last = alternate_cpu(
+                7,
+                flexdyn=lambda loop=loop: loop.root_locus(gains=gains, engine="numba"),
+                numpy=lambda loop=loop: loop.root_locus(gains=gains),
+                pc=lambda sys_=sys_: control.root_locus_map(sys_, gains=gains),
+            )
+            rl, ref = last["flexdyn"], last["numpy"]
+            same = rl.gains.size == ref.gains.size and all(
+                abs(x.gain - y.gain) <= 1e-10 * y.gain
+                for x, y in zip(
+                    sorted(rl.crossings, key=lambda c: c.gain),
+                    sorted(ref.crossings, key=lambda c: c.gain),
+                    strict=True,
+                )
+            )
+            note = (
+                f"engine='numba'; {rl.gains.size} gains after refinement, "
+                f"{len(rl.crossings)} crossings refined (the numpy path's: {same}); CPU "
+                f"{cpu['flexdyn'] * 1e3:.1f} vs {cpu['pc'] * 1e3:.1f} ms "
+                f"({cpu['pc'] / cpu['flexdyn']:.1f}x); numpy path {med['numpy'] * 1e3:.1f} ms "
+                f"wall, {cpu['numpy'] * 1e3:.1f} ms CPU ({cpu['pc'] / cpu['numpy']:.1f}x); a new "
+                f"process's first call {first:.2f} s CPU (numba import, cached kernels; "
+                f"{compiled:.2f} s in the first run); load {load:.1f} on {os.cpu_count()} cores"
+            )
+        else:
+            med, cpu, last = alternate_cpu(
+                5,
+                flexdyn=lambda loop=loop: loop.root_locus(gains=gains),
+                pc=lambda sys_=sys_: control.root_locus_map(sys_, gains=gains),
+            )
+            rl = last["flexdyn"]
+            note = (
+                f"{rl.gains.size} gains after refinement, {len(rl.crossings)} crossings refined; "
+                f"CPU {cpu['flexdyn']:.2f} vs {cpu['pc']:.2f} s "
+                f"({cpu['pc'] / cpu['flexdyn']:.1f}x); load {load:.1f} on {os.cpu_count()} cores"
+            )
+        pz = last["pc"]
         goal = 20.0 if params.n_modes == 2 else 5.0
         rows.append(
             Row(label, "python-control root_locus_map", med["flexdyn"], med["pc"], goal, note)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -337,7 +337,13 @@ class PitchLoop(Displayable):
         return loop_margins(self.response, self.frequency_grid(w_min=1e-3, w_max=1e4))
 
     # ---------------------------------------------------------------- root locus
-    def root_locus(self, *, x_max: float = 50.0, gains: ArrayLike | None = None) -> RootLocus:
+    def root_locus(
+        self,
+        *,
+        x_max: float = 50.0,
+        gains: ArrayLike | None = None,
+        engine: Literal["numpy", "numba"] = "numpy",
+    ) -> RootLocus:
         """Closed-loop roots versus the gain multiplier (the loop's own ``gain`` is the unit).
 
         With many bending modes (and the report's first-order filter and servo) the roots
@@ -352,6 +358,9 @@ class PitchLoop(Displayable):
         gains : array_like, optional
             Gain multipliers to evaluate (dimensionless, relative to the loop's own ``gain``);
             default: a grid from 0 to ``x_max`` refined near crossings.
+        engine : {"numpy", "numba"}
+            ``"numba"``: the compiled pass for the loops solved by eigenvalues (see
+            :func:`flexdyn.control.rootlocus.root_locus`); the continued loops ignore it.
         """
         a, b, c = self._abc
         poles, names = self.open_loop_poles()
@@ -370,6 +379,7 @@ class PitchLoop(Displayable):
             labels=names,
             label_poles=poles,
             loop=self.loop_and_derivative if fast else None,
+            engine=engine,
         )
 
     def loop_and_derivative(self, s: ArrayLike) -> tuple[ComplexArray, ComplexArray]:

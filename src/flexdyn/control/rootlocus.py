@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -180,6 +181,7 @@ def root_locus(
     move_fraction: float = 0.3,
     max_gains: int = 20000,
     loop: Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None = None,
+    engine: Literal["numpy", "numba"] = "numpy",
 ) -> RootLocus:
     """Closed-loop roots of ``A - x B C`` tracked by continuity in the gain ``x``.
 
@@ -210,6 +212,13 @@ def root_locus(
         ``L(s) = C (sI - A)^-1 B`` and ``dL/ds`` in closed form: the roots at the initial
         gains are then continued by Newton's method (every gain's set checked, eigenvalues
         where a check fails) instead of one eigen-solve per gain.
+    engine : {"numpy", "numba"}
+        Without ``loop``: ``"numpy"`` solves batched eigenvalue problems (the reference);
+        ``"numba"`` runs the compiled pass of ``flexdyn.control.rootlocus_fast`` (needs
+        numba, ``pip install 'flexdyn[fast]'``; at most 40 states; it hands back to numpy
+        whatever it cannot vouch for). About 3x faster per call, but a new process first
+        pays numba's import and the kernels' load from its disk cache (about 0.5 s; the very
+        first call compiles them, about 10 s), so it pays in a loop, not in a one-off call.
 
     Returns
     -------
@@ -226,7 +235,19 @@ def root_locus(
             raise InputError("root-locus gains must be >= 0")
     if g[-1] >= 1.0:
         g = np.unique(np.concatenate([g, [1.0]]))
-    scale = max(1.0, float(np.max(np.abs(np.linalg.eigvals(am)))))
+    if engine not in ("numpy", "numba"):
+        raise InputError(f"engine must be 'numpy' or 'numba', got {engine!r}")
+    open_poles = np.linalg.eigvals(am).astype(complex)
+    scale = max(1.0, float(np.max(np.abs(open_poles))))
+    if loop is None and engine == "numba":
+        from flexdyn.control.rootlocus_fast import available, fast_root_locus
+
+        if not available():
+            raise InputError("engine='numba' needs numba: pip install 'flexdyn[fast]'")
+        row0 = open_poles[np.lexsort((open_poles.imag, open_poles.real))]
+        fast = fast_root_locus(am, bv, cv, g, row0, move_fraction, scale, max_gains)
+        if fast is not None:
+            return _assembled(*fast, labels, label_poles, n)
     if loop is not None:
         eig, sep, _ = continued_eigenvalues(am, bv, cv, g, loop)
     else:
@@ -271,6 +292,31 @@ def root_locus(
     names = _labels(ordered[0], labels, label_poles, n)
     crossings = _crossings(am, bv, cv, g, ordered, names, loop)
     return RootLocus(gains=g, roots=ordered, labels=names, crossings=crossings)
+
+
+def _assembled(
+    g: FloatArray,
+    ordered: ComplexArray,
+    found: list[tuple[float, float, int, int]],
+    labels: Sequence[str] | None,
+    label_poles: ArrayLike | None,
+    n: int,
+) -> RootLocus:
+    """The locus of the compiled pass: its crossings ``(gain, omega, interval, column)``
+    named and sorted as :func:`_crossings` does."""
+    names = _labels(ordered[0], labels, label_poles, n)
+    crossings = [
+        BranchCrossing(
+            label=names[k],
+            gain=gain,
+            omega_rad_s=omega,
+            direction="unstable" if ordered[i + 1, k].real > 0 else "stable",
+            branch=k,
+        )
+        for gain, omega, i, k in found
+    ]
+    crossings.sort(key=lambda cr: cr.gain)
+    return RootLocus(gains=g, roots=ordered, labels=names, crossings=tuple(crossings))
 
 
 def _solve_inserted(

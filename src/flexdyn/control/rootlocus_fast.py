@@ -1,0 +1,154 @@
+"""A compiled root locus for small loops (numba, optional): the whole pipeline in one pass.
+
+:func:`flexdyn.control.rootlocus.root_locus` without a closed-form loop solves one batched
+eigenvalue problem per round and then refines, matches and brackets in numpy; at 8 states
+and 500 gains that is mostly numpy's per-call overhead on tiny arrays. When numba is
+installed (``pip install 'flexdyn[fast]'``) this module does the same job in one compiled
+pass, gain by gain:
+
+* the closed-loop roots at gain ``x`` are the zeros of ``p(s) = prod(s - p_i) + x K
+  prod(s - z_j)`` (the open loop's poles ``p_i`` = ``eigvals(A)``, its transmission zeros
+  ``z_j`` by the QZ algorithm on the Rosenbrock pencil, ``K`` from ``c (sI - A)^-1 b`` at a
+  test point, the whole form checked against the state space at two more points before it
+  is used); each gain's set is found by the Aberth-Ehrlich iteration (all roots at once,
+  no two converging to one) from the previous gains' linear predictor, each root until its
+  step is at round-off or ``|p|`` is below its evaluation error bound;
+* every set is checked as :mod:`flexdyn.control.rootlocus_continuation` checks its rows
+  (converged, distinct, summing to ``trace(A - x b c)``, closed under conjugation);
+* an interval whose roots move more than ``move_fraction`` of their separation is split
+  (into ``ceil(1.5 ratio)`` pieces, 2..32) before its far gain is accepted, with the same
+  exemptions as the numpy path (near a branch point; a real-axis meeting resolved to 1e-4
+  of its gain; a width of 1e-9 of the range); the columns are the continuation itself;
+* each imaginary-axis crossing is bracketed by Illinois on ``Re z(x)`` as in numpy.
+
+Anything the pass cannot vouch for (a set that fails its checks, a product form that does
+not reproduce the state space, too many gains) returns None, and the caller runs the numpy
+path, which stays the reference the tests compare against.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["available", "fast_root_locus", "product_form"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+#: More states than this: the numpy path (whose eigen-solves are then the cost anyway).
+MAX_STATES = 40
+
+
+@functools.cache
+def available() -> bool:
+    """Whether numba can be imported (the compiled pass is then used by default)."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def product_form(
+    a: FloatArray, b: FloatArray, c: FloatArray, scale: float
+) -> tuple[ComplexArray, ComplexArray, float] | None:
+    """The open loop's poles, finite zeros and high-frequency gain, in units of ``scale``.
+
+    ``c (sI - A)^-1 b = K prod(s - z_j) / prod(s - p_i)``; returns ``(p_i / scale,
+    z_j / scale, K scale^(m - n))``, or None when that form does not reproduce the state
+    space's loop to 1e-9 at three test points (then it is not used).
+    """
+    from scipy.linalg import eigvals
+
+    n = a.shape[0]
+    poles = np.linalg.eigvals(a).astype(complex)
+    pencil = np.zeros((n + 1, n + 1))
+    pencil[:n, :n], pencil[:n, n], pencil[n, :n] = a, b, c
+    lhs = np.eye(n + 1)
+    lhs[n, n] = 0.0
+    with np.errstate(all="ignore"):
+        zz = eigvals(pencil, lhs)
+    zeros = zz[np.isfinite(zz) & (np.abs(zz) < 1e8 * scale)].astype(complex)
+    s = np.array([0.31 + 1.13j, -0.27 + 0.71j, 1.37 + 0.43j]) * scale
+    with np.errstate(all="ignore"):
+        resolvent = s[:, None, None] * np.eye(n) - a[None]
+        loop = np.linalg.solve(resolvent, np.broadcast_to(b.astype(complex), (3, n))[..., None])
+        loop = loop[..., 0] @ c
+        ratio = np.prod((s[:, None] - poles) / scale, axis=1)
+        k_est = loop * ratio / np.prod((s[:, None] - zeros) / scale, axis=1)
+    k = complex(k_est[0])
+    if not (np.isfinite(k) and abs(k) > 0):
+        return None
+    if np.max(np.abs(k_est - k)) > 1e-9 * abs(k) or abs(k.imag) > 1e-9 * abs(k):
+        return None
+    # K in scaled units: p(s) / scale^n = prod(u - p') + x K scale^(m - n) prod(u - z')
+    return poles / scale, zeros / scale, float(k.real)
+
+
+def fast_root_locus(
+    a: FloatArray,
+    b: FloatArray,
+    c: FloatArray,
+    g: FloatArray,
+    row0: ComplexArray,
+    move_fraction: float,
+    scale: float,
+    max_gains: int,
+) -> tuple[FloatArray, ComplexArray, list[tuple[float, float, int, int]]] | None:
+    """The refined gains, the tracked roots (columns continuous, row 0 ``row0``) and the
+    crossings ``(gain, omega, interval, column)``; None where the numpy path must decide.
+
+    Parameters
+    ----------
+    a, b, c : ndarray
+        The open loop, shapes ``(n, n)``, ``(n,)``, ``(n,)``.
+    g : ndarray
+        The initial gains (dimensionless), ascending from 0.
+    row0 : ndarray of complex
+        The roots at gain 0 (``eigvals(A)``, rad/s) in the order the columns take.
+    move_fraction : float
+        The largest step of a root between accepted gains, a fraction of its separation.
+    scale : float
+        The size of the open loop's largest pole, rad/s (at least 1).
+    max_gains : int
+        The refined grid's bound.
+    """
+    n = a.shape[0]
+    if n > MAX_STATES or n < 1 or not available():
+        return None
+    form = product_form(a, b, c, scale)
+    if form is None:
+        return None
+    lam, zer, kk = form
+    from flexdyn.control.rootlocus_kernels import crossings, locus
+
+    trace_a, cb = float(np.trace(a)) / scale, float(c @ b) / scale
+    with np.errstate(all="ignore"):
+        gains, rows, m, status = locus(
+            lam,
+            zer.astype(np.complex128),
+            float(kk),
+            np.ascontiguousarray(g, dtype=float),
+            np.ascontiguousarray(row0 / scale, dtype=np.complex128),
+            trace_a,
+            cb,
+            float(move_fraction),
+            int(max_gains),
+            float(g[-1]),
+            1.0,
+        )
+    if status != 0:
+        return None
+    gains, rows = gains[:m].copy(), rows[:m].copy()
+    with np.errstate(all="ignore"):
+        cg, cw, ci, ck, good = crossings(
+            gains, rows, m, lam, zer.astype(np.complex128), float(kk), 1.0, trace_a, cb
+        )
+    if not good:
+        return None
+    roots = rows * scale
+    out = [(float(cg[t]), float(cw[t]) * scale, int(ci[t]), int(ck[t])) for t in range(cg.size)]
+    return gains, np.asarray(roots, dtype=complex), out
