@@ -171,15 +171,20 @@ def loops() -> list[Row]:
     )
 
     asm = damped_spacecraft()
+    load = os.getloadavg()[0]
     t_new, dm = _cpu(lambda: damped_modes(asm, 12))
     t_old, dm_old = _cpu(lambda: damped_modes(asm, 12, derivative="difference"))
     fe = assembly_fe(asm, elements=6, order=12)
     t_fe, ref = _cpu(lambda: assembly_fe(asm, elements=6, order=12).damped_roots(12))
+    agree = int(np.sum(np.abs(dm.roots / dm_old.roots - 1) <= 1e-10))
     print(
         f"  12 damped modes: exact derivative {t_new:.2f} s, difference (before) {t_old:.2f} s "
-        f"CPU ({t_old / t_new:.1f}x; the same roots: "
-        f"{np.allclose(dm.roots, dm_old.roots, rtol=1e-10)}); "
-        f"goal <= 1 s: {'met' if t_new <= 1 else 'short'}"
+        f"CPU ({t_old / t_new:.1f}x) at load {load:.1f} on {cores} cores; goal <= 1 s: "
+        f"{'met' if t_new <= 1 else 'short'}. {agree} of 12 roots equal to 1e-10; the "
+        f"difference path (certified {dm_old.certified}) still deflates one root after "
+        f"another and takes the 13th mode for the 12th (27.5126 for 27.5122 rad/s), the "
+        f"exact path's group Newton (Ehrlich-Aberth) finds the FE model's 12th "
+        f"(certified {dm.certified})"
     )
     rows.append(
         Row(
@@ -188,8 +193,9 @@ def loops() -> list[Row]:
             t_new,
             t_fe,
             None,
-            f"CPU s, {cores} cores; FE within {np.max(np.abs(ref / dm.roots - 1)):.0e}; "
-            f"{dm.expected} counted, certified {dm.certified}",
+            f"CPU s, {cores} cores, load {load:.1f}; FE within "
+            f"{np.max(np.abs(ref / dm.roots - 1)):.0e}; {dm.expected} counted, certified "
+            f"{dm.certified}",
         )
     )
     print(rows[-1].line())

@@ -99,3 +99,14 @@ def test_the_study_reports_damped_modes_and_vector_fitting_refuses_them(damped_s
 
         vector_fit(damped_spacecraft, 3)
     assert damped_spacecraft.scaled_damping(0.0).undamped and not damped_spacecraft.undamped
+
+
+def test_twelve_damped_modes_are_certified_and_the_finite_element_models(damped_spacecraft):
+    # the 12th and 13th damped modes sit 1.6e-5 apart (27.51217 and 27.51262 rad/s): the
+    # group's roots are found together (Ehrlich-Aberth), so the 12th is not skipped for
+    # the 13th (the one-after-the-other deflation did, and the count then refused it)
+    free = damped_modes(damped_spacecraft, 12)
+    assert free.certified and free.expected == 12
+    fe = assembly_fe(damped_spacecraft, elements=4, order=10).damped_roots(13)
+    np.testing.assert_allclose(free.roots, fe[:12], rtol=1e-9)
+    assert abs(free.roots[-1] - fe[12]) > 1e-4  # not the 13th

@@ -157,6 +157,67 @@ def _edge_winding(
     return phase, quad, used
 
 
+def _edges_winding(
+    fdf: ValueAndDerivative, corners: list[complex], n_start: int, budget: int
+) -> tuple[float, complex, int] | None:
+    """:func:`_edge_winding` on every side at once: one evaluation of ``fdf`` per round for
+    all four sides (the same intervals, the same acceptance rule, so the same phase and
+    count). None on anything but a clean finish (a bad value, an interval at round-off,
+    the budget): the caller then walks the sides one by one, whose error is the one raised.
+    """
+    a = np.asarray(corners, dtype=complex)
+    ab = np.roll(a, -1) - a
+    length = np.abs(ab)
+    tiny = 64 * np.finfo(float).eps * np.maximum(1.0, np.maximum(np.abs(a), np.abs(a + ab)))
+    tiny = tiny / np.maximum(length, 1e-300)
+
+    def ev(e: NDArray[np.intp], t: FloatArray) -> tuple[ComplexArray, ComplexArray] | None:
+        fz, dfz = fdf(np.asarray(a[e] + ab[e] * t, dtype=np.complex128))
+        v = np.asarray(fz, dtype=np.complex128)
+        d = np.asarray(dfz, dtype=np.complex128)
+        if np.any(~np.isfinite(v) | ~np.isfinite(d) | (v == 0)):
+            return None
+        return v, np.asarray(d / v, dtype=np.complex128)
+
+    t = np.tile(np.linspace(0.0, 1.0, n_start + 1), a.size)
+    first = ev(np.repeat(np.arange(a.size), n_start + 1), t)
+    if first is None:
+        return None
+    fv, gv = (x.reshape(a.size, n_start + 1) for x in first)
+    tt = t.reshape(a.size, n_start + 1)
+    e = np.repeat(np.arange(a.size), n_start)
+    ta, tb = tt[:, :-1].ravel(), tt[:, 1:].ravel()
+    fa, fb, ga, gb = fv[:, :-1].ravel(), fv[:, 1:].ravel(), gv[:, :-1].ravel(), gv[:, 1:].ravel()
+    phase, quad, used = 0.0, 0j, t.size
+    while ta.size:
+        tm = 0.5 * (ta + tb)
+        mid = ev(e, tm)
+        if mid is None:
+            return None
+        fm, gm = mid
+        used += tm.size
+        dz = ab[e] * (tb - ta)
+        simpson = dz / 6 * (ga + 4 * gm + gb)
+        logd = np.log(fb / fa)
+        steep = np.abs(dz) * np.maximum(np.maximum(np.abs(ga), np.abs(gb)), np.abs(gm))
+        ok = (steep <= 1.0) & (np.abs(simpson - logd) <= 0.05)
+        phase += float(np.sum(logd.imag[ok]))
+        quad += complex(np.sum(simpson[ok]))
+        split = ~ok
+        if not np.any(split):
+            break
+        if np.any((tb - ta)[split] <= tiny[e[split]]) or used > budget:
+            return None
+        e, ta, tm_, tb = e[split], ta[split], tm[split], tb[split]
+        fa, fm_, fb = fa[split], fm[split], fb[split]
+        ga, gm_, gb = ga[split], gm[split], gb[split]
+        e = np.concatenate([e, e])
+        ta, tb = np.concatenate([ta, tm_]), np.concatenate([tm_, tb])
+        fa, fb = np.concatenate([fa, fm_]), np.concatenate([fm_, fb])
+        ga, gb = np.concatenate([ga, gm_]), np.concatenate([gm_, gb])
+    return phase, quad, used
+
+
 def winding(
     f: ComplexFunction,
     rect: Rectangle,
@@ -169,7 +230,8 @@ def winding(
 ) -> Winding:
     """Certified number of zeros of an analytic ``f`` inside a rectangle.
 
-    Each side is walked counter-clockwise and bisected until every interval is
+    Each side is walked counter-clockwise (all four in one evaluation per round) and
+    bisected until every interval is
     shorter than the distance to the nearest zero as ``f'/f`` sees it, and a
     Simpson estimate of ``int f'/f dz`` over it agrees with the phase change of
     ``f`` (see :func:`_edge_winding`). The count is the phase sum over ``2 pi``;
@@ -233,10 +295,16 @@ def winding(
         def fdf(z: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
             return f(z), deriv(z)
 
-    phase, quad, used = 0.0, 0j, 0
-    for k in range(4):
-        p, q, u = _edge_winding(fdf, corners[k], corners[(k + 1) % 4], n_start, max_points - used)
-        phase, quad, used = phase + p, quad + q, used + u
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        together = _edges_winding(fdf, corners, n_start, max_points)
+    if together is not None:
+        phase, quad, used = together
+    else:  # side by side, so that the error raised is the first side's
+        phase, quad, used = 0.0, 0j, 0
+        for k in range(4):
+            c0, c1 = corners[k], corners[(k + 1) % 4]
+            p, q, u = _edge_winding(fdf, c0, c1, n_start, max_points - used)
+            phase, quad, used = phase + p, quad + q, used + u
     n = phase / (2 * np.pi)
     nq = quad.imag / (2 * np.pi)
     count = round(n)

@@ -195,7 +195,13 @@ class PortAssembly(Displayable):
         factor : float
             Damping multiplier (dimensionless); 0: undamped.
         """
-        return PortAssembly(self.hub, tuple(p.scaled_damping(factor) for p in self.placements))
+        scaled: dict[int, Any] = {}  # a port placed twice stays one object (computed once)
+        out = []
+        for p in self.placements:
+            if id(p.port) not in scaled:
+                scaled[id(p.port)] = p.port.scaled_damping(factor)
+            out.append(Placement(scaled[id(p.port)], p.rotation, p.offset_m, p.name))
+        return PortAssembly(self.hub, tuple(out))
 
     @property
     def undamped(self) -> bool:

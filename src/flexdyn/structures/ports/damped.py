@@ -30,7 +30,8 @@ from numpy.typing import NDArray
 from flexdyn.display import Displayable
 from flexdyn.exceptions import ConvergenceError, InputError
 from flexdyn.numerics.contour import Rectangle, argument_count
-from flexdyn.numerics.roots import newton, newton_deflated
+from flexdyn.numerics.roots import newton
+from flexdyn.numerics.simultaneous import newton_simultaneous
 from flexdyn.structures.ports.modes import assembly_modes, runs
 
 __all__ = ["DampedModes", "adaptive", "damped_modes", "determinant", "determinant_and_derivative"]
@@ -267,13 +268,19 @@ def _continue(
     when given, returns the value and the exact derivative in one evaluation."""
     scale = float(w0[0])
     groups = _clusters(w0)
+    seen: list[tuple[float, ComplexArray]] = [(0.0, 1j * w0.astype(complex))]
 
     def advance(roots: ComplexArray, t: float) -> ComplexArray:
-        new = _step(func, system.scaled_damping(t), roots, groups, scale, funcd)
+        at = None
+        if funcd is not None and len(seen) > 1:  # the last two steps' secant predicts
+            (t0, r0), (t1, r1) = seen[-2], seen[-1]
+            at = r1 + (r1 - r0) * ((t - t1) / (t1 - t0))
+        new = _step(func, system.scaled_damping(t), roots, groups, scale, funcd, at)
         lone = np.array([g[0] for g in groups if g.size == 1], dtype=np.int64)
         # a lone root that lands on another one jumped (the floor-free gaps: _gaps(., 0))
         if new.size > 1 and lone.size and np.any(_gaps(new, 0.0)[lone] < 1e-6 * scale):
             raise ConvergenceError("two roots merged")
+        seen.append((t, new))
         return new
 
     near = ", ".join(f"{w:.5g}" for w in w0[:4])
@@ -290,14 +297,16 @@ def _step(
     groups: list[NDArray[np.int64]],
     scale: float,
     funcd: Any = None,
+    at: Any = None,
 ) -> ComplexArray:
-    """One continuation step: every root from its ``start`` at the new damping scale."""
+    """One continuation step: every root from its ``start`` at the new damping scale (with
+    ``funcd``, the iteration begins at ``at`` when given: a predictor)."""
 
     def f(z: ComplexArray) -> ComplexArray:
         return np.asarray(func(sys_t, z))
 
     if funcd is not None:
-        return _step_batched(lambda z: funcd(sys_t, z), start, groups, scale)
+        return _step_batched(lambda z: funcd(sys_t, z), start, groups, scale, at)
     roots = start.copy()
     gap = _gaps(start, scale)
     lone = np.array([g[0] for g in groups if g.size == 1], dtype=np.int64)
@@ -336,34 +345,27 @@ def _step(
 
 
 def _step_batched(
-    fdf: Any, start: ComplexArray, groups: list[NDArray[np.int64]], scale: float
+    fdf: Any, start: ComplexArray, groups: list[NDArray[np.int64]], scale: float, at: Any = None
 ) -> ComplexArray:
-    """:func:`_step` with ``F`` and ``F'`` from one evaluation, every group's ``k``-th root in
-    one batched Newton call (lone roots with the groups' first), each with its group's
-    roots already found divided out: the same iteration per root as :func:`_step`'s."""
-    roots = start.copy()
+    """:func:`_step` with ``F`` and ``F'`` from one evaluation, every root of every group in
+    one simultaneous Newton (Ehrlich-Aberth: each root with its group's other iterates
+    divided out, :func:`flexdyn.numerics.simultaneous.newton_simultaneous`), one evaluation
+    per iteration for all; the step caps of :func:`_step`, from ``start``. ``at``: where the
+    iteration begins (a predictor; default ``start``)."""
     gap = _gaps(start, scale)
     cap = np.empty(start.size)
-    for g in groups:
+    label = np.empty(start.size, dtype=np.int64)
+    for k, g in enumerate(groups):
+        label[g] = k
         if g.size == 1:
             cap[g] = 0.3 * gap[g]
         else:
             spread = float(np.abs(start[g] - start[g].mean()).max()) + 1e-6 * scale
             reach = float(np.min(np.abs(np.delete(start, g) - start[g].mean()), initial=scale))
             cap[g] = 0.3 * max(reach, spread)
-    for j in range(max(g.size for g in groups)):
-        members = [g for g in groups if g.size > j]
-        idx = np.array([g[j] for g in members], dtype=np.int64)
-        found = np.array([roots[g[:j]] for g in members], dtype=complex).reshape(idx.size, j)
-        roots[idx] = newton_deflated(
-            fdf,
-            start[idx],
-            found,
-            tol=1e-12,
-            max_iter=120,
-            max_step=cap[idx],
-        )
-    return roots
+    return newton_simultaneous(
+        fdf, start if at is None else at, label, tol=1e-12, max_iter=120, max_step=cap
+    )
 
 
 def _certify(

@@ -67,7 +67,7 @@ def _known(fp: Any) -> bool:
     )
 
 
-def _segment(fld: Field, s2: Array, h: float) -> tuple[Array, ...]:
+def _segment(fld: Field, s2: Array, h: float | Array) -> tuple[Array, ...]:
     """:func:`member._segment` and its derivatives in ``sigma = s^2``: ``D, Q1, Q2`` then
     ``dD, dQ1, dQ2``."""
     n, m = fld.n, fld.m
@@ -79,9 +79,12 @@ def _segment(fld: Field, s2: Array, h: float) -> tuple[Array, ...]:
     a[:, : 2 * n, 2 * n : 2 * n + m] = a2d @ fld.e0
     a[:, : 2 * n, 2 * n + m :] = a2d @ fld.e1
     a[:, 2 * n + m :, 2 * n : 2 * n + m] = np.eye(m)
-    a *= h
-    da = np.zeros((size, size))
-    da[: 2 * n, : 2 * n] = h * fld.a2
+    hv = np.reshape(h, (-1, 1, 1))  # one length, or one per point
+    a *= hv
+    da = np.zeros((hv.shape[0], size, size))
+    da[:, : 2 * n, : 2 * n] = hv * fld.a2
+    if hv.shape[0] == 1:
+        da = da[0]
     eye = np.eye(size)
     t = np.broadcast_to(eye, a.shape).astype(kind)
     dt = np.zeros(a.shape, dtype=kind)
@@ -141,26 +144,39 @@ def _join(
     return out, q, piv, xo, xq
 
 
-def _whole(fld: Field, s2: Array, k: int) -> tuple[Array, ...]:
-    """:func:`member._whole` with the derivatives in ``sigma``."""
+def _whole(fld: Field, s2: Array, k: int | IntArray) -> tuple[Array, ...]:
+    """:func:`member._whole` with the derivatives in ``sigma`` (``k`` one count, or one per
+    point: each point's own arithmetic, all in one pass)."""
     n, m = fld.n, fld.m
-    h = fld.length_m / 2.0**k
+    ks = np.broadcast_to(np.asarray(k, dtype=np.int64), (s2.size,))
+    h = fld.length_m / 2.0**ks
     d, q1, q2, x, x1, x2 = _segment(fld, s2, h)
     count = np.zeros(s2.size, dtype=np.int64)
     with np.errstate(invalid="ignore", over="ignore"):
-        for _ in range(k):
-            d, qn, piv, x, xn = _join(
+        for j in range(int(ks.max(initial=0))):
+            hh = h[:, None, None]
+            out = _join(
                 d,
                 np.concatenate([q1, q2], -1),
-                np.concatenate([q1 + h * q2, q2], -1),
+                np.concatenate([q1 + hh * q2, q2], -1),
                 x,
                 np.concatenate([x1, x2], -1),
-                np.concatenate([x1 + h * x2, x2], -1),
+                np.concatenate([x1 + hh * x2, x2], -1),
                 n,
             )
-            q1, q2, x1, x2 = qn[..., :m], qn[..., m:], xn[..., :m], xn[..., m:]
-            count = 2 * count + _negatives(piv)
-            h = 2 * h
+            dn, qn, piv, xo, xn = out
+            act = ks > j
+            new = (dn, qn[..., :m], qn[..., m:], xo, xn[..., :m], xn[..., m:])
+            if np.all(act):
+                d, q1, q2, x, x1, x2 = new
+                count = 2 * count + _negatives(piv)
+                h = 2 * h
+                continue
+            w = act[:, None, None]
+            old = (d, q1, q2, x, x1, x2)
+            d, q1, q2, x, x1, x2 = (np.where(w, a, b) for a, b in zip(new, old, strict=True))
+            count = np.where(act, 2 * count + _negatives(piv), count)
+            h = np.where(act, 2 * h, h)
     return d, q1, count, x, x1
 
 
@@ -210,16 +226,15 @@ def member_matrices_and_derivative(
     kappa = fld.wavenumber(flat) * fld.length_m
     doublings = np.maximum(0, np.ceil(np.log2(np.maximum(kappa, 1e-300) / SEGMENT_WAVENUMBER)))
     doublings = doublings.astype(np.int64)
-    for k in np.unique(doublings):
-        pick = np.flatnonzero(doublings == k)
-        d, q, count, x, xq = _whole(fld, s2[pick], int(k))
+    if flat.size:  # every doubling count in one pass
+        d, q, count, x, xq = _whole(fld, s2, doublings)
         bad = ~(np.isfinite(d).all(axis=(-1, -2)) & np.isfinite(q).all(axis=(-1, -2)))
         bad |= ~(np.isfinite(x).all(axis=(-1, -2)) & np.isfinite(xq).all(axis=(-1, -2)))
         if np.any(bad):  # exactly on a sub-member's eigenvalue: step off it (as member.py)
-            moved = (flat[pick][bad] * (1 + 2.0**-40)) ** 2
+            moved = (flat[bad] * (1 + 2.0**-40)) ** 2
             moved = moved.real if real else moved
-            d[bad], q[bad], count[bad], x[bad], xq[bad] = _whole(fld, moved, int(k))
-        d_out[pick], q_out[pick], c_out[pick], x_out[pick], xq_out[pick] = d, q, count, x, xq
+            d[bad], q[bad], count[bad], x[bad], xq[bad] = _whole(fld, moved, doublings[bad])
+        d_out, q_out, c_out, x_out, xq_out = d, q, count, x, xq
     two_s = 2 * flat[:, None, None]
     return (
         d_out.reshape(*sv.shape, 2 * n, 2 * n),

@@ -276,8 +276,9 @@ class MemberMatrices(NamedTuple):
     q_shift: Array
 
 
-def _segment(fld: Field, s: Array, h: float) -> tuple[Array, Array, Array]:
-    """``D``, ``Q1``, ``Q2`` of one segment of length ``h`` at ``s`` (batched over ``s``).
+def _segment(fld: Field, s: Array, h: float | FloatArray) -> tuple[Array, Array, Array]:
+    """``D``, ``Q1``, ``Q2`` of one segment of length ``h`` at ``s`` (batched over ``s``;
+    ``h`` one length or one per point).
 
     ``Q1 + x0 Q2`` is the fixed-end load of a segment starting at ``x0``.
     """
@@ -292,7 +293,7 @@ def _segment(fld: Field, s: Array, h: float) -> tuple[Array, Array, Array]:
     a[:, : 2 * n, 2 * n : 2 * n + m] = a2d @ fld.e0
     a[:, : 2 * n, 2 * n + m :] = a2d @ fld.e1
     a[:, 2 * n + m :, 2 * n : 2 * n + m] = np.eye(m)
-    a *= h
+    a *= np.reshape(h, (-1, 1, 1))  # one length, or one per point
     eye = np.eye(size)
     t = np.broadcast_to(eye, a.shape).copy()
     for k in range(_TAYLOR_TERMS, 0, -1):  # Horner: I + A(I + A/2 (I + A/3 (...)))
@@ -354,20 +355,37 @@ def _negatives(piv: Array) -> IntArray:
     return np.asarray((np.linalg.eigvalsh(p) < 0).sum(axis=-1), dtype=np.int64)
 
 
-def _whole(fld: Field, s: Array, k: int) -> tuple[Array, Array, IntArray]:
-    """The member from ``2^k`` segments: ``D``, ``[Q, Q_shift]`` and the clamped-clamped count."""
+def _whole(fld: Field, s: Array, k: int | IntArray) -> tuple[Array, Array, IntArray]:
+    """The member from ``2^k`` segments: ``D``, ``[Q, Q_shift]`` and the clamped-clamped count.
+
+    ``k`` may differ from point to point: every point's segment and doublings are its own
+    (the same arithmetic as a call with its ``k`` alone), all points in one pass.
+    """
     n, m = fld.n, fld.m
-    h = fld.length_m / 2.0**k
+    ks = np.broadcast_to(np.asarray(k, dtype=np.int64), (s.size,))
+    h = fld.length_m / 2.0**ks
     d, q1, q2 = _segment(fld, s, h)
     count = np.zeros(s.size, dtype=np.int64)
     with np.errstate(invalid="ignore", over="ignore"):
-        for _ in range(k):  # both load columns (Q1, Q2) joined in one pass
-            d, qn, piv = _join(
-                d, np.concatenate([q1, q2], -1), np.concatenate([q1 + h * q2, q2], -1), n
+        for j in range(int(ks.max(initial=0))):  # both load columns (Q1, Q2) joined in one pass
+            hh = h[:, None, None]
+            dn, qn, piv = _join(
+                d, np.concatenate([q1, q2], -1), np.concatenate([q1 + hh * q2, q2], -1), n
             )
-            q1, q2 = qn[..., :m], qn[..., m:]
-            count = 2 * count + _negatives(piv)
-            h = 2 * h
+            act = ks > j
+            if np.all(act):
+                d, q1, q2 = dn, qn[..., :m], qn[..., m:]
+                count = 2 * count + _negatives(piv)
+                h = 2 * h
+                continue
+            w = act[:, None, None]
+            d, q1, q2 = (
+                np.where(w, dn, d),
+                np.where(w, qn[..., :m], q1),
+                np.where(w, qn[..., m:], q2),
+            )
+            count = np.where(act, 2 * count + _negatives(piv), count)
+            h = np.where(act, 2 * h, h)
     return d, np.concatenate([q1, q2], -1), count
 
 
@@ -438,12 +456,18 @@ def member_matrices(fld: Field, s: ArrayLike, *, count: bool = True) -> MemberMa
     kappa = fld.wavenumber(flat) * fld.length_m
     doublings = np.maximum(0, np.ceil(np.log2(np.maximum(kappa, 1e-300) / SEGMENT_WAVENUMBER)))
     doublings = doublings.astype(np.int64)
-    for k in np.unique(doublings):
-        pick = np.flatnonzero(doublings == k)
-        d, q, cnt = _whole(fld, flat[pick], int(k))
+    # every doubling count in one pass; a count's points are computed in real arithmetic
+    # when all of them are on an axis (s^2 real), so the points are passed in two sets
+    real_k = {int(k): not np.any((flat[doublings == k] ** 2).imag) for k in np.unique(doublings)}
+    in_real = np.array([real_k[int(k)] for k in doublings], dtype=bool)
+    for pick in (np.flatnonzero(in_real), np.flatnonzero(~in_real)):
+        if not pick.size:
+            continue
+        d, q, cnt = _whole(fld, flat[pick], doublings[pick])
         bad = ~(np.isfinite(d).all(axis=(-1, -2)) & np.isfinite(q).all(axis=(-1, -2)))
         if np.any(bad):  # a point exactly on a sub-member's eigenvalue: step off it
-            d[bad], q[bad], cnt[bad] = _whole(fld, flat[pick][bad] * (1 + 2.0**-40), int(k))
+            moved = flat[pick][bad] * (1 + 2.0**-40)
+            d[bad], q[bad], cnt[bad] = _whole(fld, moved, doublings[pick][bad])
         d_out[pick], q_out[pick], c_out[pick] = d, q, cnt
     return _shaped(d_out, q_out, c_out, sv.shape, n, m)
 

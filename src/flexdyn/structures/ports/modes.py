@@ -71,16 +71,23 @@ def constrained_count(assembly: Any, omega_rad_s: ArrayLike) -> IntArray:
 
 
 def _mass_and_count(assembly: Any, w: FloatArray) -> tuple[FloatArray, IntArray]:
-    """The assembly's ``M(j omega)`` (real) and constrained count, each port evaluated once."""
+    """The assembly's ``M(j omega)`` (real) and constrained count, each port evaluated once
+    (a port placed twice, as the north and south arrays, is computed once)."""
     total = np.broadcast_to(assembly.hub, (*w.shape, 6, 6)).astype(float)
     count = np.zeros(w.shape, dtype=np.int64)
+    done: list[tuple[Any, Any, Any]] = []
     for p in assembly.placements:
         port, phi = p.port, p.map
-        both = getattr(port, "mass_and_count", None)
-        if both is not None:
-            m, c = both(w)
+        seen = [(m, c) for q, m, c in done if q is port]
+        if seen:
+            m, c = seen[0]
         else:
-            m, c = port.dynamic_mass(1j * w), _port_count(port, w)
+            both = getattr(port, "mass_and_count", None)
+            if both is not None:
+                m, c = both(w)
+            else:
+                m, c = port.dynamic_mass(1j * w), _port_count(port, w)
+            done.append((port, m, c))
         total = total + np.einsum("ia,...ij,jb->...ab", phi, np.real(m), phi)
         count = count + c
     return total, count
@@ -120,12 +127,15 @@ def finite_mode_count(assembly: Any) -> int | None:
 
 
 def _upper_bound(count: Callable[[FloatArray], IntArray], n_last: int, hint: float) -> float:
-    """A frequency with at least ``n_last`` eigenvalues below it: ``hint``, doubled."""
+    """A frequency with at least ``n_last`` eigenvalues below it: ``hint``, doubled (eight
+    doublings counted in one call)."""
     hi = float(hint)
-    for _ in range(200):
-        if int(count(np.array([hi]))[0]) >= n_last:
-            return hi
-        hi *= 2.0
+    for _ in range(25):
+        tries = hi * 2.0 ** np.arange(8)
+        enough = np.flatnonzero(np.asarray(count(tries)) >= n_last)
+        if enough.size:
+            return float(tries[enough[0]])
+        hi = float(tries[-1] * 2.0)
     raise InputError(f"fewer than {n_last} modes below {hi:.3g} rad/s")
 
 
