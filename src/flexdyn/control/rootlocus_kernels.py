@@ -7,6 +7,8 @@ Scaled units throughout: roots, poles and zeros divided by the open loop's large
 import numba
 import numpy as np
 
+__all__ = ["crossings", "locus"]
+
 EPS = float(np.finfo(float).eps)
 # numpy's error model: a division by zero gives inf (caught by the finite checks), not a
 # Python exception, so divisions need no zero test
@@ -14,12 +16,12 @@ jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 
 @jit
-def sq(z):
+def _sq(z):
     return z.real * z.real + z.imag * z.imag
 
 
 @jit
-def evaluate(z, x, lam, zer, kk):
+def _evaluate(z, x, lam, zer, kk):
     """``p(z)``, ``p'(z)`` and the square of ``p``'s evaluation error bound's scale."""
     pv, dpv = 1.0 + 0.0j, 0.0j
     for v in lam:
@@ -30,23 +32,23 @@ def evaluate(z, x, lam, zer, kk):
         dqv = dqv * (z - v) + qv
         qv = qv * (z - v)
     xq = x * kk
-    return pv + xq * qv, dpv + xq * dqv, 2.0 * (sq(pv) + sq(xq * qv))
+    return pv + xq * qv, dpv + xq * dqv, 2.0 * (_sq(pv) + _sq(xq * qv))
 
 
 @jit
-def inverse(d):
+def _inverse(d):
     """``1 / d`` without complex division's scaling (scaled units: no overflow)."""
-    r = 1.0 / sq(d)
+    r = 1.0 / _sq(d)
     return complex(d.real * r, -d.imag * r)
 
 
 @jit
-def aberth(z0, x, lam, zer, kk):
+def _aberth(z0, x, lam, zer, kk):
     n = z0.size
     z = z0.copy()
     for k in range(n):  # coincident starts (a double pole): part them
         for j in range(k):
-            if sq(z[k] - z[j]) <= 1e-20 * max(1.0, sq(z[k])):
+            if _sq(z[k] - z[j]) <= 1e-20 * max(1.0, _sq(z[k])):
                 z[k] += 1e-7 * (0.6 + 0.8j) * max(1.0, abs(z[k]))
     done = np.zeros(n, dtype=np.bool_)
     bound = (4.0 * (lam.size + zer.size + 2) * EPS) ** 2
@@ -56,8 +58,8 @@ def aberth(z0, x, lam, zer, kk):
         for k in range(n):
             if done[k]:
                 continue
-            p, dp, mag = evaluate(z[k], x, lam, zer, kk)
-            if sq(p) <= bound * mag:
+            p, dp, mag = _evaluate(z[k], x, lam, zer, kk)
+            if _sq(p) <= bound * mag:
                 done[k] = True
                 continue
             if dp == 0:
@@ -66,12 +68,12 @@ def aberth(z0, x, lam, zer, kk):
             acc = 0.0j
             for j in range(n):
                 if j != k:
-                    acc += inverse(z[k] - z[j])
+                    acc += _inverse(z[k] - z[j])
             w = corr / (1.0 - corr * acc)
             if not np.isfinite(w.real) or not np.isfinite(w.imag):
                 return z, False
             z[k] -= w
-            if sq(w) <= tiny * sq(z[k]):
+            if _sq(w) <= tiny * _sq(z[k]):
                 done[k] = True
             else:
                 left += 1
@@ -84,18 +86,18 @@ def aberth(z0, x, lam, zer, kk):
 
 
 @jit
-def seps(z, out):
+def _seps(z, out):
     n = z.size
     for k in range(n):
         best = np.inf
         for j in range(n):
             if j != k:
-                best = min(best, sq(z[k] - z[j]))
+                best = min(best, _sq(z[k] - z[j]))
         out[k] = np.sqrt(best)
 
 
 @jit
-def checked(z, sep, trace, ok):
+def _checked(z, sep, trace, ok):
     """A converged set (Aberth finds all ``n`` roots of ``p`` or fails): summing to the trace
     of ``A - x b c`` (a cluster's spread allowed beside 1e-9) and closed under conjugation
     (1e-8, or 1e-6 for a root within 1e-4 of another: a near-double root is
@@ -114,14 +116,14 @@ def checked(z, sep, trace, ok):
     for k in range(n):
         best = np.inf
         for j in range(n):
-            best = min(best, sq(z[k] - np.conj(z[j])))
+            best = min(best, _sq(z[k] - np.conj(z[j])))
         if best > (1e-12 if sep[k] < 1e-4 else 1e-16):
             return False
     return True
 
 
 @jit
-def solve_row(guess, x, lam, zer, kk, trace, sep):
+def _solve_row(guess, x, lam, zer, kk, trace, sep):
     """The roots at gain ``x`` from ``guess``; a real polynomial keeps real starts real, so
     a failed start is retried with its roots nudged off the axis (alternating sides)."""
     for nudge in (0.0, 1e-4, 1e-2):
@@ -129,15 +131,15 @@ def solve_row(guess, x, lam, zer, kk, trace, sep):
         for k in range(start.size):
             if nudge > 0:
                 start[k] += 1j * nudge * (1.0 if k % 2 == 0 else -1.0) * max(abs(start[k]), 0.1)
-        z, ok = aberth(start, x, lam, zer, kk)
-        seps(z, sep)
-        if checked(z, sep, trace, ok):
+        z, ok = _aberth(start, x, lam, zer, kk)
+        _seps(z, sep)
+        if _checked(z, sep, trace, ok):
             return z, True
     return z, False
 
 
 @jit
-def n_real(z):
+def _n_real(z):
     m = 0
     for v in z:
         if abs(v.imag) <= 1e-10 * max(1.0, abs(v)):
@@ -147,6 +149,9 @@ def n_real(z):
 
 @jit
 def locus(lam, zer, kk, g0, row0, trace_a, cb, fraction, max_gains, g_top, xscale):
+    """The refined gains and the tracked roots from ``g0``'s gains (scaled units); returns
+    ``(gains, rows, m, status)``: the first ``m`` rows hold the locus, status 0 (done), 1
+    (more than ``max_gains``) or 2 (a set failed its checks: the numpy path decides)."""
     n = row0.size
     cap = max_gains + 1
     gains = np.empty(cap)
@@ -154,7 +159,7 @@ def locus(lam, zer, kk, g0, row0, trace_a, cb, fraction, max_gains, g_top, xscal
     sep = np.empty((cap, n))
     gains[0] = g0[0]
     rows[0] = row0
-    seps(row0, sep[0])
+    _seps(row0, sep[0])
     m = 1
     pend = np.empty(cap + 64)  # pending gains, the next on top
     top = 0
@@ -171,7 +176,7 @@ def locus(lam, zer, kk, g0, row0, trace_a, cb, fraction, max_gains, g_top, xscal
             guess = rows[m - 1] + (rows[m - 1] - rows[m - 2]) * f
         else:
             guess = rows[m - 1].copy()
-        z1, ok = solve_row(guess, x1 * xscale, lam, zer, kk, trace_a - x1 * cb, sep1)
+        z1, ok = _solve_row(guess, x1 * xscale, lam, zer, kk, trace_a - x1 * cb, sep1)
         if not ok:
             return gains, rows, m, 2
         ratio = 0.0
@@ -182,7 +187,7 @@ def locus(lam, zer, kk, g0, row0, trace_a, cb, fraction, max_gains, g_top, xscal
         width = x1 - x0
         if width <= 1e-9 * g_top:
             ratio = 0.0
-        if width <= 1e-4 * x1 and n_real(z1) != n_real(rows[m - 1]):
+        if width <= 1e-4 * x1 and _n_real(z1) != _n_real(rows[m - 1]):
             ratio = 0.0
         if ratio > 1.0:
             pieces = min(32, max(2, int(np.ceil(1.5 * ratio))))
@@ -202,6 +207,8 @@ def locus(lam, zer, kk, g0, row0, trace_a, cb, fraction, max_gains, g_top, xscal
 
 @jit
 def crossings(gains, rows, m, lam, zer, kk, xscale, trace, cb):
+    """Every sign change of a column's real part, bracketed by Illinois on ``Re z(x)``:
+    ``(gain, omega, interval, column)`` arrays and whether every solve converged."""
     n = rows.shape[1]
     sep = np.empty(n)
     count = 0
@@ -232,7 +239,7 @@ def crossings(gains, rows, m, lam, zer, kk, xscale, trace, cb):
                     xt = 0.5 * (lo + hi)
                 u = (xt - lo) / (hi - lo)
                 pred = r_lo + u * (r_hi - r_lo)
-                zr, conv = solve_row(pred, xt * xscale, lam, zer, kk, trace - xt * cb, sep)
+                zr, conv = _solve_row(pred, xt * xscale, lam, zer, kk, trace - xt * cb, sep)
                 good = good and conv
                 zm = zr[int(np.argmin(np.abs(zr - pred[k])))]
                 zr = pred.copy()  # the other columns: the prediction (starts only)
