@@ -236,6 +236,11 @@ def add_flight_commands(sub: Any) -> None:
         help="frequency points the guarantee may use (default 300)",
     )
     p.add_argument("--no-worst-case", action="store_true", help="skip the worst-case wind gain")
+    p.add_argument(
+        "--certify-gain",
+        action="store_true",
+        help="prove the worst-case gain's upper bound between frequency points too (slower)",
+    )
     g = p.add_argument_group(
         "spacecraft (a vehicle with membrane arrays, e.g. hermes)",
         "keys structure.array.tension, tip_damper, tip_spring, tip_mass, root_* and "

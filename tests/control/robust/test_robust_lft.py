@@ -67,11 +67,56 @@ def test_bad_keys_name_the_input(flight):
     v, pt = flight
     for key, msg in [
         ("flight.frequencies[9]", "mode 9"),
-        ("flight.delay", "delay"),
-        ("flight.slosh[1].mass", "slosh"),
+        ("flight.slosh[3].mass", "slosh tank 3"),
+        ("flight.slosh[1].length", "only the mass"),
+        ("flight.delay[1]", "no index"),
         ("flight.nonsense", "unknown"),
     ]:
         with pytest.raises(InputError, match=msg):
             resolve(v, pt, [UncertainSpec(key, 10)])
     with pytest.raises(InputError, match="strictly inside"):
         resolve(v, pt, [UncertainSpec("flight.attitude_gain", lower=0.8, upper=0.9)])
+
+
+def test_slosh_mass_is_exact_at_the_held_total_mass(flight):
+    """The slosh masses enter linearly (rank of the change of [M, C, K]: 4 with the drift and
+    bending); LFT against direct substitution at random points, to round-off."""
+    v, pt = flight
+    params = resolve(
+        v, pt, [UncertainSpec("flight.slosh.mass", 60), UncertainSpec("flight.attitude_gain", 20)]
+    )
+    lft = build_lft(v, pt, params)
+    assert lft.repetitions == {
+        "flight.slosh[1].mass": 4,
+        "flight.slosh[2].mass": 4,
+        "flight.attitude_gain": 1,
+    }
+    assert lft_check(lft, v, pt, samples=4, seed=5) < 1e-9
+    # the substitution holds the total mass, hence the axial acceleration
+    from flexdyn.control.robust.uncertain import substitute
+
+    _, p2, _ = substitute(v, pt, {"flight.slosh[1].mass": 9000.0})
+    assert p2.axial_acceleration_m_s2 == pytest.approx(pt.axial_acceleration_m_s2, rel=1e-14)
+    assert p2.slosh[0].mass_kg == 9000.0
+
+
+def test_delay_substitution_and_cover_structure(flight):
+    """The delay is a complex scalar block; closing the LFT at a real delay substitutes that
+    delay's own Pade approximant, matching the directly built loop's poles."""
+    v, pt = flight
+    params = resolve(
+        v,
+        pt,
+        [
+            UncertainSpec("flight.delay", lower=0.005, upper=0.05),
+            UncertainSpec("flight.normal_force", 20),
+        ],
+    )
+    lft = build_lft(v, pt, params)
+    assert [b.kind for b in lft.blocks] == ["complex", "real"]
+    assert lft.repetitions == {"flight.delay": 1, "flight.normal_force": 1}
+    assert lft_check(lft, v, pt, samples=4, seed=2) < 1e-9
+    tau = params[0]
+    assert (tau.value(-1), tau.value(0), tau.value(1)) == pytest.approx((0.005, 0.01, 0.05))
+    assert tau.value(-0.5) == pytest.approx(0.0075)  # linear each side
+    assert tau.max_scale() == pytest.approx(2.0)  # a delay stays >= 0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import re
 from typing import Any
 
 from flexdyn import UNCERTAIN_KEYS as KEYS
@@ -21,6 +22,7 @@ _DIMENSION = {
     "rad/s": "1/[time]",
     "kg": "[mass]",
     "1/m": "1/[length]",
+    "s": "[time]",
 }
 
 DEFAULT_UNCERTAIN = ("flight.frequencies=10%",)
@@ -30,7 +32,7 @@ def parse_uncertain(items: list[str] | None) -> list[UncertainSpec]:
     """``KEY=PCT%`` or ``KEY=LO:HI`` (each bound a number in SI or ``"value unit"``)."""
 
     def dimension(key: str) -> str:
-        base = key.split("[", 1)[0]
+        base = re.sub(r"\[\d*\]", "", key.strip())
         if base not in KEYS:
             UncertainSpec(key, 1.0)  # the library names the allowed keys
             raise InputError(f"--uncertain {key!r}: unknown parameter; allowed {', '.join(KEYS)}")
@@ -62,6 +64,7 @@ def _cmd_robust(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
             blend=b,
             max_points=args.max_points,
             worst_case=not args.no_worst_case,
+            gain_between=args.certify_gain,
         )
         for b in blends
     ]
@@ -88,16 +91,33 @@ def _cmd_robust(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
                 lines.append(f"      destabilising: {worst}")
             if m.worst_case is not None:
                 wc = m.worst_case
-                lines.append(
-                    f"      wind to attitude: peak {wc.nominal['theta']:.3g} nominal, "
-                    f"{wc.worst['theta']:.3g} worst found; to gimbal {wc.nominal['delta']:.3g}, "
-                    f"{wc.worst['delta']:.3g} (rad/rad, box x{wc.scale:.3g})"
-                )
+                lines.append(f"      worst-case wind gain (rad/rad, box x{wc.scale:.3g}):")
+                for name, what in (("theta", "attitude"), ("delta", "gimbal")):
+                    ub = wc.upper.get(name)
+                    bound = (
+                        "no upper bound"
+                        if ub is None or ub == float("inf")
+                        else f"upper {ub:.4g} (gap {100 * wc.gap(name):.1f} %, "
+                        + (
+                            "certified between frequencies)"
+                            if wc.upper_guaranteed.get(name)
+                            else "at the frequency points only)"
+                        )
+                    )
+                    lines.append(
+                        f"        to {what}: nominal {wc.nominal[name]:.4g}, worst found "
+                        f"{wc.worst[name]:.4g} at {wc.frequency_rad_s[name]:.4g} rad/s; {bound}"
+                    )
+    notes = {p.key: p.note for r in reports for m in r.margins for p in m.params if p.note}
+    for k, note in notes.items():
+        lines.append(f"note: {k}: {note}")
     d: dict[str, Any] = (
         reports[0].to_dict()
         if len(reports) == 1
         else {"blended": reports[0].to_dict(), "single_gyro": reports[1].to_dict()}
     )
+    if notes:
+        d["uncertainty_models"] = notes
     if args.plot:
         from flexdyn.app.plots.figures import save
         from flexdyn.app.plots.robust import mu_plot

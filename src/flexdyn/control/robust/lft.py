@@ -29,6 +29,14 @@ mass, frequency, damping; ``D`` the offset of a parameter from nominal):
   joins gyro ``i``'s reading before the weighted sum and the one controller chain: **1**.
 * ``actuator.bandwidth`` ``w_a``: ``D(e'') = D w_a (2 w_a (u - e) - 2 zeta_a e' + D w_a (u - e))``:
   **2**.
+* ``slosh[k].mass`` (at the held total mass, :mod:`.uncertain`): ``M, C, K`` are linear in
+  it, ``D m (S_M q'' + S_C q' + S_K q)`` with ``S = [S_M, S_C, S_K]`` (``n x 3n``) the
+  change per kilogram; ``S = U V^T`` by its singular values, ``z = V^T [q''; q'; q]``:
+  **rank S** repetitions -- the span of the pendulum's lever ``v = [1, -r_h, phi(x_h), L]``
+  and of the directions its weight loads (``theta``, the modes at the hinge, ``psi``): 4
+  with the drift and bending, 3 without the drift.
+* ``delay``: not a real parameter; a complex scalar block of the cover of
+  :mod:`.delaycover` on the command, **1**.
 """
 
 from __future__ import annotations
@@ -43,6 +51,9 @@ from numpy.typing import NDArray
 from flexdyn.control.launch.flight import LaunchVehicle
 from flexdyn.control.launch.margins import LaunchLoop
 from flexdyn.control.launch.plant import FrozenPoint, LaunchPlant, LaunchSensor
+from flexdyn.control.robust.delaycover import cover_weight
+from flexdyn.control.robust.lftdelay import PADE_ORDER, Exact, close_at_delay
+from flexdyn.control.robust.mu import Block
 from flexdyn.control.robust.uncertain import UncertainParameter, substitute
 from flexdyn.exceptions import InputError
 
@@ -77,6 +88,17 @@ class LoopLFT:
     Cp: FloatArray
     Dzp: FloatArray
     Dpw: FloatArray
+    exact: Exact | None = None
+    cover: tuple[float, float] | None = None  # (kappa, r_s) of the delay's cover
+
+    @property
+    def blocks(self) -> list[Block]:
+        """The structure of ``Delta``: a real repeated block per parameter, a complex
+        scalar for the delay's cover."""
+        return [
+            Block("complex" if p.key == "flight.delay" else "real", r)
+            for p, r in zip(self.params, self.repetitions.values(), strict=True)
+        ]
 
     @property
     def repetitions(self) -> dict[str, int]:
@@ -95,8 +117,40 @@ class LoopLFT:
         x = np.linalg.solve(s, np.broadcast_to(self.B, (*w.shape, *self.B.shape)))
         return np.asarray(self.C @ x + self.D, dtype=complex)
 
+    def closed_system(
+        self, d: Sequence[float] | FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """``(A, B, C, D)`` from the wind ``alpha_w`` to ``[theta, delta]`` at real ``d``.
+
+        With a delay its value ``tau(d)`` is substituted exactly (its own Pade approximant,
+        as the loop's), not through the cover.
+        """
+        d = np.asarray(d, dtype=float)
+        if self.exact is not None:
+            return self._exact_system(d)
+        dl = self.delta(d)
+        i_dd = np.eye(dl.size) - self.D * dl[None, :]
+        if np.linalg.cond(i_dd) > 1e12:
+            raise InputError("the perturbed loop is not well posed (I - D Delta singular)")
+        x_c = np.linalg.solve(i_dd, self.C)
+        x_p = np.linalg.solve(i_dd, self.Dzp)
+        return (
+            self.A + (self.B * dl) @ x_c,
+            self.Bp + (self.B * dl) @ x_p,
+            self.Cp + (self.Dpw * dl) @ x_c,
+            (self.Dpw * dl) @ x_p,
+        )
+
+    def _exact_system(self, d: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        assert self.exact is not None
+        tau = self.params[self.exact.param].value(float(d[self.exact.param]))
+        return close_at_delay(self.exact, self.delta(d)[self.exact.real], tau)
+
     def closed_loop(self, d: Sequence[float] | FloatArray) -> FloatArray:
-        """``A(Delta)``: the closed loop's state matrix at normalised parameters ``d``."""
+        """``A(Delta)``: the closed loop's state matrix at normalised parameters ``d``
+        (a delay substituted exactly, see :meth:`closed_system`)."""
+        if self.exact is not None:
+            return self._exact_system(np.asarray(d, dtype=float))[0]
         dl = self.delta(d)
         nw = dl.size
         i_dd = np.eye(nw) - self.D * dl[None, :]
@@ -113,7 +167,12 @@ def _rows(nrow: int, ncol: int) -> FloatArray:
 
 
 def build_lft(
-    vehicle: LaunchVehicle, point: FrozenPoint, params: Sequence[UncertainParameter]
+    vehicle: LaunchVehicle,
+    point: FrozenPoint,
+    params: Sequence[UncertainParameter],
+    *,
+    cover_from: float = 1.0,
+    weights: FloatArray | None = None,
 ) -> LoopLFT:
     """The loop at ``point`` as an LFT in ``params`` (the gyros' nominal weights).
 
@@ -124,6 +183,11 @@ def build_lft(
     point : FrozenPoint
     params : sequence of UncertainParameter
         From :func:`~flexdyn.control.robust.uncertain.resolve` at this point.
+    cover_from : float
+        With ``flight.delay``: the smallest box scaling its cover must hold at
+        (:mod:`.delaycover`; a margin below it needs a new cover), dimensionless.
+    weights : ndarray, optional
+        The gyros' weights (default the vehicle's at ``point``), dimensionless.
 
     Returns
     -------
@@ -177,12 +241,31 @@ def build_lft(
     if "flight.actuator.bandwidth" in pk:
         v_chan["ab"] = add(pk["flight.actuator.bandwidth"], "ab")
         v_chan["aa"] = add(pk["flight.actuator.bandwidth"], "aa")
+    slosh_s: dict[str, FloatArray] = {}  # per slosh channel: its column of U and row of V^T
+    for k, key in enumerate(keys):
+        if key.startswith("flight.slosh["):
+            q = int(key[len("flight.slosh[") :].split("]")[0]) - 1
+            m_q = point.slosh[q].mass_kg
+            so2 = LaunchPlant(substitute(vehicle, point, {key: 2 * m_q})[1]).second_order
+            big = np.hstack([so2.M - so.M, so2.C - so.C, so2.K - so.K]) / m_q
+            if not (
+                np.allclose(so2.b0, so.b0, rtol=1e-12, atol=0)
+                and np.allclose(so2.b2, so.b2, rtol=1e-12, atol=0)
+            ):
+                raise InputError(f"--uncertain {key}: the engine's terms moved with the slosh mass")
+            u_s, sv, vt = np.linalg.svd(big, full_matrices=False)
+            r = int(np.sum(sv > 1e-10 * sv[0])) if sv.size and sv[0] > 0 else 0
+            for i in range(r):
+                tag = f"psi{q}_{i}"
+                v_chan[tag] = add(k, tag)
+                slosh_s[tag] = np.concatenate([u_s[:, i] * sv[i], vt[i]])
     slope_chan = {}
     for k, key in enumerate(keys):
         if key.startswith("sensors.slopes"):
             i, j = (int(t) - 1 for t in key[len("sensors.slopes[") : -1].split("]["))
             slope_chan[(i, j)] = add(k, f"s{i}_{j}")
     k_chan = add(pk["flight.attitude_gain"], "K") if "flight.attitude_gain" in pk else None
+    t_chan = add(pk["flight.delay"], "tau") if "flight.delay" in pk else None
     nw = len(chans)
     # ---- the vehicle block: base vector [e, e', q (n), v (n) | ua, aw, w (nw)]
     nx = 2 + 2 * n
@@ -241,6 +324,8 @@ def build_lft(
         z_rows[f"zeta{j}"] = deta
         z_rows[f"om2{j}"] = eta
         z_rows[f"om1{j}"] = 2 * z0 * deta + 2 * w0 * eta + wv(f"om2{j}") + 2 * wv(f"zeta{j}")
+    for tag, uv in slosh_s.items():  # M0 q'' + .. = .. - D m S [q''; q'; q]
+        force -= np.outer(uv[:n], wv(tag))
     minv = np.linalg.inv(so.M)
     acc = minv @ (
         -so.K @ np.eye(n, ncol, iq)
@@ -258,6 +343,11 @@ def build_lft(
             + w0**2 * unit(iq + r)
             + wv(f"om1{j}")
             + 2 * w0 * wv(f"zeta{j}")
+        )
+    for tag, uv in slosh_s.items():
+        vq = uv[n:]
+        z_rows[tag] = (
+            vq[:n] @ acc + vq[n : 2 * n] @ np.eye(n, ncol, iv) + vq[2 * n :] @ np.eye(n, ncol, iq)
         )
     z_rows["ab"] = unit(iua) - unit(ie_)
     z_rows["aa"] = -2 * za * unit(iep) + 2 * wa0 * (unit(iua) - unit(ie_)) + wv("ab")
@@ -299,7 +389,7 @@ def build_lft(
         ],
     )
     # ---- the controller's chain per gyro, the gain, the delay's Pade approximant
-    weights = vehicle.weights(point)
+    weights = vehicle.weights(point) if weights is None else np.asarray(weights, dtype=float)
     kt, kr = law.gains_at(point.time_s)
     chain = control.tf([kr, 1.0], [1.0])
     if law.filter.sections:
@@ -328,13 +418,32 @@ def build_lft(
             [], [], [], [[-kt] + ([-1.0] if k_chan is not None else [])], inputs=k_in, outputs="uc"
         )
     )
+    broken = sys_list.copy()  # the loop open at the delay: the exact substitution's
     if law.delay_s > 0:
-        pn, pd = control.pade(law.delay_s, 4)
-        sys_list.append(control.ss(control.tf(pn, pd), inputs="uc", outputs="ua"))
+        pn, pd = control.pade(law.delay_s, PADE_ORDER)
+        sys_list.append(control.ss(control.tf(pn, pd), inputs="uc", outputs="u0"))
     else:
-        sys_list.append(control.ss([], [], [], [[1.0]], inputs="uc", outputs="ua"))
+        sys_list.append(control.ss([], [], [], [[1.0]], inputs="uc", outputs="u0"))
+    cover = None
+    if t_chan is not None:  # ua = u0 + w, z = (W / kappa) u0 (module delaycover)
+        tp = params[pk["flight.delay"]]
+        r_tau = max(tp.nominal - tp.lower, tp.upper - tp.nominal)
+        c_num, c_den = cover_weight(r_tau, cover_from)
+        sys_list.append(control.ss(control.tf(c_num, c_den), inputs="u0", outputs="ztau"))
+        sys_list.append(
+            control.ss([], [], [], [[1.0, 1.0]], inputs=["u0", f"w{t_chan}"], outputs="ua")
+        )
+        cover = (float(cover_from), float(r_tau))
+    else:
+        sys_list.append(control.ss([], [], [], [[1.0]], inputs="u0", outputs="ua"))
     z_names = [
-        "f" if t == "K" else f"eta{t.split('_')[1]}" if t.startswith("s") else f"z{c}"
+        "f"
+        if t == "K"
+        else "ztau"
+        if t == "tau"
+        else f"eta{t.split('_')[1]}"
+        if t.startswith("s")
+        else f"z{c}"
         for c, (_, t) in enumerate(chans)
     ]
     cl = control.interconnect(
@@ -347,6 +456,23 @@ def build_lft(
     cp = np.array([p for p, _ in chans], dtype=int)
     scale = np.array([params[k].scaling[0] for k in cp])
     skew = np.array([params[k].scaling[1] for k in cp])
+    if t_chan is not None:  # the cover's channel is normalised already
+        scale[t_chan], skew[t_chan] = 1.0, 0.0
+    exact = None
+    if t_chan is not None:
+        real = [c for c in range(nw) if c != t_chan]
+        op = control.interconnect(
+            broken,
+            inplist=[f"w{c}" for c in real] + ["aw", "ua"],
+            outlist=[*(z_names[c] for c in real), "theta", "delta", "uc"],
+            check_unused=False,
+        )
+        a_o, b_o, c_o, d_o = (np.asarray(x, dtype=float) for x in (op.A, op.B, op.C, op.D))
+        nr = len(real)
+        b_o[:, :nr] *= scale[real]
+        d_o[:, :nr] *= scale[real]
+        d_o[:nr, :nr] += np.diag(skew[real])
+        exact = Exact(a_o, b_o, c_o, d_o, np.array(real, dtype=int), pk["flight.delay"])
     b_w = b_m[:, :nw] * scale
     d_w = d_m[:nw, :nw] * scale + np.diag(skew)
     return LoopLFT(
@@ -360,6 +486,8 @@ def build_lft(
         Cp=c_m[nw:],
         Dzp=d_m[:nw, nw:],
         Dpw=d_m[nw:, :nw] * scale,
+        exact=exact,
+        cover=cover,
     )
 
 
@@ -393,6 +521,29 @@ def direct_loop(
     kt, kr = law.gains_at(point.time_s)
     f = law.filter
     return LaunchLoop(ss, list(w), kt, kr, filter=f.to_control() if f.sections else None)
+
+
+def direct_wind(
+    vehicle: LaunchVehicle,
+    point: FrozenPoint,
+    values: Mapping[str, float],
+    weights: FloatArray | None = None,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """``(A, B, C, D)`` from the wind to ``[theta, delta]`` with ``values`` put into the vehicle.
+
+    The nominal wind channel of the loop built from the substituted vehicle (the gyros'
+    weights the nominal data's unless given); not for a gyro's slope (which the vehicle
+    does not hold).
+    """
+    from flexdyn.control.robust.uncertain import UncertainSpec, resolve
+
+    if any(k.startswith("sensors.slopes") for k in values):
+        raise InputError("a gyro's slope is not a vehicle value: no direct wind channel")
+    w = vehicle.weights(point) if weights is None else weights
+    veh, pt, _ = substitute(vehicle, point, values)
+    spec = [UncertainSpec("flight.attitude_gain", 10.0)]
+    lft = build_lft(veh, pt, resolve(veh, pt, spec), weights=w)
+    return lft.closed_system(np.zeros(1))
 
 
 def _match(a: Any, b: Any) -> float:

@@ -27,8 +27,9 @@ from numpy.typing import NDArray
 
 from flexdyn.control.launch.flight import LaunchVehicle
 from flexdyn.control.launch.plant import FrozenPoint
+from flexdyn.control.robust.delaycover import next_cover
 from flexdyn.control.robust.frequency import FrequencySearch, guaranteed_peak
-from flexdyn.control.robust.lft import LoopLFT, build_lft, direct_loop, lft_check
+from flexdyn.control.robust.lft import LoopLFT, build_lft, direct_loop, direct_wind, lft_check
 from flexdyn.control.robust.mu import Block, mu_lower_bound
 from flexdyn.control.robust.uncertain import UncertainParameter, UncertainSpec, resolve
 from flexdyn.control.robust.worstcase import WorstCaseGain, worst_case_gain
@@ -148,7 +149,7 @@ class RobustReport(Displayable):
 
 
 def _blocks(lft: LoopLFT) -> list[Block]:
-    return [Block("real", r) for r in lft.repetitions.values()]
+    return lft.blocks  # real repeated blocks; a complex scalar for a delay's cover
 
 
 def regularised(
@@ -209,6 +210,9 @@ def robust_margin(
     max_points: int = 300,
     worst_case: bool = True,
     seed: int = 0,
+    cover_from: float = 1.0,
+    gain_between: bool = False,
+    _refits: int = 0,
 ) -> RobustMargin:
     """The robust stability margin at ``point`` over the box ``specs`` (module docstring).
 
@@ -232,6 +236,11 @@ def robust_margin(
     seed : int
         Seed of the random points of the LFT's check against direct substitution and of
         the lower bound's random starts.
+    cover_from : float
+        With ``flight.delay``: the smallest box scaling its cover holds at
+        (:mod:`.delaycover`); a lower bound below it is recomputed with a new cover.
+    gain_between : bool
+        Prove the worst-case gain's upper bound between frequency points too.
 
     Returns
     -------
@@ -241,13 +250,24 @@ def robust_margin(
     nominal = direct_loop(vehicle, point, {})
     if not nominal.is_stable():
         raise InputError(f"t = {point.time_s:g} s: the nominal loop is unstable; no margin")
-    lft = build_lft(vehicle, point, params)
+    lft = build_lft(vehicle, point, params, cover_from=cover_from)
     mismatch = lft_check(lft, vehicle, point, samples=2, seed=seed)
     a, b, c, d, blocks = regularised(lft, regularization)
     search = guaranteed_peak(a, b, c, d, blocks, tolerance=tolerance, max_points=max_points)
     cap = min(p.max_scale() for p in params)
     lower = min(1.0 / search.bound, cap) if search.bound > 0 else cap
     capped = bool(cap <= lower)
+    refit = None if lft.cover is None else next_cover(lower, cover_from, _refits)
+    if refit is not None:  # the delay's cover, refitted to the margin (module delaycover)
+        again = robust_margin(
+            vehicle, point, specs, regularization=regularization, tolerance=tolerance,
+            max_points=max_points, worst_case=worst_case, seed=seed, cover_from=refit,
+            gain_between=gain_between, _refits=_refits + 1,
+        )  # fmt: skip
+        if lower < cover_from or again.lower > lower:
+            return again
+    if lft.cover is not None and lower < cover_from:
+        raise InputError("flight.delay: no cover of the delay found that holds at the margin")
     # the destabilising perturbation: a hint from the frequency-domain lower bound
     mw = lft.response(search.peak_frequency_rad_s)
     _lb, dl = mu_lower_bound(mw, _blocks(lft), starts=3, seed=seed)
@@ -294,7 +314,15 @@ def robust_margin(
         upper = float(np.max(np.abs(dstar)))
     wc = None
     if worst_case:
-        wc = worst_case_gain(lft, scale=min(1.0, lower), seed=seed)
+        w_n = vehicle.weights(point)
+        slopes = any(p.key.startswith("sensors.slopes") for p in params)
+        wc = worst_case_gain(
+            lft,
+            scale=min(1.0, lower),
+            seed=seed,
+            between=gain_between,
+            check=None if slopes else (lambda vals: direct_wind(vehicle, point, vals, w_n)),
+        )
     modes = tuple((n, w) for n, _, w in vehicle.flexible(point))
     return RobustMargin(
         time_s=point.time_s,

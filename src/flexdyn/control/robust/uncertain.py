@@ -13,7 +13,22 @@ key                                       unit        what
 ``flight.generalized_mass[j]``            kg          idem
 ``sensors.slopes[i][j]``                  1/m         slope of mode ``j`` at gyro ``i``; ``[i]``: each mode
 ``flight.actuator.bandwidth``             rad/s       the actuator's natural frequency
+``flight.slosh[k].mass``                  kg          tank ``k``'s sloshing mass; no index: each
+``flight.delay``                          s           the command's delay (a complex cover)
 ========================================  ==========  =======================================
+
+A slosh mass is uncertain **at a held total mass** (the propellant load is known, the
+part of it that sloshes is not): the mass taken by the pendulum is taken from the rigid
+vehicle at its centre of mass, so the axial acceleration ``a = (T - A) / (m + sum m_k)``
+is unchanged. Then the mass enters the equations of motion linearly (the pendulum's
+frequency ``sqrt(a / L)`` does not depend on it) and the LFT is exact. With the total
+mass free instead (the file's ``mass`` held), ``a`` depends on ``m_k`` and the slosh
+damping ``2 zeta sqrt(a / L) m_k L^2`` holds ``sqrt(1 / (m + sum m_k))``: not rational in
+``m_k``, so no exact LFT exists unless every tank's damping ratio is 0.
+
+The delay ``tau`` is not rational: the loop keeps its nominal delay's Pade approximant and
+the change ``exp(-s (tau - tau0)) - 1`` is covered by a complex dynamic uncertainty
+(:mod:`.delaycover`); the margin is then that of the covering (larger) set.
 
 Each parameter ``p`` lies in ``[lo, hi]`` around its nominal ``p0`` (``lo < p0 < hi``).
 It is normalised to ``d`` in ``[-1, 1]`` by the bilinear map (MATLAB ``ureal``'s for an
@@ -52,16 +67,16 @@ KEYS: dict[str, str] = {
     "flight.generalized_mass": "kg",
     "sensors.slopes": "1/m",
     "flight.actuator.bandwidth": "rad/s",
+    "flight.slosh.mass": "kg",
+    "flight.delay": "s",
 }
 
 _NOT_YET = {
-    "flight.delay": "a delay is not rational; robust analysis of the delay is not implemented "
-    "(use flight --dispersions, or give the delay its nominal value)",
-    "flight.slosh": "the slosh mass enters through the axial acceleration under a square root "
-    "(the slosh damping sqrt(a/L)): no exact LFT; not implemented",
+    "flight.slosh": "of a slosh tank only the mass is uncertain (flight.slosh[k].mass)",
 }
 
 _KEY = re.compile(r"^([a-z_.]+?)((?:\[\d+\])*)$")
+_SLOSH = re.compile(r"^flight\.slosh((?:\[\d+\])*)\.mass$")
 
 
 #: The same table under its public name (``flexdyn.UNCERTAIN_KEYS``).
@@ -138,8 +153,33 @@ class UncertainParameter:
         a, b = self.nominal - self.lower, self.upper - self.nominal
         return 2 * a * b / (a + b), 0.0 if self.symmetric else (b - a) / (a + b)
 
+    @property
+    def note(self) -> str | None:
+        """How the parameter enters the analysis, when not as a plain real (for reports)."""
+        if self.covered:
+            return (
+                "a complex dynamic cover of exp(-s (tau - tau0)) - 1 (the nominal delay's Pade "
+                "kept): the margin is that of the covering set, conservative for the delay; "
+                "the destabilising delay is a real one, verified by direct substitution"
+            )
+        if self.key.startswith("flight.slosh"):
+            return (
+                "at the held total mass: the sloshing mass is traded with the rigid vehicle at "
+                "its centre of mass, so the axial acceleration is unchanged (exact LFT)"
+            )
+        return None
+
+    @property
+    def covered(self) -> bool:
+        """A delay: covered by a complex uncertainty, its range scaled linearly each side."""
+        return self.key == "flight.delay"
+
     def value(self, d: float) -> float:
-        """The parameter at normalised ``d`` (``|d| < 1 / |e|``)."""
+        """The parameter at normalised ``d`` (``|d| < 1 / |e|``; a delay: ``p0 + a d`` below,
+        ``p0 + b d`` above, ``a, b`` the range's sides)."""
+        if self.covered:
+            side = self.nominal - self.lower if d < 0 else self.upper - self.nominal
+            return float(self.nominal + side * d)
         c, e = self.scaling
         return float(self.nominal + c * d / (1 - e * d))
 
@@ -149,6 +189,10 @@ class UncertainParameter:
 
     def max_scale(self) -> float:
         """The largest ``k`` for which the scaled range stays in ``valid`` (and finite)."""
+        if self.covered:
+            lo, hi = self.valid
+            a, b = self.nominal - self.lower, self.upper - self.nominal
+            return float(min((self.nominal - lo) / a, (hi - self.nominal) / b))
         c, e = self.scaling
         k = 1 / abs(e) if e else np.inf
         lo, hi = self.valid
@@ -170,6 +214,11 @@ def _index(key: str, text: str, n: int, what: str) -> int:
 
 
 def _parse_key(key: str) -> tuple[str, list[int]]:
+    sl = _SLOSH.match(key.strip())
+    if sl is not None:
+        return "flight.slosh.mass", [int(x) for x in re.findall(r"\[(\d+)\]", sl.group(1))]
+    if key.strip().startswith("flight.slosh"):
+        raise InputError(f"--uncertain {key}: {_NOT_YET['flight.slosh']}")
     m = _KEY.match(key.strip())
     if m is None:
         raise InputError(f"--uncertain {key!r}: not a parameter name; allowed {', '.join(KEYS)}")
@@ -191,6 +240,10 @@ def nominal_value(vehicle: LaunchVehicle, point: FrozenPoint, key: str) -> float
         return vehicle.law.gains_at(point.time_s)[0]
     if base == "flight.actuator.bandwidth":
         return vehicle.law.actuator_bandwidth_rad_s
+    if base == "flight.delay":
+        return vehicle.law.delay_s
+    if base == "flight.slosh.mass":
+        return point.slosh[idx[0] - 1].mass_kg
     if base in ("flight.normal_force", "flight.center_of_pressure"):
         if point.aero is None:
             raise InputError(f"--uncertain {key}: the vehicle has no aerodynamics")
@@ -229,6 +282,20 @@ def _expand(vehicle: LaunchVehicle, point: FrozenPoint, key: str) -> list[str]:
         i = _index(key, str(idx[0]), ng, "gyro")
         js = [_index(key, str(idx[1]), nm, "mode")] if len(idx) == 2 else list(range(1, nm + 1))
         return [f"sensors.slopes[{i}][{j}]" for j in js]
+    if base == "flight.slosh.mass":
+        ns = len(point.slosh)
+        if ns == 0:
+            raise InputError(
+                f"--uncertain {key}: the vehicle has no slosh tanks ([[flight.slosh]])"
+            )
+        if len(idx) > 1:
+            raise InputError(f"--uncertain {key}: one tank index, as flight.slosh[1].mass")
+        qs = [_index(key, str(idx[0]), ns, "slosh tank")] if idx else list(range(1, ns + 1))
+        return [f"flight.slosh[{q}].mass" for q in qs]
+    if base == "flight.delay" and vehicle.law.delay_s <= 0:
+        raise InputError(
+            f"--uncertain {key}: the law has no delay (flight.delay = 0); give it a nominal one"
+        )
     if idx:
         raise InputError(f"--uncertain {key}: {base} takes no index")
     return [base]
@@ -236,7 +303,13 @@ def _expand(vehicle: LaunchVehicle, point: FrozenPoint, key: str) -> list[str]:
 
 def _valid(point: FrozenPoint, key: str) -> tuple[float, float]:
     base, _ = _parse_key(key)
-    if base in ("flight.frequencies", "flight.generalized_mass", "flight.actuator.bandwidth"):
+    if base in (
+        "flight.frequencies",
+        "flight.generalized_mass",
+        "flight.actuator.bandwidth",
+        "flight.slosh.mass",
+        "flight.delay",
+    ):
         return (0.0, np.inf)
     if base in ("flight.damping_ratio", "flight.normal_force"):
         return (0.0, np.inf)
@@ -300,6 +373,8 @@ def substitute(
     law: FlightControlLaw = vehicle.law
     modes = point.modes
     aero = point.aero
+    tanks = list(point.slosh)
+    rigid_mass = point.mass_kg
     slopes: dict[tuple[int, int], float] = {}
     om = None if modes is None else np.array(modes.omega_rad_s, dtype=float)
     gm = None if modes is None else np.array(modes.generalized_mass_kg, dtype=float)
@@ -316,6 +391,12 @@ def substitute(
             law = replace(law, attitude_gain=(float(v),) * len(law.times_s))
         elif base == "flight.actuator.bandwidth":
             law = replace(law, actuator_bandwidth_rad_s=float(v))
+        elif base == "flight.delay":
+            law = replace(law, delay_s=float(v))
+        elif base == "flight.slosh.mass":  # at the held total mass (module docstring)
+            q = idx[0] - 1
+            rigid_mass -= float(v) - tanks[q].mass_kg
+            tanks[q] = replace(tanks[q], mass_kg=float(v))
         elif base == "flight.normal_force":
             assert aero is not None
             aero = replace(aero, normal_force_n_per_rad=float(v))
@@ -339,4 +420,7 @@ def substitute(
             damping_ratio=zeta,
             names=modes.names,
         )
-    return replace(vehicle, law=law), replace(point, modes=modes, aero=aero), slopes
+    if rigid_mass <= 0:
+        raise InputError("--uncertain flight.slosh: the slosh masses exceed the vehicle's mass")
+    pt = replace(point, modes=modes, aero=aero, slosh=tuple(tanks), mass_kg=rigid_mass)
+    return replace(vehicle, law=law), pt, slopes
