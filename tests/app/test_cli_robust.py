@@ -44,7 +44,11 @@ def test_json_margin_and_verification():
         ("flight.attitude_gain=150%", "flight.attitude_gain"),
         ("flight.attitude_gain=abc", "flight.attitude_gain"),
         ("flight.center_of_pressure=3 kg:70 m", "flight.center_of_pressure"),
-        ("flight.delay=10%", "delay"),
+        ("flight.delay[2]=10%", "flight.delay"),
+        ("flight.delay=1 kg:2 kg", "flight.delay"),
+        ("flight.delay=20 ms:30 ms", "flight.delay"),
+        ("flight.slosh[9].mass=10%", "slosh"),
+        ("flight.slosh[1].length=10%", "slosh"),
     ],
 )
 def test_errors_are_one_line(arg, named):
@@ -120,3 +124,80 @@ def test_plot_and_both_blends(tmp_path):
     d = json.loads(out)
     assert d["blended"]["blend"] is True and d["single_gyro"]["blend"] is False
     assert target.stat().st_size > 1000
+
+
+NEW_KEYS = st.sampled_from(
+    ["flight.delay", "flight.slosh.mass", "flight.slosh[1].mass", "flight.slosh[2].mass",
+     "flight.slosh[3].mass", "flight.slosh[1].length", "flight.delay[1]", "flight.slosh[].mass"]
+)  # fmt: skip
+
+
+@settings(max_examples=60, deadline=None)
+@given(key=NEW_KEYS, value=VALUES)
+def test_property_new_keys_resolve_or_one_line(key, value):
+    """The delay and slosh keys (issue 28): any value read and resolved at 80 s ends in
+    parameters or in one InputError line naming the input (the margin itself is the
+    slow test's)."""
+    from flexdyn.app.commands.robust import parse_uncertain
+    from flexdyn.app.vehicle.load import embedded_path, load_vehicle
+    from flexdyn.control.launch.schedule import frozen_points
+    from flexdyn.control.robust.uncertain import resolve
+    from flexdyn.exceptions import InputError
+
+    if not _VEHICLE:
+        _VEHICLE.append(load_vehicle(embedded_path("booster_flight")).launch)
+    veh = _VEHICLE[0]
+    pt = frozen_points(veh.schedule, [80.0])[0]
+    try:
+        params = resolve(veh, pt, parse_uncertain([f"{key}={value}"]))
+    except InputError as exc:
+        msg = str(exc)
+        assert "\n" not in msg and ("--uncertain" in msg or key in msg)
+        return
+    for p in params:
+        assert p.lower < p.nominal < p.upper and p.unit in ("s", "kg")
+        assert p.max_scale() > 0
+
+
+_VEHICLE: list = []
+
+
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(key=NEW_KEYS, value=VALUES, certify=st.booleans())
+@pytest.mark.fuzz
+def test_property_new_keys_and_certify_gain_end_to_end(key, value, certify):
+    argv = [
+        "robust",
+        "--json",
+        "--times",
+        "80",
+        "--max-points",
+        "20",
+        "--uncertain",
+        f"{key}={value}",
+    ]
+    code, out, err = run(argv + (["--certify-gain"] if certify else []))
+    if code == 0:
+        json.loads(out, parse_constant=lambda c: pytest.fail(f"{c} in JSON"))
+        return
+    assert code == 2, err
+    assert len(err.strip("\n").split("\n")) == 1 and "Traceback" not in err
+
+
+@pytest.mark.slow
+def test_delay_and_worst_case_gain_end_to_end():
+    """The delay's note and the worst-case gain's bounds in the JSON and the text."""
+    argv = ["robust", "--times", "80", "--max-points", "20", "--uncertain",
+            "flight.delay=9.9 ms:60 ms", "flight.attitude_gain=10%"]  # fmt: skip
+    code, out, err = run([*argv, "--json"])
+    assert code == 0, err
+    d = json.loads(out)
+    assert "covering set" in d["uncertainty_models"]["flight.delay"]
+    t = d["times"][0]
+    assert t["repetitions"] == {"flight.delay": 1, "flight.attitude_gain": 1}
+    wc = t["worst_case_gain"]
+    for name in ("theta", "delta"):
+        assert wc["worst_found_peak"][name] <= wc["upper_bound"][name]
+        assert wc["worst_found_check_relative"][name] < 1e-8
+    code, out, err = run(argv)
+    assert code == 0 and "covering set" in out and "worst found" in out and "upper" in out

@@ -1,4 +1,4 @@
-"""Robust stability of the launch-vehicle loop over structured real uncertainty (mu).
+"""Robust stability of the launch-vehicle loop over structured real uncertainty (mu), a delay by a complex cover.
 
 The room's map:
 
@@ -13,7 +13,11 @@ The room's map:
   Fan, Tits and Doyle (1991), the lower bound by a real-spectral-radius search;
 * :mod:`.frequency` -- the frequency search that is guaranteed between its points
   (a certificate at each point, extended by an explicit bound of ``M``'s change);
-* :mod:`.worstcase` -- worst-case gain of the wind-to-attitude/gimbal channel;
+* :mod:`.delaycover` -- the delay's change covered by a complex dynamic uncertainty
+  (the rational cover proved at every frequency); :mod:`.lftdelay` -- the loop open at
+  its delay, closed by a real delay's own Pade approximant;
+* :mod:`.worstcase` -- worst-case gain of the wind-to-attitude/gimbal channel: the worst
+  found and its skewed-mu upper bound;
 * :mod:`.margin` -- :func:`robust_margin` and :func:`robust_across_flight`, the
   destabilising perturbation verified by closed-loop eigenvalues at 0.99 and 1.01
   of the margin.

@@ -241,6 +241,8 @@ def robust_margin(
         (:mod:`.delaycover`); a lower bound below it is recomputed with a new cover.
     gain_between : bool
         Prove the worst-case gain's upper bound between frequency points too.
+    _refits : int
+        Internal: how many times the delay's cover was rebuilt already.
 
     Returns
     -------
