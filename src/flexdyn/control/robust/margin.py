@@ -318,9 +318,13 @@ def robust_margin(
     if worst_case:
         w_n = vehicle.weights(point)
         slopes = any(p.key.startswith("sensors.slopes") for p in params)
+        scale = min(1.0, lower)
+        wlft = lft  # the delay's cover must hold at the worst case's scale
+        if lft.cover is not None and lft.cover[0] > scale:
+            wlft = build_lft(vehicle, point, params, cover_from=scale)
         wc = worst_case_gain(
-            lft,
-            scale=min(1.0, lower),
+            wlft,
+            scale=scale,
             seed=seed,
             between=gain_between,
             check=None if slopes else (lambda vals: direct_wind(vehicle, point, vals, w_n)),

@@ -369,8 +369,8 @@ def worst_case_gain(
             ver[name] = float(abs(g_chk[r] - worst[name]) / max(worst[name], 1e-300))
         else:
             ver[name] = float("nan")
-        if not upper:
-            continue
+        if not upper or (lft.cover is not None and lft.cover[0] > scale * (1 + 1e-12)):
+            continue  # (a delay's cover that does not hold at this scale proves nothing)
         d_best = dbest[name]
 
         def low(w: float, r: int = r, d_best: FloatArray = d_best) -> float:
