@@ -66,3 +66,22 @@ def test_booster_worst_case_lower_upper_and_check():
         assert not wc.upper_guaranteed[name]
     d = wc.to_dict()
     assert d["upper_bound"]["theta"] == wc.upper["theta"]
+
+
+def test_a_delay_cover_that_does_not_hold_at_the_scale_proves_nothing():
+    """A cover built to hold from the box scale 1.78 on says nothing at scale 1: no upper bound
+    (robust_margin rebuilds it at the worst case's scale); the worst found is still there."""
+    from flexdyn.app.vehicle.load import embedded_path, load_vehicle
+    from flexdyn.control.launch.schedule import frozen_points
+    from flexdyn.control.robust.lft import build_lft
+    from flexdyn.control.robust.uncertain import UncertainSpec, resolve
+    from flexdyn.control.robust.worstcase import worst_case_gain
+
+    v = load_vehicle(embedded_path("booster_flight")).launch
+    pt = frozen_points(v.schedule, [80.0])[0]
+    specs = [UncertainSpec("flight.delay", lower=0.0099, upper=0.06)]
+    lft = build_lft(v, pt, resolve(v, pt, specs), cover_from=1.78)
+    wc = worst_case_gain(lft, scale=1.0)
+    assert wc.upper == {} and wc.gap("theta") == float("inf")
+    assert wc.worst["theta"] >= wc.nominal["theta"]
+    assert wc.parameters["theta"]["flight.delay"] == pytest.approx(0.06)  # the most delay
