@@ -130,7 +130,8 @@ def main(argv: list[str] | None = None) -> list[Row]:
 
 def design_filter_row(v: LaunchVehicle, n_peer: int) -> Row:
     """``design-filter`` on the embedded vehicle against scipy DE + python-control per case."""
-    from flexdyn.control.launch.filter_search import _bounds, _summarise, _unpack
+    from flexdyn.control.launch.candidates import summarise
+    from flexdyn.control.launch.filter_search import _bounds, _unpack
     from flexdyn.control.launch.flight import flight_cases
     from flexdyn.control.launch.margins import grid_margins, verdict_from
     from flexdyn.control.launch.schedule import frozen_points
@@ -167,7 +168,7 @@ def design_filter_row(v: LaunchVehicle, n_peer: int) -> Row:
                     identity=c.identity,
                 )
             )
-        return -_summarise(verdicts, [c.label for c in cases]).score
+        return -summarise(verdicts, [c.label for c in cases]).score
 
     calls = []
 

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from flexdyn import BendingFilter, load_vehicle
-from flexdyn.control.launch.filter_search import _bounds, _Scorer, _unpack, hand_designs
+from flexdyn.control.launch.candidates import CaseScorer
+from flexdyn.control.launch.filter_search import _bounds, _unpack, hand_designs
 from flexdyn.control.launch.flight import _dispersions, flight_cases
 from flexdyn.control.launch.margins import LaunchLoop, StabilityRequirements, modal_form
 from flexdyn.control.launch.schedule import frozen_points
@@ -22,7 +23,7 @@ def test_the_batched_scores_equal_the_per_case_verdicts(rate):
     launch = replace(launch, law=replace(launch.law, sample_rate_hz=rate))
     points = frozen_points(launch.schedule, [60.0, 100.0])
     cases = flight_cases(launch, points, _dispersions(points, 1, 2), keep_rate=True)
-    scorer = _Scorer(cases, StabilityRequirements(), StabilityRequirements.relaxed_default(), 0.25)
+    scorer = CaseScorer(cases, StabilityRequirements(), StabilityRequirements.relaxed_default(), 0.25)
     nyquist = np.inf if rate is None else np.pi * rate
     rng = np.random.default_rng(3)
     b = np.array(_bounds(nyquist))
@@ -71,12 +72,12 @@ def test_the_batched_scores_read_the_rigid_crossing_as_the_per_case_verdicts_do(
     assert all(c.rigid is not None for c in cases)
     req = replace(StabilityRequirements(), rigid_gain_margin_db=30.0)
     rel = StabilityRequirements.relaxed_default()
-    scorer = _Scorer(cases, req, rel, 0.25)
+    scorer = CaseScorer(cases, req, rel, 0.25)
     filters = [launch.law.filter, *hand_designs(cases, np.pi * 50.0)[::40], BendingFilter()]
     fast = scorer.scores(filters)
     slow = np.array([scorer.score(f).score for f in filters])
     np.testing.assert_allclose(fast, slow, rtol=0, atol=1e-10)  # interpolation round-off
-    blind = _Scorer([replace(c, rigid=None) for c in cases], req, rel, 0.25)
+    blind = CaseScorer([replace(c, rigid=None) for c in cases], req, rel, 0.25)
     seen, missed = scorer.verdicts(launch.law.filter)[0], blind.verdicts(launch.law.filter)[0]
     assert seen.rigid_gain_margin_db == pytest.approx(28.7, abs=0.3)
     assert missed.rigid_gain_margin_db > 40.0  # bending 2's crossing taken for the rigid one

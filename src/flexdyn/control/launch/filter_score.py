@@ -118,6 +118,7 @@ class CaseCriteria:
     ) -> None:
         self.grid = np.asarray(grid, dtype=float)
         self.lg = np.log(self.grid)
+        self.dl = np.diff(self.lg)
         self.req = requirements
         freqs = np.asarray([float(f) for _, _, f in flexible], dtype=float)
         lows, highs = mode_bands(freqs.copy(), band)
@@ -137,44 +138,48 @@ class CaseCriteria:
             self.needs.append(requirements.for_kind(kind))
 
 
-def _phase_crossings(lw: ComplexArray, lg: FloatArray) -> tuple[BoolArray, FloatArray, FloatArray]:
-    """The phase crossings alone (mask, w, gain margin), as :func:`_crossings` has them."""
+def _phase_crossings(
+    lw: ComplexArray, lg: FloatArray, dl: FloatArray
+) -> tuple[BoolArray, FloatArray, FloatArray]:
+    """The phase crossings (mask, w, gain margin ``-1/Re L``) as ``grid_margins`` locates
+    them, on the grid's intervals where any row has one (a row's crossings are all kept)."""
     im, re = lw.imag, lw.real
-    i0, i1, r0, r1 = im[:, :-1], im[:, 1:], re[:, :-1], re[:, 1:]
+    up, down, left = im > 0, im < 0, re < 0
+    cp = ((up[:, :-1] & down[:, 1:]) | (down[:, :-1] & up[:, 1:])) & (left[:, :-1] | left[:, 1:])
+    cols = np.flatnonzero(cp.any(axis=0))
+    cp = cp[:, cols]
+    i0, i1, r0, r1 = im[:, cols], im[:, cols + 1], re[:, cols], re[:, cols + 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        cp = (np.sign(i0) * np.sign(i1) < 0) & ((r0 < 0) | (r1 < 0))
         g = np.where(cp, i0 / (i0 - i1), 0.0)
         rx = r0 + g * (r1 - r0)
         cp &= rx < 0
-        wp = np.exp(lg[:-1] + g * np.diff(lg))
+        wp = np.exp(lg[cols] + g * dl[cols])
         gm = np.where(cp, -1.0 / np.where(cp, rx, -1.0), 0.0)
     return cp, wp, gm
 
 
-def _crossings(
-    lw: ComplexArray, lg: FloatArray
-) -> tuple[BoolArray, FloatArray, FloatArray, BoolArray, FloatArray, FloatArray]:
-    """Per interval of the grid: the 0 dB crossings (mask, w, phase margin in deg) and the
-    phase crossings (mask, w, gain margin ``-1/Re L``), as ``grid_margins`` has them."""
+def _gain_crossings(
+    lw: ComplexArray, absmag: FloatArray, lg: FloatArray, dl: FloatArray
+) -> tuple[BoolArray, FloatArray, FloatArray]:
+    """The 0 dB crossings (mask, w, phase margin in deg) as ``grid_margins`` locates them,
+    on the grid's intervals where any row has one: ``log |L|`` and the phase are taken at
+    those intervals' ends alone (the unwrapped phase's step between two samples is
+    ``numpy.unwrap``'s)."""
+    big, small = absmag > 1.0, absmag < 1.0  # the signs of log |L|
+    cg = (big[:, :-1] & small[:, 1:]) | (small[:, :-1] & big[:, 1:])
+    cols = np.flatnonzero(cg.any(axis=0))
+    cg = cg[:, cols]
     with np.errstate(divide="ignore", invalid="ignore"):
-        mag = np.log(np.abs(lw))
-        m0, m1 = mag[:, :-1], mag[:, 1:]
-        cg = np.sign(m0) * np.sign(m1) < 0
+        m0, m1 = np.log(absmag[:, cols]), np.log(absmag[:, cols + 1])
         f = np.where(cg, m0 / (m0 - m1), 0.0)
-        dl = np.diff(lg)
-        wc = np.exp(lg[:-1] + f * dl)
-        ang = np.unwrap(np.angle(-lw), axis=-1)
-        a0, a1 = ang[:, :-1], ang[:, 1:]
-        pm = np.rad2deg(np.angle(np.exp(1j * (a0 + f * (a1 - a0)))))
-        im, re = lw.imag, lw.real
-        i0, i1, r0, r1 = im[:, :-1], im[:, 1:], re[:, :-1], re[:, 1:]
-        cp = (np.sign(i0) * np.sign(i1) < 0) & ((r0 < 0) | (r1 < 0))
-        g = np.where(cp, i0 / (i0 - i1), 0.0)
-        rx = r0 + g * (r1 - r0)
-        cp &= rx < 0
-        wp = np.exp(lg[:-1] + g * dl)
-        gm = np.where(cp, -1.0 / np.where(cp, rx, -1.0), 0.0)
-    return cg, wc, pm, cp, wp, gm
+    wc = np.exp(lg[cols] + f * dl[cols])
+    p0, p1 = np.angle(-lw[:, cols]), np.angle(-lw[:, cols + 1])
+    dd = p1 - p0
+    step = np.mod(dd + np.pi, 2 * np.pi) - np.pi
+    step[(step == -np.pi) & (dd > 0)] = np.pi
+    step = np.where(np.abs(dd) < np.pi, dd, step)
+    pm = np.rad2deg(np.angle(np.exp(1j * (p0 + f * step))))
+    return cg, wc, pm
 
 
 def claimed_crossings(
@@ -209,22 +214,31 @@ def claimed_crossings(
     ndarray of bool, shape (S, n)
     """
     claimed = np.zeros_like(cp)
-    k = int(cpr.sum(axis=1).max(initial=0))
-    if k == 0:
+    rr, cc = np.nonzero(cp & (wp > 0) & (gm > 0))  # the loop's crossings, row by row
+    r2, k2 = np.nonzero(cpr & (gmr > 0))  # the rigid-only loop's
+    if not rr.size or not r2.size:
         return claimed
-    order = np.argsort(~cpr, axis=1, kind="stable")[:, :k]
-    valid = np.take_along_axis(cpr, order, 1) & (np.take_along_axis(gmr, order, 1) > 0)
-    wr, gr = np.take_along_axis(wpr, order, 1), np.take_along_axis(gmr, order, 1)
-    ok = cp & (wp > 0) & (gm > 0)
+    # every (rigid-only crossing, loop crossing) pair of one row
+    start = np.searchsorted(rr, np.arange(cp.shape[0]))
+    counts = np.diff(np.append(start, rr.size))[r2]
+    total = int(counts.sum())
+    if not total:
+        return claimed
+    pair_r = np.repeat(np.arange(r2.size), counts)
+    first = np.cumsum(counts) - counts
+    pair_l = start[r2][pair_r] + np.arange(total) - first[pair_r]
+    w_l, g_l = wp[rr, cc], gm[rr, cc]
+    w_r, g_r = wpr[r2, k2], gmr[r2, k2]
     with np.errstate(divide="ignore", invalid="ignore"):
-        dw = np.abs(np.log(np.where(ok, wp, 1.0)[:, :, None] / np.where(valid, wr, 1.0)[:, None]))
-        db = 20 * np.log10(np.where(ok, gm, 1.0))[:, :, None]
-        dg = np.abs(db - 20 * np.log10(np.where(valid, gr, 1.0))[:, None])
-    fit = ok[:, :, None] & valid[:, None] & (dw <= rel_frequency) & (dg <= gain_db)
+        dw = np.abs(np.log(w_l[pair_l] / w_r[pair_r]))
+        dg = np.abs((20 * np.log10(g_l))[pair_l] - (20 * np.log10(g_r))[pair_r])
+    fit = (dw <= rel_frequency) & (dg <= gain_db)
     cost = np.where(fit, dw / rel_frequency + dg / gain_db, np.inf)
-    best, hit = np.argmin(cost, axis=1), np.isfinite(cost.min(axis=1))
-    rows = np.broadcast_to(np.arange(cp.shape[0])[:, None], best.shape)
-    claimed[rows[hit], best[hit]] = True
+    # each rigid-only crossing's cheapest pair (the lowest frequency of equal costs)
+    order = np.lexsort((pair_l, cost, pair_r))
+    lead = order[np.flatnonzero(np.diff(pair_r[order], prepend=-1))]
+    won = pair_l[lead[np.isfinite(cost[lead])]]
+    claimed[rr[won], cc[won]] = True
     return claimed
 
 
@@ -254,16 +268,18 @@ def grid_verdicts(
         The smallest ``margin / required - 1`` (-1 where the closed loop is unstable).
     """
     lw = np.atleast_2d(np.asarray(lw, dtype=complex))
-    ns, nw = lw.shape
+    ns = lw.shape[0]
     req = case.req
-    cg, wc, pm, cp, wp, gm = _crossings(lw, case.lg)
     absmag = np.abs(lw)
-    pos = np.arange(nw - 1)
+    cg, wc, pm = _gain_crossings(lw, absmag, case.lg, case.dl)
+    ng = cg.shape[1]
+    pos = np.arange(ng)
     any_cg = cg.any(axis=1)
     owned = np.zeros_like(cg)
     surplus = np.full(ns, np.inf)
     met = np.asarray(stable, dtype=bool).copy()
     grid = case.grid
+    every = np.arange(ns)
     for (idx, near), (need_att, need_pm) in zip(case.segments, case.needs, strict=True):
         if idx.size >= 3:
             seg = absmag[:, idx]
@@ -274,41 +290,42 @@ def grid_verdicts(
             at = np.where(has, idx[1:-1][j], near)
         else:
             at = np.full(ns, near)
-        pk = absmag[np.arange(ns), at]
+        pk = absmag[every, at]
         wpk = grid[at]
-        below = np.where(cg & (wc < wpk[:, None]), pos, -1).max(axis=1)
-        above = np.where(cg & (wc > wpk[:, None]), pos, nw).min(axis=1)
-        phase = (pk > 1.0) & ((below >= 0) | (above < nw))
+        below = np.where(cg & (wc < wpk[:, None]), pos, -1).max(axis=1, initial=-1)
+        above = np.where(cg & (wc > wpk[:, None]), pos, ng).min(axis=1, initial=ng)
+        phase = (pk > 1.0) & ((below >= 0) | (above < ng))
         mine = np.zeros_like(cg)
         rows = np.flatnonzero(phase & (below >= 0))
         mine[rows, below[rows]] = True
-        rows = np.flatnonzero(phase & (above < nw))
+        rows = np.flatnonzero(phase & (above < ng))
         mine[rows, above[rows]] = True
         owned |= mine
-        pm_mode = np.where(mine, np.abs(pm), np.inf).min(axis=1)
+        pm_mode = np.where(mine, np.abs(pm), np.inf).min(axis=1, initial=np.inf)
         att = -20 * np.log10(np.maximum(pk, 1e-300))
         margin = np.where(phase, pm_mode, att)
         need = np.where(phase, need_pm, need_att)
         surplus = np.minimum(surplus, margin / need - 1.0)
         met &= margin >= need
-    first = np.argmax(cg, axis=1)
+    first = np.argmax(cg, axis=1) if ng else np.zeros(ns, dtype=np.intp)
     rigid = cg & ~owned
     rigid[np.flatnonzero(any_cg), first[any_cg]] = True
-    pm_abs = np.where(rigid, np.abs(pm), np.inf).min(axis=1)
-    top = np.where(any_cg, wc[np.arange(ns), first], np.inf)
+    pm_abs = np.where(rigid, np.abs(pm), np.inf).min(axis=1, initial=np.inf)
+    top = np.where(any_cg, wc[every, first] if ng else np.inf, np.inf)
+    cp, wp, gm = _phase_crossings(lw, case.lg, case.dl)
     resonant = np.zeros_like(cp)
     for lo, hi in case.windows:
         resonant |= (wp >= lo) & (wp <= hi)
-    cols = np.flatnonzero((cp & resonant).any(axis=0))  # where a claim can change an owner
-    if rigid_lw is not None and cols.size:
-        cpr, wpr, gmr = _phase_crossings(np.atleast_2d(rigid_lw), case.lg)
-        won = claimed_crossings(cp[:, cols], wp[:, cols], gm[:, cols], cpr, wpr, gmr)
-        resonant[:, cols] &= ~won
+    claim = np.flatnonzero((cp & resonant).any(axis=1))  # rows where a claim can change an owner
+    if rigid_lw is not None and claim.size:
+        cpr, wpr, gmr = _phase_crossings(np.atleast_2d(rigid_lw)[claim], case.lg, case.dl)
+        won = claimed_crossings(cp[claim], wp[claim], gm[claim], cpr, wpr, gmr)
+        resonant[claim] &= ~won
     keep = cp & ~resonant
     reduce = keep & (gm < 1) & (gm > 0) & (wp <= top[:, None])
     with np.errstate(divide="ignore"):
-        aero = -20 * np.log10(np.where(reduce, gm, 0.0).max(axis=1))  # a reduction, > 0 dB
-        gm_db = 20 * np.log10(np.where(keep & (gm > 1), gm, np.inf).min(axis=1))
+        aero = -20 * np.log10(np.where(reduce, gm, 0.0).max(axis=1, initial=0.0))  # > 0 dB
+        gm_db = 20 * np.log10(np.where(keep & (gm > 1), gm, np.inf).min(axis=1, initial=np.inf))
     for value, required in (
         (gm_db, req.rigid_gain_margin_db),
         (aero, req.aero_gain_margin_db),

@@ -41,25 +41,18 @@ flown, by its prewarped bilinear transform: the digital filter is designed.
 
 from __future__ import annotations
 
-import functools
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from flexdyn.control.launch.candidates import CaseScorer, FilterScore
 from flexdyn.control.launch.cases import LoopCase
 from flexdyn.control.launch.filter_design import BendingFilter, FilterSection
-from flexdyn.control.launch.filter_score import (
-    CaseCriteria,
-    closed_loop_stable,
-    exact_verdict,
-    filter_responses,
-    grid_verdicts,
-    score_from,
-    stable_many,
-)
+from flexdyn.control.launch.filter_score import exact_verdict
 from flexdyn.control.launch.margins import StabilityRequirements, StabilityVerdict
 from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
@@ -68,203 +61,6 @@ __all__ = ["FilterScore", "FilterSearch", "hand_designs", "score_filter", "searc
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
-
-
-@dataclass(frozen=True)
-class FilterScore:
-    """How a filter does on a set of cases.
-
-    Attributes
-    ----------
-    met, cases, stable : int
-        Cases meeting every requirement, cases in all, stable closed loops.
-    worst_surplus : float
-        The smallest ``margin / required - 1`` (``-1 - share`` of unstable cases).
-    score : float
-        ``met + (1 + tanh(2 q)) / 2``, ``q`` the 20th percentile of the cases' surpluses
-        (``-1 - share`` of unstable cases).
-    binding : str
-        The binding case and criterion.
-    """
-
-    met: int
-    cases: int
-    stable: int
-    worst_surplus: float
-    score: float
-    binding: str
-
-    def to_dict(self) -> dict[str, object]:
-        return {
-            "met": self.met,
-            "cases": self.cases,
-            "stable": self.stable,
-            "worst_surplus": self.worst_surplus,
-            "score": self.score,
-            "binding": self.binding,
-        }
-
-    def text(self) -> str:
-        return f"meets {self.met} of {self.cases}, worst surplus {self.worst_surplus:+.3f}"
-
-
-class _Scorer:
-    """The cases' unfiltered responses on their grids and their open loops' matrices."""
-
-    def __init__(
-        self,
-        cases: Sequence[LoopCase],
-        requirements: StabilityRequirements,
-        relaxed: StabilityRequirements,
-        band: float,
-    ) -> None:
-        from flexdyn.control.frequency import frequency_grid
-
-        if not cases:
-            raise InputError("a filter search needs at least one loop case")
-        self.cases, self.band = list(cases), band
-        self.req, self.relaxed = requirements, relaxed
-        self.dt = getattr(cases[0].loop, "dt_s", None)
-        top = 5.0 * max([f for c in cases for _, _, f in c.flexible] + [10.0])
-        if self.dt is not None:
-            top = min(top, np.pi / self.dt * (1 - 1e-6))
-        self.grids, self.resp, self.ss = [], [], []
-        self.rigid: list[ComplexArray | None] = []  # the rigid-only loops' responses
-        for c in self.cases:
-            sys = c.loop.open_loop
-            a = np.asarray(sys.A, dtype=float)
-            poles = c.loop.frequency_poles()
-            # the loop's lightly damped poles, and a log grid (3 % steps) fine enough for
-            # the filter's own peaks (damping >= 0.05 over ten half-widths)
-            grid = frequency_grid(poles, w_min=2e-2, w_max=top, n_log=300, n_per_mode=41)
-            self.grids.append(grid)
-            self.resp.append(c.loop.response(grid))
-            self.rigid.append(None if c.rigid is None else c.rigid.response(grid))
-            self.ss.append((a, *(np.asarray(m, dtype=float) for m in (sys.B, sys.C, sys.D))))
-        self.count = 0
-        self.criteria = [
-            CaseCriteria(g, c.flexible, c.identity, band, relaxed if c.dispersed else requirements)
-            for g, c in zip(self.grids, self.cases, strict=True)
-        ]
-        sizes = {m[0].shape[0] for m in self.ss}
-        self.stacked: tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None = None
-        if len(sizes) == 1:
-            sa, sb, sc, sd = (np.stack([m[i] for m in self.ss]) for i in range(4))
-            self.stacked = (sa, sb, sc, sd)
-
-    def stable(self, num: FloatArray, den: FloatArray) -> list[bool]:
-        """Each case's closed loop with the filter ``num / den``: stable?"""
-        discrete = self.dt is not None
-        if self.stacked is None:
-            return [
-                bool(closed_loop_stable(a, b, c, d, num, den, discrete=discrete))
-                for a, b, c, d in self.ss
-            ]
-        a, b, c, d = self.stacked
-        return [bool(x) for x in closed_loop_stable(a, b, c, d, num, den, discrete=discrete)]
-
-    def filter_response(self, filt: BendingFilter, grid: FloatArray) -> ComplexArray:
-        if not filt.sections:
-            return np.ones(grid.size, dtype=complex)
-        if self.dt is None:
-            return filt.response(grid)
-        return filt.discrete(self.dt).response(grid)
-
-    def polynomials(self, filt: BendingFilter) -> tuple[FloatArray, FloatArray]:
-        """The filter's numerator and denominator in ``s`` (or in ``z``, sampled)."""
-        num, den = np.array([1.0]), np.array([1.0])
-        if self.dt is None:
-            for sec in filt.sections:
-                b, a = sec.coefficients()
-                num = np.polymul(num, np.trim_zeros(b, "f"))
-                den = np.polymul(den, np.trim_zeros(a, "f"))
-            return num, den
-        if filt.sections:
-            for row in filt.discrete(self.dt).sos:
-                num, den = np.polymul(num, row[:3]), np.polymul(den, row[3:])
-        return num, den
-
-    def verdicts(self, filt: BendingFilter) -> list[StabilityVerdict]:
-        """Every case's verdict with ``filt`` (grid crossings; exact eigenvalues)."""
-        from flexdyn.control.launch.filter_design import _grid_peak
-        from flexdyn.control.launch.margins import grid_margins, verdict_from
-
-        self.count += 1
-        num, den = self.polynomials(filt)
-        out = []
-        for c, grid, lw, lr, stable in zip(
-            self.cases, self.grids, self.resp, self.rigid, self.stable(num, den), strict=True
-        ):
-            ff = self.filter_response(filt, grid)
-            ll, shared = lw * ff, None
-            if lr is not None:
-                m_r = grid_margins(lr * ff, grid)
-                shared = (np.asarray(m_r.phase_crossover_rad_s), np.asarray(m_r.gain_margins))
-            out.append(
-                verdict_from(
-                    grid_margins(ll, grid),
-                    functools.partial(_grid_peak, grid, ll),
-                    ll,
-                    c.flexible,
-                    band=self.band,
-                    requirements=self.relaxed if c.dispersed else self.req,
-                    time_s=c.time_s,
-                    stable=stable,
-                    identity=c.identity,
-                    rigid_crossings=shared,
-                )
-            )
-        return out
-
-    def score(self, filt: BendingFilter) -> FilterScore:
-        return _summarise(self.verdicts(filt), [c.label for c in self.cases])
-
-    def scores(self, filters: Sequence[BendingFilter]) -> FloatArray:
-        """The score of each filter, all at once (:mod:`~flexdyn.control.launch.filter_score`):
-        the same number :meth:`score` gives, without the binding case's name."""
-        out = np.empty(len(filters))
-        groups: dict[int, list[int]] = {}
-        polys = [self.polynomials(f) for f in filters]
-        for i, (_, den) in enumerate(polys):
-            groups.setdefault(den.size, []).append(i)
-        for size, members in groups.items():
-            nums = np.zeros((len(members), size))
-            dens = np.zeros((len(members), size))
-            for r, i in enumerate(members):
-                num, den = polys[i]
-                nums[r, size - num.size :], dens[r] = num, den
-            out[members] = self._scores(nums, dens)
-        self.count += len(filters)
-        return out
-
-    def _scores(self, nums: FloatArray, dens: FloatArray) -> FloatArray:
-        met = np.zeros(nums.shape[0])
-        n_stable = np.zeros(nums.shape[0])
-        surplus = np.empty((nums.shape[0], len(self.cases)))
-        for j, (crit, lw, lr, (a, b, c, d)) in enumerate(
-            zip(self.criteria, self.resp, self.rigid, self.ss, strict=True)
-        ):
-            stable = stable_many(a, b, c, d, nums, dens, discrete=self.dt is not None)
-            f = filter_responses(nums, dens, crit.grid, self.dt)
-            rigid = None if lr is None else lr[None, :] * f
-            ok, surplus[:, j] = grid_verdicts(crit, lw[None, :] * f, stable, rigid)
-            met += ok
-            n_stable += stable
-        return score_from(met, n_stable, surplus)
-
-
-def _summarise(verdicts: Sequence[StabilityVerdict], labels: Sequence[str]) -> FilterScore:
-    from flexdyn.control.launch.margins import describe_margin
-
-    n = len(verdicts)
-    stable = sum(1 for v in verdicts if v.stable)
-    met = sum(1 for v in verdicts if v.met)
-    worst = -1.0 - (n - stable) / n if stable < n else float(min(v.surplus for v in verdicts))
-    k = int(np.argmin([v.surplus for v in verdicts]))
-    binding = f"{describe_margin(verdicts[k].worst)} at {labels[k]}"
-    surplus = np.array([v.surplus for v in verdicts], dtype=float)
-    sc = float(score_from(np.array(float(met)), np.array(float(stable)), surplus))
-    return FilterScore(met, n, stable, worst, sc, binding)
 
 
 def score_filter(
@@ -286,7 +82,7 @@ def score_filter(
         For the nominal and the dispersed cases (default 6 dB / 30 deg and 3 dB / 20 deg).
     band : float
     """
-    return _Scorer(
+    return CaseScorer(
         cases,
         requirements or StabilityRequirements(),
         relaxed or StabilityRequirements.relaxed_default(),
@@ -470,7 +266,9 @@ def _bounds(nyquist: float, notches: int = 2) -> list[tuple[float, float]]:
     return out
 
 
-def _prune(scorer: _Scorer, filt: BendingFilter, best: float) -> tuple[BendingFilter, FilterScore]:
+def _prune(
+    scorer: CaseScorer, filt: BendingFilter, best: float
+) -> tuple[BendingFilter, FilterScore]:
     """Drop notches (shallow first) while the score does not fall."""
     current, current_score = filt, scorer.score(filt)
     for _ in range(2):
@@ -526,22 +324,32 @@ def search_filter(
     t0, c0 = time.perf_counter(), time.process_time()
     req = requirements or StabilityRequirements()
     rel = relaxed or StabilityRequirements.relaxed_default()
-    scorer = _Scorer(cases, req, rel, band)
+    scorer = CaseScorer(cases, req, rel, band)
     nyquist = np.inf if scorer.dt is None else np.pi / scorer.dt
     if notches not in (0, 1, 2):
         raise InputError(f"notches = {notches}: search 0, 1 or 2 notches beside the low-pass")
     hands = hand_designs(cases, nyquist, notch=notches > 0)
     if not hands:
         raise InputError("no hand design fits below the Nyquist frequency: raise the sample rate")
-    k = int(np.argmax(scorer.scores(hands)))  # every hand design at once
+    k = scorer.best(hands)  # every hand design on the grid, the best ones' stability first
     best_hand, hand_score = hands[k], scorer.score(hands[k])
     bounds = _bounds(nyquist, notches)
     start = _superstructure(best_hand, notches)
     x0 = np.clip(_pack(start), [b[0] for b in bounds], [b[1] for b in bounds])
     dim = len(bounds)
 
+    # the population's energies after each generation: trial i replaces member i when it
+    # scores at least as well, so a trial that cannot is left undecided (CaseScorer.scores)
+    targets: list[FloatArray] = []
+
     def cost(x: FloatArray) -> FloatArray:  # x: (dim, S), the whole population at once
-        return -scorer.scores([_unpack(col) for col in np.asarray(x).reshape(dim, -1).T])
+        filters = [_unpack(col) for col in np.asarray(x).reshape(dim, -1).T]
+        beat = -targets[-1] if targets and targets[-1].size == len(filters) else None
+        return -scorer.scores(filters, beat)
+
+    def generation(intermediate_result: Any) -> None:  # scipy calls it by this name
+        energies = getattr(intermediate_result, "population_energies", None)
+        targets[:] = [] if energies is None else [np.array(energies, dtype=float)]
 
     res = differential_evolution(
         cost,
@@ -555,13 +363,14 @@ def search_filter(
         updating="deferred",
         vectorized=True,
         init="latinhypercube",
+        callback=generation,
     )
     found = _unpack(res.x)
     if -res.fun < hand_score.score:  # cannot happen with x0 in the population; kept honest
         found = start
     filt, design = _prune(scorer, found, max(-float(res.fun), hand_score.score))
     unfiltered = scorer.score(BendingFilter())
-    hold = _Scorer(held_out, req, rel, band) if held_out else None
+    hold = CaseScorer(held_out, req, rel, band) if held_out else None
     held = hold.score(filt) if hold else design
     hand_held = hold.score(best_hand) if hold else hand_score
     exact = tuple(exact_verdict(c, filt, req, rel, band) for c in cases)
