@@ -42,6 +42,7 @@ from flexdyn.control.launch.filter_score import (
     SCORE_QUANTILE,
     CaseCriteria,
     closed_loop_stable,
+    filter_polynomials,
     filter_responses,
     grid_verdicts,
     score_from,
@@ -244,17 +245,7 @@ class CaseScorer:
         num, den : ndarray
             Highest power first (dimensionless).
         """
-        num, den = np.array([1.0]), np.array([1.0])
-        if self.dt is None:
-            for sec in filt.sections:
-                b, a = sec.coefficients()
-                num = np.polymul(num, np.trim_zeros(b, "f"))
-                den = np.polymul(den, np.trim_zeros(a, "f"))
-            return num, den
-        if filt.sections:
-            for row in filt.discrete(self.dt).sos:
-                num, den = np.polymul(num, row[:3]), np.polymul(den, row[3:])
-        return num, den
+        return filter_polynomials(filt, self.dt)
 
     def verdicts(self, filt: BendingFilter) -> list[StabilityVerdict]:
         """Every case's verdict with ``filt`` (grid crossings; exact eigenvalues).

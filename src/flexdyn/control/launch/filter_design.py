@@ -133,7 +133,10 @@ class BendingFilter(Displayable):
         out = np.ones(s.shape, dtype=complex)
         for sec in self.sections:
             b, a = sec.coefficients()
-            out *= np.polyval(b, s) / np.polyval(a, s)
+            (b2, b1, b0), (a2, a1, a0) = b.tolist(), a.tolist()
+            # np.polyval's Horner steps written out: the same arithmetic, without its overhead
+            # (the filter is evaluated point by point when the exact margins are refined)
+            out *= ((b2 * s + b1) * s + b0) / ((a2 * s + a1) * s + a0)
         return out
 
     def sos(self) -> FloatArray:

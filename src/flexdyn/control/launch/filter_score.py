@@ -44,6 +44,7 @@ __all__ = [
     "claimed_crossings",
     "closed_loop_stable",
     "exact_verdict",
+    "filter_polynomials",
     "filter_responses",
     "grid_verdicts",
     "score_from",
@@ -81,7 +82,9 @@ def filter_responses(
     (0.5-0.5j)
     """
     w = np.asarray(omega_rad_s, dtype=float)
-    x = np.exp(1j * w * dt_s) if dt_s is not None else 1j * w
+    if dt_s is None:
+        return np.asarray(_horner_jw(nums, w) / _horner_jw(dens, w))
+    x = np.exp(1j * w * dt_s)
     num = np.zeros((nums.shape[0], w.size), dtype=complex)
     den = np.zeros((dens.shape[0], w.size), dtype=complex)
     for k in range(nums.shape[1]):  # Horner, all filters and frequencies at once
@@ -89,6 +92,59 @@ def filter_responses(
     for k in range(dens.shape[1]):
         den = den * x + dens[:, k : k + 1]
     return np.asarray(num / den)
+
+
+def _horner_jw(coef: FloatArray, w: FloatArray) -> ComplexArray:
+    """Each row's polynomial at ``j w`` by Horner's rule in real arithmetic: a product with
+    ``j w`` is ``(re, im) -> (-im w, re w)``, the complex product's own terms (the others
+    are products with 0), so the values are the complex Horner's, in a third of the work."""
+    re = np.zeros((coef.shape[0], w.size))
+    im = np.zeros((coef.shape[0], w.size))
+    for k in range(coef.shape[1]):
+        re, im = coef[:, k : k + 1] - im * w, re * w
+    out = np.empty(re.shape, dtype=complex)
+    out.real, out.imag = re, im
+    return out
+
+
+def _times(p: FloatArray, c: FloatArray) -> FloatArray:
+    """``np.polymul(p, c)`` (``p`` without leading zeros): the same convolution, without
+    ``poly1d``'s round trip."""
+    nz = np.flatnonzero(c)
+    return np.convolve(p, c[nz[0] :] if nz.size else np.zeros(1))
+
+
+def filter_polynomials(filt: BendingFilter, dt_s: float | None) -> tuple[FloatArray, FloatArray]:
+    """A filter's numerator and denominator in ``s``, or in ``z`` by its bilinear transform.
+
+    Parameters
+    ----------
+    filt : BendingFilter
+        The sections in cascade.
+    dt_s : float or None
+        The sampling period, s (None: continuous).
+
+    Returns
+    -------
+    num, den : ndarray
+        Highest power first (dimensionless).
+
+    Examples
+    --------
+    >>> from flexdyn.control.launch.filter_design import BendingFilter, FilterSection
+    >>> num, den = filter_polynomials(BendingFilter((FilterSection("lag", 2.0),)), None)
+    >>> num.tolist(), den.tolist()
+    ([2.0], [1.0, 2.0])
+    """
+    num, den = np.array([1.0]), np.array([1.0])
+    if dt_s is None:
+        for sec in filt.sections:
+            b, a = sec.coefficients()
+            num, den = _times(num, b), _times(den, a)
+    elif filt.sections:
+        for row in filt.discrete(dt_s).sos:
+            num, den = _times(num, row[:3]), _times(den, row[3:])
+    return num, den
 
 
 class CaseCriteria:
@@ -426,18 +482,7 @@ class FilteredLoop:
     def __init__(self, loop: Any, filt: Any) -> None:
         self.loop, self.filt = loop, filt
         self.dt: float | None = getattr(loop, "dt_s", None)
-        num, den = np.array([1.0]), np.array([1.0])
-        if self.dt is None:
-            for sec in filt.sections:
-                b, a = sec.coefficients()
-                num, den = (
-                    np.polymul(num, np.trim_zeros(b, "f")),
-                    np.polymul(den, np.trim_zeros(a, "f")),
-                )
-        elif filt.sections:
-            for row in filt.discrete(self.dt).sos:
-                num, den = np.polymul(num, row[:3]), np.polymul(den, row[3:])
-        self.num, self.den = num, den
+        self.num, self.den = filter_polynomials(filt, self.dt)
         self.max_frequency_rad_s = float(loop.max_frequency_rad_s)
 
     def response(self, omega_rad_s: Any) -> ComplexArray:
