@@ -65,6 +65,11 @@ ComplexArray = NDArray[np.complex128]
 _SLACK = 1e-9
 
 
+#: The hand designs' probe: cases whose grid verdicts rank the filters, and the filters
+#: then scored in full (their best score is the target of the others' lazy scores).
+_PROBE_CASES, _PROBE = 6, 8
+
+
 def _tie_break(q: FloatArray) -> FloatArray:
     """``(1 + tanh(2 q)) / 2``, as :func:`~flexdyn.control.launch.filter_score.score_from`."""
     return np.asarray(0.5 * (1 + np.tanh(2 * q)))
@@ -328,8 +333,9 @@ class CaseScorer:
 
     def best(self, filters: Sequence[BendingFilter]) -> int:
         """The index of the best-scoring filter (the first of equal scores, as ``argmax`` of
-        :meth:`scores` has it): every filter judged on the grid, then the closed loops'
-        stability checked best bound first, until no bound reaches the best score.
+        :meth:`scores` has it): a few filters scored in full first (those the grid verdicts
+        of a few cases rank best), then every other one lazily against the best score so
+        far (:meth:`scores` with ``beat``: one that cannot reach it cannot be the best).
 
         Parameters
         ----------
@@ -341,22 +347,20 @@ class CaseScorer:
         """
         score = np.full(len(filters), -np.inf)
         best = -np.inf
+        n = len(self.cases)
+        few = np.unique(np.linspace(0, n - 1, min(n, _PROBE_CASES)).astype(int))
         for members, nums, dens in self._groups(filters):
-            free = np.full(len(members), -np.inf)
-            ok, surplus, fails, _, bound = self._grid(nums, dens, free)
-            score[members] = bound
-            order = np.argsort(-bound, kind="stable")
-            for start in range(0, order.size, 8):
-                chunk = order[start : start + 8]
-                chunk = chunk[bound[chunk] >= best - _SLACK]
-                if not chunk.size:
-                    break
-                mask = np.zeros(len(members), dtype=bool)
-                mask[chunk] = True
-                goal = np.full(len(members), best)
-                out = self._finish(nums, dens, ok, surplus, fails, mask, bound.copy(), goal)
-                score[np.asarray(members)[chunk]] = out[chunk]
-                best = max(best, float(out[chunk].max()))
+            at = np.asarray(members)
+            free = np.full(at.size, -np.inf)
+            _, surplus, fails, _, _ = self._grid(nums, dens, free, only=few)
+            rank = np.lexsort((-np.clip(surplus[:, few], -1.0, 2.0).sum(axis=1), fails))
+            probe = np.sort(rank[:_PROBE])
+            score[at[probe]] = self._scores(nums[probe], dens[probe], free[probe])
+            best = max(best, float(score[at[probe]].max()))
+            rest = np.setdiff1d(np.arange(at.size), probe)
+            if rest.size:
+                score[at[rest]] = self._scores(nums[rest], dens[rest], np.full(rest.size, best))
+                best = max(best, float(score[at].max()))
         self.count += len(filters)
         return int(np.argmax(score))
 
@@ -393,11 +397,16 @@ class CaseScorer:
         return self._finish(nums, dens, ok, surplus, fails, alive, bound, beat)
 
     def _grid(
-        self, nums: FloatArray, dens: FloatArray, beat: FloatArray
+        self,
+        nums: FloatArray,
+        dens: FloatArray,
+        beat: FloatArray,
+        only: NDArray[np.intp] | None = None,
     ) -> tuple[NDArray[np.bool_], FloatArray, FloatArray, NDArray[np.bool_], FloatArray]:
         """Every case's grid verdict (taken as stable) of the filters still able to reach
         ``beat``: ``(ok, surplus, fails, alive, bound)``, ``bound`` an upper bound of each
-        score (with the last case, of the alive ones' scores whatever their stability)."""
+        score (with the last case, of the alive ones' scores whatever their stability).
+        ``only``: those cases alone (no bound)."""
         ns, n = nums.shape[0], len(self.cases)
         lazy = bool(np.isfinite(beat).any())
         ok = np.zeros((ns, n), dtype=bool)
@@ -409,6 +418,8 @@ class CaseScorer:
         lo = int(np.floor(h))
         floor_q = -1.0 - 1.0 / n  # q with an unstable closed loop is at most this
         order = np.argsort(self.low, kind="stable") if lazy else np.arange(n)
+        if only is not None:
+            order, lazy = np.asarray(only), False
         for m, j in enumerate(order, start=1):
             rows = np.flatnonzero(alive)
             if not rows.size:
@@ -417,7 +428,7 @@ class CaseScorer:
             ok[rows, j], surplus[rows, j] = okj, sj
             fails[rows] += ~okj
             self.low[j] += np.clip(sj, -1.0, 2.0).sum()
-            if not lazy and m < n:
+            if not lazy and (m < n or only is not None):
                 continue
             tb = np.ones(rows.size)  # (1 + tanh(2 q)) / 2 <= 1
             if m >= lo + 2:  # q is at most the interpolation of the known order statistics
