@@ -15,11 +15,13 @@
    time is scaled to all of them (stated in the output); on that sample both give the same
    margins, which the script checks.
 
-2. ``design-filter`` on the embedded vehicle (issue 30: goal <= 10 s): the hand designs and
-   the differential evolution over 15 design cases, validated on 63 held-out ones.
+2. ``design-filter`` on the embedded vehicle (issue 30: goal <= 10 s on a quiet 2-core
+   machine): the hand designs and the differential evolution over 39 design cases,
+   validated on 63 held-out ones.
 
-   - flexdyn: :func:`flexdyn.design_flight_filter` as the command runs it (the cases'
-     assembly, the search, the exact verdicts, the held-out scores), CPU seconds;
+   - flexdyn: ``flexdyn design-filter booster_flight --json`` in a fresh process, as a user
+     runs it (imports, vehicle file, cases, search, exact verdicts, output): its wall and
+     CPU seconds beside the machine's core count and load;
    - the peer: the same search (scipy's ``differential_evolution``, the same bounds and
      settings) on the same objective evaluated the way a user would with python-control:
      per candidate and case, the loop in series with the filter
@@ -28,25 +30,32 @@
      on a sample of candidates and scaled to flexdyn's number of evaluations.
 
    The row's goal is the ratio at which flexdyn takes 10 s (peer time / 10 s): met when
-   flexdyn's CPU time is at most 10 s.
+   the command's CPU time is at most 10 s (on a quiet machine its wall time; under load
+   the wall time is printed beside it, with the load).
 
     python benchmarks/bench_flight.py [--times 100] [--dispersions 1000] [--sample 200]
+    python benchmarks/bench_flight.py --design-filter-only
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import json
 import os
+import resource
+import subprocess
+import sys
 import time
 from functools import partial
+from typing import Any
 
 import control
 import numpy as np
 from _common import Row, muted
 from scipy.optimize import differential_evolution
 
-from flexdyn import LaunchVehicle, StabilityRequirements, design_flight_filter, load_vehicle
+from flexdyn import LaunchVehicle, StabilityRequirements, load_vehicle
 from flexdyn.control.frequency import frequency_grid
 from flexdyn.control.launch.batch import _verdict, _window_points, batch_flight_margins
 from flexdyn.control.launch.criteria import grid_resonance_peak
@@ -61,8 +70,13 @@ def main(argv: list[str] | None = None) -> list[Row]:
     parser.add_argument(
         "--peer-candidates", type=int, default=6, help="filters the design-filter peer scores"
     )
+    parser.add_argument(
+        "--design-filter-only", action="store_true", help="the design-filter row alone"
+    )
     args = parser.parse_args(argv)
     v = load_vehicle("booster_flight").launch
+    if args.design_filter_only:
+        return [design_filter_row(v, args.peer_candidates)]
     times = np.linspace(60.0, 100.0, args.times)
     points = [v.schedule.at(t) for t in times]
     modal = dict(shapes=0.0, generalized_mass=0.0, thrust=0.0, cg_m=0.0, cp_m=0.0, normal_force=0.0)
@@ -128,6 +142,28 @@ def main(argv: list[str] | None = None) -> list[Row]:
     ]
 
 
+def run_design_filter() -> tuple[dict[str, Any], float, float]:
+    """``flexdyn design-filter booster_flight --json`` as a user runs it (a fresh process:
+    its imports, the vehicle file, the cases, the search, the exact verdicts, the output):
+    its JSON, its wall time and its processor time (user + system), s."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    w0 = time.perf_counter()
+    out = subprocess.run(
+        [sys.executable, "-m", "flexdyn", "design-filter", "booster_flight", "--json"],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    wall = time.perf_counter() - w0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return json.loads(out.stdout), wall, cpu
+
+
+def _text(score: dict[str, Any]) -> str:
+    return f"meets {score['met']} of {score['cases']}, worst surplus {score['worst_surplus']:+.3f}"
+
+
 def design_filter_row(v: LaunchVehicle, n_peer: int) -> Row:
     """``design-filter`` on the embedded vehicle against scipy DE + python-control per case."""
     from flexdyn.control.launch.candidates import summarise
@@ -136,10 +172,8 @@ def design_filter_row(v: LaunchVehicle, n_peer: int) -> Row:
     from flexdyn.control.launch.margins import grid_margins, verdict_from
     from flexdyn.control.launch.schedule import frozen_points
 
-    w0, c0 = time.perf_counter(), time.process_time()
-    design = design_flight_filter(v)
-    wall, cpu = time.perf_counter() - w0, time.process_time() - c0
     load = os.getloadavg()[0]
+    design, wall, cpu = run_design_filter()
     points = frozen_points(v.schedule, None)
     cases = flight_cases(v, points, _dispersions(points, 12, 0), keep_rate=True)  # the default
     grids = [
@@ -187,29 +221,38 @@ def design_filter_row(v: LaunchVehicle, n_peer: int) -> Row:
         differential_evolution(
             sampled, _bounds(np.inf), seed=0, maxiter=20, popsize=5, polish=False
         )
-    t_peer = float(np.mean(calls)) * design.evaluations
+    evaluations = int(design["evaluations"])
+    t_peer = float(np.mean(calls)) * evaluations
+    cores = os.cpu_count()
+    sections = ", ".join(
+        f"{s['kind']} {s['frequency_rad_s']:.4g} rad/s" for s in design["filter"]["sections"]
+    )
     print(
-        f"  design-filter, booster_flight ({os.cpu_count()} cores, load {load:.1f}): flexdyn "
-        f"{cpu:.1f} s CPU ({wall:.1f} s wall; search {design.cpu_seconds:.1f} s CPU), "
-        f"{design.evaluations} evaluations; designed {design.filter._summary()}: "
-        f"{design.design.text()}, held out {design.held_out.text()}; best hand "
-        f"{design.best_hand._summary()}: {design.hand_design.text()}, held out "
-        f"{design.hand_held_out.text()}"
+        f"  design-filter, booster_flight, the whole command in a fresh process ({cores} cores, "
+        f"load {load:.1f}): {wall:.1f} s wall, {cpu:.1f} s CPU (the search "
+        f"{design['cpu_seconds']:.1f} s CPU), {evaluations} evaluations; designed {sections}: "
+        f"{_text(design['design_score'])}, held out {_text(design['held_out_score'])}; best "
+        f"hand design {_text(design['hand_design_score'])}, held out "
+        f"{_text(design['hand_held_out_score'])}"
+    )
+    print(
+        f"  goal: <= 10 s wall on a quiet 2-core machine; on a loaded one the CPU time stands "
+        f"for it: {cpu:.1f} s ({'met' if cpu <= 10 else 'short'}); wall here {wall:.1f} s at "
+        f"load {load:.1f} on {cores} cores"
     )
     print(
         f"  peer: scipy differential_evolution + python-control per case, "
         f"{np.mean(calls) * 1e3:.0f} ms CPU an evaluation on {len(calls)}, {t_peer:.0f} s "
-        f"scaled to {design.evaluations}; goal: flexdyn <= 10 s CPU "
-        f"({'met' if cpu <= 10 else 'short'})"
+        f"scaled to {evaluations}"
     )
     return Row(
-        "design-filter, booster_flight (goal <= 10 s CPU)",
+        "design-filter, booster_flight, whole command (goal <= 10 s quiet, 2 cores)",
         "scipy DE + python-control per case",
         cpu,
         t_peer,
         t_peer / 10.0,
-        f"CPU s; {wall:.1f} s wall at load {load:.1f} on {os.cpu_count()} cores; peer timed on "
-        f"{len(calls)} evaluations and scaled",
+        f"flexdyn: CPU s of the command in a fresh process; {wall:.1f} s wall at load "
+        f"{load:.1f} on {cores} cores; peer timed on {len(calls)} evaluations and scaled",
     )
 
 
