@@ -192,6 +192,17 @@ class CaseCriteria:
                 near = int(np.argmin(np.abs(self.grid - f)))
             self.segments.append((idx, near))
             self.needs.append(requirements.for_kind(kind))
+        # the windows stacked, padded to one length (the padding never an interior point)
+        size = max([idx.size for idx, _ in self.segments] + [3])
+        self.seg_idx = np.zeros((len(self.segments), size), dtype=np.intp)
+        self.seg_inner = np.zeros((len(self.segments), size - 2), dtype=bool)
+        for m, (idx, _) in enumerate(self.segments):
+            self.seg_idx[m, : idx.size] = idx
+            if idx.size >= 3:
+                self.seg_inner[m, : idx.size - 2] = True
+        self.near = np.array([near for _, near in self.segments], dtype=np.intp)
+        self.need_att = np.array([n[0] for n in self.needs], dtype=float)
+        self.need_pm = np.array([n[1] for n in self.needs], dtype=float)
 
 
 def _phase_crossings(
@@ -336,33 +347,32 @@ def grid_verdicts(
     met = np.asarray(stable, dtype=bool).copy()
     grid = case.grid
     every = np.arange(ns)
-    for (idx, near), (need_att, need_pm) in zip(case.segments, case.needs, strict=True):
-        if idx.size >= 3:
-            seg = absmag[:, idx]
-            mid = seg[:, 1:-1]
-            inner = (mid >= seg[:, :-2]) & (mid >= seg[:, 2:]) & (mid > 0)
-            j = np.argmax(np.where(inner, mid, -np.inf), axis=1)
-            has = inner.any(axis=1)
-            at = np.where(has, idx[1:-1][j], near)
-        else:
-            at = np.full(ns, near)
-        pk = absmag[every, at]
+    if case.segments:  # every mode at once: its peak, and the 0 dB crossings around it
+        nm = len(case.segments)
+        seg = absmag[:, case.seg_idx]  # (S, modes, window)
+        mid = seg[:, :, 1:-1]
+        inner = (mid >= seg[:, :, :-2]) & (mid >= seg[:, :, 2:]) & (mid > 0) & case.seg_inner
+        j = np.argmax(np.where(inner, mid, -np.inf), axis=2)
+        modes = np.arange(nm)[None, :]
+        at = np.where(inner.any(axis=2), case.seg_idx[:, 1:-1][modes, j], case.near)
+        pk = absmag[every[:, None], at]
         wpk = grid[at]
-        below = np.where(cg & (wc < wpk[:, None]), pos, -1).max(axis=1, initial=-1)
-        above = np.where(cg & (wc > wpk[:, None]), pos, ng).min(axis=1, initial=ng)
+        cgm, wcm = cg[:, None, :], wc[:, None, :]
+        below = np.where(cgm & (wcm < wpk[:, :, None]), pos, -1).max(axis=2, initial=-1)
+        above = np.where(cgm & (wcm > wpk[:, :, None]), pos, ng).min(axis=2, initial=ng)
         phase = (pk > 1.0) & ((below >= 0) | (above < ng))
-        mine = np.zeros_like(cg)
-        rows = np.flatnonzero(phase & (below >= 0))
-        mine[rows, below[rows]] = True
-        rows = np.flatnonzero(phase & (above < ng))
-        mine[rows, above[rows]] = True
-        owned |= mine
-        pm_mode = np.where(mine, np.abs(pm), np.inf).min(axis=1, initial=np.inf)
+        mine = np.zeros((ns, nm, ng), dtype=bool)
+        r, m = np.nonzero(phase & (below >= 0))
+        mine[r, m, below[r, m]] = True
+        r, m = np.nonzero(phase & (above < ng))
+        mine[r, m, above[r, m]] = True
+        owned = mine.any(axis=1)
+        pm_mode = np.where(mine, np.abs(pm)[:, None, :], np.inf).min(axis=2, initial=np.inf)
         att = -20 * np.log10(np.maximum(pk, 1e-300))
         margin = np.where(phase, pm_mode, att)
-        need = np.where(phase, need_pm, need_att)
-        surplus = np.minimum(surplus, margin / need - 1.0)
-        met &= margin >= need
+        need = np.where(phase, case.need_pm, case.need_att)
+        surplus = np.minimum(surplus, (margin / need - 1.0).min(axis=1))
+        met &= (margin >= need).all(axis=1)
     first = np.argmax(cg, axis=1) if ng else np.zeros(ns, dtype=np.intp)
     rigid = cg & ~owned
     rigid[np.flatnonzero(any_cg), first[any_cg]] = True
