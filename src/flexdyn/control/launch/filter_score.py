@@ -366,7 +366,7 @@ def grid_verdicts(
         mine[r, m, below[r, m]] = True
         r, m = np.nonzero(phase & (above < ng))
         mine[r, m, above[r, m]] = True
-        owned = mine.any(axis=1)
+        owned = np.asarray(mine.any(axis=1))
         pm_mode = np.where(mine, np.abs(pm)[:, None, :], np.inf).min(axis=2, initial=np.inf)
         att = -20 * np.log10(np.maximum(pk, 1e-300))
         margin = np.where(phase, pm_mode, att)
