@@ -30,7 +30,10 @@ count at or above the best hand design's at seeds 0-3 (not at 4 and 6: the outpu
    "low-pass", "low-pass + notch" and "low-pass + two notches" at once; the best hand
    design is a member of the first population, so the result is at least as good
    on the design cases. Sections the result does not need (a notch whose removal
-   does not lower the score) are then pruned.
+   does not lower the score) are then pruned. A trial is worked out only while it can
+   still beat the member it would replace (an upper bound of its score from the cases
+   judged so far, the closed loops' eigenvalues last; ``flexdyn.control.launch.candidates``):
+   the search is the one that scores every trial in full, at about a quarter of the work.
 3. **Validation**: the design and the best hand design are scored on a held-out
    set of cases (other dispersions, other seed), reported beside the design score.
 
@@ -285,6 +288,16 @@ def _prune(
     return current, current_score
 
 
+def _callback_has_result() -> bool:
+    """scipy >= 1.12 passes differential evolution's callback an ``intermediate_result``
+    (its population's energies among them, read with ``getattr``; older scipy: no
+    targets, every score in full)."""
+    import scipy
+
+    major, minor = (int(x) for x in scipy.__version__.split(".")[:2])
+    return (major, minor) >= (1, 12)
+
+
 def search_filter(
     cases: Sequence[LoopCase],
     held_out: Sequence[LoopCase],
@@ -363,7 +376,7 @@ def search_filter(
         updating="deferred",
         vectorized=True,
         init="latinhypercube",
-        callback=generation,
+        callback=generation if _callback_has_result() else None,
     )
     found = _unpack(res.x)
     if -res.fun < hand_score.score:  # cannot happen with x0 in the population; kept honest
