@@ -33,7 +33,8 @@ count at or above the best hand design's at seeds 0-3 (not at 4 and 6: the outpu
    does not lower the score) are then pruned. A trial is worked out only while it can
    still beat the member it would replace (an upper bound of its score from the cases
    judged so far, the closed loops' eigenvalues last; ``flexdyn.control.launch.candidates``):
-   the search is the one that scores every trial in full, at about a quarter of the work.
+   the search is the one that scores every trial in full (on the booster's 39 design cases
+   at seed 0: 21,636 grid verdicts and 8,994 closed loops of the full 42,042).
 3. **Validation**: the design and the best hand design are scored on a held-out
    set of cases (other dispersions, other seed), reported beside the design score.
 
