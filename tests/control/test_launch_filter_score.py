@@ -23,7 +23,9 @@ def test_the_batched_scores_equal_the_per_case_verdicts(rate):
     launch = replace(launch, law=replace(launch.law, sample_rate_hz=rate))
     points = frozen_points(launch.schedule, [60.0, 100.0])
     cases = flight_cases(launch, points, _dispersions(points, 1, 2), keep_rate=True)
-    scorer = CaseScorer(cases, StabilityRequirements(), StabilityRequirements.relaxed_default(), 0.25)
+    scorer = CaseScorer(
+        cases, StabilityRequirements(), StabilityRequirements.relaxed_default(), 0.25
+    )
     nyquist = np.inf if rate is None else np.pi * rate
     rng = np.random.default_rng(3)
     b = np.array(_bounds(nyquist))
