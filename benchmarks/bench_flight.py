@@ -44,6 +44,7 @@ import contextlib
 import json
 import os
 import resource
+import statistics
 import subprocess
 import sys
 import time
@@ -73,10 +74,13 @@ def main(argv: list[str] | None = None) -> list[Row]:
     parser.add_argument(
         "--design-filter-only", action="store_true", help="the design-filter row alone"
     )
+    parser.add_argument(
+        "--design-filter-runs", type=int, default=3, help="runs of the command (the median)"
+    )
     args = parser.parse_args(argv)
     v = load_vehicle("booster_flight").launch
     if args.design_filter_only:
-        return [design_filter_row(v, args.peer_candidates)]
+        return [design_filter_row(v, args.peer_candidates, args.design_filter_runs)]
     times = np.linspace(60.0, 100.0, args.times)
     points = [v.schedule.at(t) for t in times]
     modal = dict(shapes=0.0, generalized_mass=0.0, thrust=0.0, cg_m=0.0, cp_m=0.0, normal_force=0.0)
@@ -138,7 +142,7 @@ def main(argv: list[str] | None = None) -> list[Row]:
             None,
             f"peer timed on {len(picks)} cases and scaled; margins agree to {agree:.1e}",
         ),
-        design_filter_row(v, args.peer_candidates),
+        design_filter_row(v, args.peer_candidates, args.design_filter_runs),
     ]
 
 
@@ -164,7 +168,7 @@ def _text(score: dict[str, Any]) -> str:
     return f"meets {score['met']} of {score['cases']}, worst surplus {score['worst_surplus']:+.3f}"
 
 
-def design_filter_row(v: LaunchVehicle, n_peer: int) -> Row:
+def design_filter_row(v: LaunchVehicle, n_peer: int, n_runs: int = 3) -> Row:
     """``design-filter`` on the embedded vehicle against scipy DE + python-control per case."""
     from flexdyn.control.launch.candidates import summarise
     from flexdyn.control.launch.filter_search import _bounds, _unpack
@@ -173,7 +177,11 @@ def design_filter_row(v: LaunchVehicle, n_peer: int) -> Row:
     from flexdyn.control.launch.schedule import frozen_points
 
     load = os.getloadavg()[0]
-    design, wall, cpu = run_design_filter()
+    runs = [run_design_filter() for _ in range(n_runs)]  # the median of a few: load varies
+    design = runs[0][0]
+    wall = statistics.median(r[1] for r in runs)
+    cpu = statistics.median(r[2] for r in runs)
+    spread = f"CPU {min(r[2] for r in runs):.1f}-{max(r[2] for r in runs):.1f} s over {n_runs} runs"
     points = frozen_points(v.schedule, None)
     cases = flight_cases(v, points, _dispersions(points, 12, 0), keep_rate=True)  # the default
     grids = [
@@ -229,7 +237,8 @@ def design_filter_row(v: LaunchVehicle, n_peer: int) -> Row:
     )
     print(
         f"  design-filter, booster_flight, the whole command in a fresh process ({cores} cores, "
-        f"load {load:.1f}): {wall:.1f} s wall, {cpu:.1f} s CPU (the search "
+        f"load {load:.1f}; median of {n_runs} runs): {wall:.1f} s wall, {cpu:.1f} s CPU "
+        f"({spread}; the search "
         f"{design['cpu_seconds']:.1f} s CPU), {evaluations} evaluations; designed {sections}: "
         f"{_text(design['design_score'])}, held out {_text(design['held_out_score'])}; best "
         f"hand design {_text(design['hand_design_score'])}, held out "
@@ -251,7 +260,8 @@ def design_filter_row(v: LaunchVehicle, n_peer: int) -> Row:
         cpu,
         t_peer,
         t_peer / 10.0,
-        f"flexdyn: CPU s of the command in a fresh process; {wall:.1f} s wall at load "
+        f"flexdyn: CPU s of the command in a fresh process (median, {spread}); "
+        f"{wall:.1f} s wall at load "
         f"{load:.1f} on {cores} cores; peer timed on {len(calls)} evaluations and scaled",
     )
 
