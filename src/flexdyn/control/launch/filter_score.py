@@ -44,6 +44,7 @@ __all__ = [
     "claimed_crossings",
     "closed_loop_stable",
     "exact_verdict",
+    "filter_polynomials",
     "filter_responses",
     "grid_verdicts",
     "score_from",
@@ -81,7 +82,9 @@ def filter_responses(
     (0.5-0.5j)
     """
     w = np.asarray(omega_rad_s, dtype=float)
-    x = np.exp(1j * w * dt_s) if dt_s is not None else 1j * w
+    if dt_s is None:
+        return np.asarray(_horner_jw(nums, w) / _horner_jw(dens, w))
+    x = np.exp(1j * w * dt_s)
     num = np.zeros((nums.shape[0], w.size), dtype=complex)
     den = np.zeros((dens.shape[0], w.size), dtype=complex)
     for k in range(nums.shape[1]):  # Horner, all filters and frequencies at once
@@ -89,6 +92,59 @@ def filter_responses(
     for k in range(dens.shape[1]):
         den = den * x + dens[:, k : k + 1]
     return np.asarray(num / den)
+
+
+def _horner_jw(coef: FloatArray, w: FloatArray) -> ComplexArray:
+    """Each row's polynomial at ``j w`` by Horner's rule in real arithmetic: a product with
+    ``j w`` is ``(re, im) -> (-im w, re w)``, the complex product's own terms (the others
+    are products with 0), so the values are the complex Horner's, in a third of the work."""
+    re = np.zeros((coef.shape[0], w.size))
+    im = np.zeros((coef.shape[0], w.size))
+    for k in range(coef.shape[1]):
+        re, im = coef[:, k : k + 1] - im * w, re * w
+    out = np.empty(re.shape, dtype=complex)
+    out.real, out.imag = re, im
+    return out
+
+
+def _times(p: FloatArray, c: FloatArray) -> FloatArray:
+    """``np.polymul(p, c)`` (``p`` without leading zeros): the same convolution, without
+    ``poly1d``'s round trip."""
+    nz = np.flatnonzero(c)
+    return np.convolve(p, c[nz[0] :] if nz.size else np.zeros(1))
+
+
+def filter_polynomials(filt: BendingFilter, dt_s: float | None) -> tuple[FloatArray, FloatArray]:
+    """A filter's numerator and denominator in ``s``, or in ``z`` by its bilinear transform.
+
+    Parameters
+    ----------
+    filt : BendingFilter
+        The sections in cascade.
+    dt_s : float or None
+        The sampling period, s (None: continuous).
+
+    Returns
+    -------
+    num, den : ndarray
+        Highest power first (dimensionless).
+
+    Examples
+    --------
+    >>> from flexdyn.control.launch.filter_design import BendingFilter, FilterSection
+    >>> num, den = filter_polynomials(BendingFilter((FilterSection("lag", 2.0),)), None)
+    >>> num.tolist(), den.tolist()
+    ([2.0], [1.0, 2.0])
+    """
+    num, den = np.array([1.0]), np.array([1.0])
+    if dt_s is None:
+        for sec in filt.sections:
+            b, a = sec.coefficients()
+            num, den = _times(num, b), _times(den, a)
+    elif filt.sections:
+        for row in filt.discrete(dt_s).sos:
+            num, den = _times(num, row[:3]), _times(den, row[3:])
+    return num, den
 
 
 class CaseCriteria:
@@ -118,6 +174,7 @@ class CaseCriteria:
     ) -> None:
         self.grid = np.asarray(grid, dtype=float)
         self.lg = np.log(self.grid)
+        self.dl = np.diff(self.lg)
         self.req = requirements
         freqs = np.asarray([float(f) for _, _, f in flexible], dtype=float)
         lows, highs = mode_bands(freqs.copy(), band)
@@ -135,46 +192,61 @@ class CaseCriteria:
                 near = int(np.argmin(np.abs(self.grid - f)))
             self.segments.append((idx, near))
             self.needs.append(requirements.for_kind(kind))
+        # the windows stacked, padded to one length (the padding never an interior point)
+        size = max([idx.size for idx, _ in self.segments] + [3])
+        self.seg_idx = np.zeros((len(self.segments), size), dtype=np.intp)
+        self.seg_inner = np.zeros((len(self.segments), size - 2), dtype=bool)
+        for m, (idx, _) in enumerate(self.segments):
+            self.seg_idx[m, : idx.size] = idx
+            if idx.size >= 3:
+                self.seg_inner[m, : idx.size - 2] = True
+        self.near = np.array([near for _, near in self.segments], dtype=np.intp)
+        self.need_att = np.array([n[0] for n in self.needs], dtype=float)
+        self.need_pm = np.array([n[1] for n in self.needs], dtype=float)
 
 
-def _phase_crossings(lw: ComplexArray, lg: FloatArray) -> tuple[BoolArray, FloatArray, FloatArray]:
-    """The phase crossings alone (mask, w, gain margin), as :func:`_crossings` has them."""
+def _phase_crossings(
+    lw: ComplexArray, lg: FloatArray, dl: FloatArray
+) -> tuple[BoolArray, FloatArray, FloatArray]:
+    """The phase crossings (mask, w, gain margin ``-1/Re L``) as ``grid_margins`` locates
+    them, on the grid's intervals where any row has one (a row's crossings are all kept)."""
     im, re = lw.imag, lw.real
-    i0, i1, r0, r1 = im[:, :-1], im[:, 1:], re[:, :-1], re[:, 1:]
+    up, down, left = im > 0, im < 0, re < 0
+    cp = ((up[:, :-1] & down[:, 1:]) | (down[:, :-1] & up[:, 1:])) & (left[:, :-1] | left[:, 1:])
+    cols = np.flatnonzero(cp.any(axis=0))
+    cp = cp[:, cols]
+    i0, i1, r0, r1 = im[:, cols], im[:, cols + 1], re[:, cols], re[:, cols + 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        cp = (np.sign(i0) * np.sign(i1) < 0) & ((r0 < 0) | (r1 < 0))
         g = np.where(cp, i0 / (i0 - i1), 0.0)
         rx = r0 + g * (r1 - r0)
         cp &= rx < 0
-        wp = np.exp(lg[:-1] + g * np.diff(lg))
+        wp = np.exp(lg[cols] + g * dl[cols])
         gm = np.where(cp, -1.0 / np.where(cp, rx, -1.0), 0.0)
     return cp, wp, gm
 
 
-def _crossings(
-    lw: ComplexArray, lg: FloatArray
-) -> tuple[BoolArray, FloatArray, FloatArray, BoolArray, FloatArray, FloatArray]:
-    """Per interval of the grid: the 0 dB crossings (mask, w, phase margin in deg) and the
-    phase crossings (mask, w, gain margin ``-1/Re L``), as ``grid_margins`` has them."""
+def _gain_crossings(
+    lw: ComplexArray, absmag: FloatArray, lg: FloatArray, dl: FloatArray
+) -> tuple[BoolArray, FloatArray, FloatArray]:
+    """The 0 dB crossings (mask, w, phase margin in deg) as ``grid_margins`` locates them,
+    on the grid's intervals where any row has one: ``log |L|`` and the phase are taken at
+    those intervals' ends alone (the unwrapped phase's step between two samples is
+    ``numpy.unwrap``'s)."""
+    big, small = absmag > 1.0, absmag < 1.0  # the signs of log |L|
+    cg = (big[:, :-1] & small[:, 1:]) | (small[:, :-1] & big[:, 1:])
+    cols = np.flatnonzero(cg.any(axis=0))
+    cg = cg[:, cols]
     with np.errstate(divide="ignore", invalid="ignore"):
-        mag = np.log(np.abs(lw))
-        m0, m1 = mag[:, :-1], mag[:, 1:]
-        cg = np.sign(m0) * np.sign(m1) < 0
+        m0, m1 = np.log(absmag[:, cols]), np.log(absmag[:, cols + 1])
         f = np.where(cg, m0 / (m0 - m1), 0.0)
-        dl = np.diff(lg)
-        wc = np.exp(lg[:-1] + f * dl)
-        ang = np.unwrap(np.angle(-lw), axis=-1)
-        a0, a1 = ang[:, :-1], ang[:, 1:]
-        pm = np.rad2deg(np.angle(np.exp(1j * (a0 + f * (a1 - a0)))))
-        im, re = lw.imag, lw.real
-        i0, i1, r0, r1 = im[:, :-1], im[:, 1:], re[:, :-1], re[:, 1:]
-        cp = (np.sign(i0) * np.sign(i1) < 0) & ((r0 < 0) | (r1 < 0))
-        g = np.where(cp, i0 / (i0 - i1), 0.0)
-        rx = r0 + g * (r1 - r0)
-        cp &= rx < 0
-        wp = np.exp(lg[:-1] + g * dl)
-        gm = np.where(cp, -1.0 / np.where(cp, rx, -1.0), 0.0)
-    return cg, wc, pm, cp, wp, gm
+    wc = np.exp(lg[cols] + f * dl[cols])
+    p0, p1 = np.angle(-lw[:, cols]), np.angle(-lw[:, cols + 1])
+    dd = p1 - p0
+    step = np.mod(dd + np.pi, 2 * np.pi) - np.pi
+    step[(step == -np.pi) & (dd > 0)] = np.pi
+    step = np.where(np.abs(dd) < np.pi, dd, step)
+    pm = np.rad2deg(np.angle(np.exp(1j * (p0 + f * step))))
+    return cg, wc, pm
 
 
 def claimed_crossings(
@@ -209,22 +281,31 @@ def claimed_crossings(
     ndarray of bool, shape (S, n)
     """
     claimed = np.zeros_like(cp)
-    k = int(cpr.sum(axis=1).max(initial=0))
-    if k == 0:
+    rr, cc = np.nonzero(cp & (wp > 0) & (gm > 0))  # the loop's crossings, row by row
+    r2, k2 = np.nonzero(cpr & (gmr > 0))  # the rigid-only loop's
+    if not rr.size or not r2.size:
         return claimed
-    order = np.argsort(~cpr, axis=1, kind="stable")[:, :k]
-    valid = np.take_along_axis(cpr, order, 1) & (np.take_along_axis(gmr, order, 1) > 0)
-    wr, gr = np.take_along_axis(wpr, order, 1), np.take_along_axis(gmr, order, 1)
-    ok = cp & (wp > 0) & (gm > 0)
+    # every (rigid-only crossing, loop crossing) pair of one row
+    start = np.searchsorted(rr, np.arange(cp.shape[0]))
+    counts = np.diff(np.append(start, rr.size))[r2]
+    total = int(counts.sum())
+    if not total:
+        return claimed
+    pair_r = np.repeat(np.arange(r2.size), counts)
+    first = np.cumsum(counts) - counts
+    pair_l = start[r2][pair_r] + np.arange(total) - first[pair_r]
+    w_l, g_l = wp[rr, cc], gm[rr, cc]
+    w_r, g_r = wpr[r2, k2], gmr[r2, k2]
     with np.errstate(divide="ignore", invalid="ignore"):
-        dw = np.abs(np.log(np.where(ok, wp, 1.0)[:, :, None] / np.where(valid, wr, 1.0)[:, None]))
-        db = 20 * np.log10(np.where(ok, gm, 1.0))[:, :, None]
-        dg = np.abs(db - 20 * np.log10(np.where(valid, gr, 1.0))[:, None])
-    fit = ok[:, :, None] & valid[:, None] & (dw <= rel_frequency) & (dg <= gain_db)
+        dw = np.abs(np.log(w_l[pair_l] / w_r[pair_r]))
+        dg = np.abs((20 * np.log10(g_l))[pair_l] - (20 * np.log10(g_r))[pair_r])
+    fit = (dw <= rel_frequency) & (dg <= gain_db)
     cost = np.where(fit, dw / rel_frequency + dg / gain_db, np.inf)
-    best, hit = np.argmin(cost, axis=1), np.isfinite(cost.min(axis=1))
-    rows = np.broadcast_to(np.arange(cp.shape[0])[:, None], best.shape)
-    claimed[rows[hit], best[hit]] = True
+    # each rigid-only crossing's cheapest pair (the lowest frequency of equal costs)
+    order = np.lexsort((pair_l, cost, pair_r))
+    lead = order[np.flatnonzero(np.diff(pair_r[order], prepend=-1))]
+    won = pair_l[lead[np.isfinite(cost[lead])]]
+    claimed[rr[won], cc[won]] = True
     return claimed
 
 
@@ -254,61 +335,63 @@ def grid_verdicts(
         The smallest ``margin / required - 1`` (-1 where the closed loop is unstable).
     """
     lw = np.atleast_2d(np.asarray(lw, dtype=complex))
-    ns, nw = lw.shape
+    ns = lw.shape[0]
     req = case.req
-    cg, wc, pm, cp, wp, gm = _crossings(lw, case.lg)
     absmag = np.abs(lw)
-    pos = np.arange(nw - 1)
+    cg, wc, pm = _gain_crossings(lw, absmag, case.lg, case.dl)
+    ng = cg.shape[1]
+    pos = np.arange(ng)
     any_cg = cg.any(axis=1)
     owned = np.zeros_like(cg)
     surplus = np.full(ns, np.inf)
     met = np.asarray(stable, dtype=bool).copy()
     grid = case.grid
-    for (idx, near), (need_att, need_pm) in zip(case.segments, case.needs, strict=True):
-        if idx.size >= 3:
-            seg = absmag[:, idx]
-            mid = seg[:, 1:-1]
-            inner = (mid >= seg[:, :-2]) & (mid >= seg[:, 2:]) & (mid > 0)
-            j = np.argmax(np.where(inner, mid, -np.inf), axis=1)
-            has = inner.any(axis=1)
-            at = np.where(has, idx[1:-1][j], near)
-        else:
-            at = np.full(ns, near)
-        pk = absmag[np.arange(ns), at]
+    every = np.arange(ns)
+    if case.segments:  # every mode at once: its peak, and the 0 dB crossings around it
+        nm = len(case.segments)
+        seg = absmag[:, case.seg_idx]  # (S, modes, window)
+        mid = seg[:, :, 1:-1]
+        inner = (mid >= seg[:, :, :-2]) & (mid >= seg[:, :, 2:]) & (mid > 0) & case.seg_inner
+        j = np.argmax(np.where(inner, mid, -np.inf), axis=2)
+        modes = np.arange(nm)[None, :]
+        at = np.where(inner.any(axis=2), case.seg_idx[:, 1:-1][modes, j], case.near)
+        pk = absmag[every[:, None], at]
         wpk = grid[at]
-        below = np.where(cg & (wc < wpk[:, None]), pos, -1).max(axis=1)
-        above = np.where(cg & (wc > wpk[:, None]), pos, nw).min(axis=1)
-        phase = (pk > 1.0) & ((below >= 0) | (above < nw))
-        mine = np.zeros_like(cg)
-        rows = np.flatnonzero(phase & (below >= 0))
-        mine[rows, below[rows]] = True
-        rows = np.flatnonzero(phase & (above < nw))
-        mine[rows, above[rows]] = True
-        owned |= mine
-        pm_mode = np.where(mine, np.abs(pm), np.inf).min(axis=1)
+        cgm, wcm = cg[:, None, :], wc[:, None, :]
+        below = np.where(cgm & (wcm < wpk[:, :, None]), pos, -1).max(axis=2, initial=-1)
+        above = np.where(cgm & (wcm > wpk[:, :, None]), pos, ng).min(axis=2, initial=ng)
+        phase = (pk > 1.0) & ((below >= 0) | (above < ng))
+        mine = np.zeros((ns, nm, ng), dtype=bool)
+        r, m = np.nonzero(phase & (below >= 0))
+        mine[r, m, below[r, m]] = True
+        r, m = np.nonzero(phase & (above < ng))
+        mine[r, m, above[r, m]] = True
+        owned = np.asarray(mine.any(axis=1))
+        pm_mode = np.where(mine, np.abs(pm)[:, None, :], np.inf).min(axis=2, initial=np.inf)
         att = -20 * np.log10(np.maximum(pk, 1e-300))
         margin = np.where(phase, pm_mode, att)
-        need = np.where(phase, need_pm, need_att)
-        surplus = np.minimum(surplus, margin / need - 1.0)
-        met &= margin >= need
-    first = np.argmax(cg, axis=1)
+        need = np.where(phase, case.need_pm, case.need_att)
+        surplus = np.minimum(surplus, (margin / need - 1.0).min(axis=1))
+        met &= (margin >= need).all(axis=1)
+    first = np.argmax(cg, axis=1) if ng else np.zeros(ns, dtype=np.intp)
     rigid = cg & ~owned
     rigid[np.flatnonzero(any_cg), first[any_cg]] = True
-    pm_abs = np.where(rigid, np.abs(pm), np.inf).min(axis=1)
-    top = np.where(any_cg, wc[np.arange(ns), first], np.inf)
+    pm_abs = np.where(rigid, np.abs(pm), np.inf).min(axis=1, initial=np.inf)
+    top = np.where(any_cg, wc[every, first] if ng else np.inf, np.inf)
+    cp, wp, gm = _phase_crossings(lw, case.lg, case.dl)
     resonant = np.zeros_like(cp)
     for lo, hi in case.windows:
         resonant |= (wp >= lo) & (wp <= hi)
-    cols = np.flatnonzero((cp & resonant).any(axis=0))  # where a claim can change an owner
-    if rigid_lw is not None and cols.size:
-        cpr, wpr, gmr = _phase_crossings(np.atleast_2d(rigid_lw), case.lg)
-        won = claimed_crossings(cp[:, cols], wp[:, cols], gm[:, cols], cpr, wpr, gmr)
-        resonant[:, cols] &= ~won
+    claim = np.flatnonzero((cp & resonant).any(axis=1))  # rows where a claim can change an owner
+    if rigid_lw is not None and claim.size:
+        cpr, wpr, gmr = _phase_crossings(np.atleast_2d(rigid_lw)[claim], case.lg, case.dl)
+        won = claimed_crossings(cp[claim], wp[claim], gm[claim], cpr, wpr, gmr)
+        resonant[claim] &= ~won
     keep = cp & ~resonant
     reduce = keep & (gm < 1) & (gm > 0) & (wp <= top[:, None])
     with np.errstate(divide="ignore"):
-        aero = -20 * np.log10(np.where(reduce, gm, 0.0).max(axis=1))  # a reduction, > 0 dB
-        gm_db = 20 * np.log10(np.where(keep & (gm > 1), gm, np.inf).min(axis=1))
+        aero = -20 * np.log10(np.where(reduce, gm, 0.0).max(axis=1, initial=0.0))  # > 0 dB
+        gm_db = 20 * np.log10(np.where(keep & (gm > 1), gm, np.inf).min(axis=1, initial=np.inf))
     for value, required in (
         (gm_db, req.rigid_gain_margin_db),
         (aero, req.aero_gain_margin_db),
@@ -409,18 +492,7 @@ class FilteredLoop:
     def __init__(self, loop: Any, filt: Any) -> None:
         self.loop, self.filt = loop, filt
         self.dt: float | None = getattr(loop, "dt_s", None)
-        num, den = np.array([1.0]), np.array([1.0])
-        if self.dt is None:
-            for sec in filt.sections:
-                b, a = sec.coefficients()
-                num, den = (
-                    np.polymul(num, np.trim_zeros(b, "f")),
-                    np.polymul(den, np.trim_zeros(a, "f")),
-                )
-        elif filt.sections:
-            for row in filt.discrete(self.dt).sos:
-                num, den = np.polymul(num, row[:3]), np.polymul(den, row[3:])
-        self.num, self.den = num, den
+        self.num, self.den = filter_polynomials(filt, self.dt)
         self.max_frequency_rad_s = float(loop.max_frequency_rad_s)
 
     def response(self, omega_rad_s: Any) -> ComplexArray:
