@@ -9,7 +9,14 @@ import pytest
 from flexdyn import robust_across_flight
 from flexdyn.app.html import fmt
 from flexdyn.app.report.sections import SECTIONS
-from flexdyn.app.report.sections.robust import OPTIONS, SPECS, render, robust_section
+from flexdyn.app.report.sections.robust import (
+    OPTIONS,
+    SPECS,
+    render,
+    robust_combine,
+    robust_parts,
+    robust_section,
+)
 from flexdyn.app.vehicle.load import embedded_path, load_vehicle
 
 
@@ -46,3 +53,13 @@ def test_section_equals_the_library_at_every_time() -> None:
     r = robust_across_flight(v.launch, SPECS, **OPTIONS)
     assert [m.time_s for m in r.margins] == [60.0, 80.0, 100.0]
     _check(robust_section(v), r)
+
+
+@pytest.mark.slow
+def test_the_reports_parts_equal_the_section() -> None:
+    """The margins computed one per process (the report's split) give the section's page."""
+    v = load_vehicle(embedded_path("booster_flight"))
+    split = robust_combine(v, [part(v) for part in robust_parts(v)])
+    whole = robust_section(v)
+    strip = re.compile(r"<svg.*?</svg>", re.S)
+    assert strip.sub("", split) == strip.sub("", whole) and split.count("<svg") == 1

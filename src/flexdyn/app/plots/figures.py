@@ -23,6 +23,7 @@ if "matplotlib.pyplot" not in sys.modules and "MPLBACKEND" not in os.environ:
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.backends.backend_svg import FigureCanvasSVG
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
@@ -176,9 +177,12 @@ def to_svg(fig: Figure) -> str:
     from flexdyn.app.report.units import convert_figure
 
     convert_figure(fig)
-    legends_off_the_data(fig)
+    legends_off_the_data(fig)  # also gives the figure the constrained layout
     buf = io.StringIO()
-    fig.savefig(buf, format="svg", bbox_inches="tight")
+    # One draw: ``savefig`` draws the figure once without rendering for its layout, again
+    # for ``bbox_inches="tight"``, then renders; the constrained layout run inside the one
+    # rendering draw places every axes the same (checked), at about half the cost.
+    FigureCanvasSVG(fig).print_svg(buf)
     plt.close(fig)
     text = buf.getvalue()
     text = re.sub(r"<metadata>.*?</metadata>", "", text, flags=re.S)  # RDF boilerplate

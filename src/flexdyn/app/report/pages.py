@@ -7,16 +7,12 @@ section and the rest of the page is kept.
 
 from __future__ import annotations
 
-import contextlib
 import datetime as _dt
 import os
 import re
 import shutil
-import signal
 import tempfile
-import threading
 import time
-import traceback
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -24,10 +20,10 @@ from typing import Any
 from flexdyn._version import __version__
 from flexdyn.app.html import alert, esc, note, table
 from flexdyn.app.parameters import vehicle_parameters
-from flexdyn.app.plots.figures import layout_at_draw
 from flexdyn.app.progress import track
+from flexdyn.app.report.schedule import run_sections
 from flexdyn.app.report.sections import SECTIONS
-from flexdyn.app.report.units import ReportUnits, convert_header, current, using
+from flexdyn.app.report.units import ReportUnits, convert_header, using
 from flexdyn.app.vehicle.load import EMBEDDED_VEHICLES, Vehicle, embedded_path, load_vehicle
 from flexdyn.exceptions import InputError
 
@@ -71,30 +67,6 @@ def _page(title: str, body: str, *, top: str = "") -> str:
     )
 
 
-def _section(v: Vehicle, name: str, units: ReportUnits | None = None) -> tuple[str, dict[str, Any]]:
-    """One analysis of one vehicle: its HTML and its status (a failure is shown, not raised)."""
-    title, build = SECTIONS[name]
-    t0 = time.perf_counter()
-    try:
-        with using(units or current()), layout_at_draw():
-            body = build(v)
-        ok, err = True, None
-    except Exception as exc:  # one failing analysis must not lose the others
-        body = (
-            "<div class='error'><b>This analysis failed:</b> "
-            f"{esc(type(exc).__name__)}: {esc(exc)}"
-            f"<pre>{esc(traceback.format_exc(limit=3))}</pre></div>"
-        )
-        ok, err = False, f"{type(exc).__name__}: {exc}"
-    status = {
-        "analysis": name,
-        "ok": ok,
-        "error": err,
-        "seconds": round(time.perf_counter() - t0, 3),
-    }
-    return f"<h2 id='{esc(name)}'>{esc(title)}</h2>{body}", status
-
-
 def _assemble(v: Vehicle, sections: Sequence[tuple[str, dict[str, Any]]]) -> str:
     shown = "embedded" if v.path.startswith("<embedded") or _embedded(v.path) else Path(v.path).name
     parts = [f"<p>Source: {esc(v.source)}<br>Vehicle file: <code>{esc(shown)}</code></p>"]
@@ -120,26 +92,6 @@ def _in_units(quantity: str, value: str) -> list[str]:
     return [label.replace("_rad_s", ""), ", ".join(f"{x:.6g}" for x in numbers)]
 
 
-#: Relative cost of each analysis (CPU seconds of the embedded vehicles' sections, measured
-#: one by one in one process), to start the longest first when run in parallel: the
-#: six-DOF spacecraft, the largest, last in line would leave one worker idle at the end.
-_COST = {
-    "spacecraft": 8.6,
-    "attitude": 6.7,
-    "flight": 6.7,
-    "modification": 3.0,
-    "modal_errors": 2.9,
-    "blending": 2.6,
-    "fly": 2.5,
-    "autopilot": 1.9,
-    "simulation": 1.7,
-    "sweeps": 1.5,
-    "inertance": 1.3,
-    "array_modes": 0.6,
-    "beam_modes": 0.3,
-}
-
-
 def render_vehicles(
     vehicles: Sequence[Vehicle],
     *,
@@ -148,43 +100,18 @@ def render_vehicles(
     units: ReportUnits | None = None,
 ) -> list[tuple[str, list[dict[str, Any]]]]:
     """The HTML page of each vehicle and the status of each of its sections, the analyses
-    spread over ``workers`` processes (longest first); 1 worker: in this process. Every
+    spread over ``workers`` processes, this one included (longest first, some sections in
+    parts: :mod:`flexdyn.app.report.schedule`); 1 worker: all in this process. Every
     frequency and angle is in ``units`` (default: rad/s and deg)."""
     shown_in = units or ReportUnits()
     work = [(i, n) for i, v in enumerate(vehicles) for n in v.analyses if n in SECTIONS]
-    results: dict[tuple[int, str], tuple[str, dict[str, Any]]] = {}
-    if workers <= 1 or len(work) <= 1:
-        for i, n in track(work, description="report", enabled=progress):
-            results[(i, n)] = _section(vehicles[i], n, shown_in)
-    else:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor, as_completed
-
-        order = sorted(work, key=lambda u: -_COST.get(u[1], 0.5))
-        ctx = multiprocessing.get_context("spawn")  # no fork of a threaded process
-        pool = ProcessPoolExecutor(
-            max_workers=min(workers, len(work)), mp_context=ctx, initializer=_ignore_interrupt
-        )
-        try:
-            # Ctrl-C reaches the whole process group: the workers, started while SIGINT is
-            # ignored here (they inherit it), leave it to this process, which stops them
-            main = threading.current_thread() is threading.main_thread()
-            previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
-            try:
-                futures = {
-                    pool.submit(_section, vehicles[i], n, shown_in): (i, n) for i, n in order
-                }
-            finally:
-                if main:
-                    signal.signal(signal.SIGINT, previous)
-            for future in track(
-                as_completed(futures), description="report", enabled=progress, total=len(futures)
-            ):
-                results[futures[future]] = future.result()
-        except BaseException:  # Ctrl-C or a failure: stop the workers now, not after their work
-            _stop(pool)
-            raise
-        pool.shutdown()
+    results = run_sections(
+        vehicles,
+        work,
+        workers=workers,
+        units=shown_in,
+        progress=lambda it, n: track(it, description="report", enabled=progress, total=n),
+    )
     pages = []
     for i, v in enumerate(vehicles):
         done = [results[(i, n)] for n in v.analyses if n in SECTIONS]
@@ -201,23 +128,6 @@ def _nav(pages: Sequence[dict[str, Any]], current: str) -> str:
         f"<a href='{esc(f)}'{here if f == current else ''}>{esc(t)}</a>" for f, t in links
     )
     return f"<nav class='pages' aria-label='report pages'>{items}</nav>"
-
-
-def _ignore_interrupt() -> None:
-    """A report worker leaves Ctrl-C to the parent, which ends it (no worker tracebacks)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def _stop(pool: Any) -> None:
-    """Cancel what has not started and end the running workers at once."""
-    procs = list((getattr(pool, "_processes", None) or {}).values())  # gone after shutdown
-    pool.shutdown(wait=False, cancel_futures=True)
-    for proc in procs:
-        with contextlib.suppress(Exception):
-            proc.terminate()
-    for proc in procs:
-        with contextlib.suppress(Exception):
-            proc.join(5)
 
 
 #: Marks a folder as a flexdyn report, the only kind of folder ``--out`` may replace.

@@ -10,7 +10,7 @@ from flexdyn.app.report.units import current
 from flexdyn.app.vehicle.load import Vehicle
 from flexdyn.exceptions import InputError
 
-__all__ = ["attitude_section", "simulation_section"]
+__all__ = ["attitude_loop", "attitude_section", "damper_part", "simulation_section"]
 
 
 def _fmt(z: complex) -> str:
@@ -18,15 +18,14 @@ def _fmt(z: complex) -> str:
 
 
 def attitude_section(v: Vehicle) -> str:
-    """Rigid-controller poles: rigid craft, flexible craft, flexible craft with the inner loop."""
-    from flexdyn import (
-        Accelerometer,
-        AttitudeLoop,
-        Butterworth,
-        FeedbackLaw,
-        ModifiedSpacecraft,
-        damper_study,
-    )
+    """Rigid-controller poles: rigid craft, flexible craft, flexible craft with the inner loop;
+    the passive tip damper's study (the report computes the two apart, in parallel)."""
+    return "\n".join([attitude_loop(v), damper_part(v)])
+
+
+def attitude_loop(v: Vehicle) -> str:
+    """The anti-aliasing filters, the attitude-loop poles and the Nyquist margins."""
+    from flexdyn import Accelerometer, AttitudeLoop, Butterworth, FeedbackLaw, ModifiedSpacecraft
     from flexdyn.app.report.sections.spacecraft import ASSUMED
     from flexdyn.app.vehicle.simulation import simulation_settings
 
@@ -109,14 +108,24 @@ def attitude_section(v: Vehicle) -> str:
         f"gain crossings (the rigid-body crossover at {u.f(m.gain_crossover_rad_s[0]):.4g} "
         f"{u.f_label}).</p>"
     )
+    return "\n".join(parts)
+
+
+def damper_part(v: Vehicle) -> str:
+    """The passive tip damper: damping of the first three modes against the damper."""
+    from flexdyn import damper_study
+
+    if v.attitude is None:
+        raise InputError(f"{v.path}: no [attitude] table")
+    d = v.require_arrays()
     study = damper_study(d.spacecraft("B"), np.geomspace(1e-3, 10.0, 50), n_modes=3)
-    parts.append("<h3>Passive tip damper (case C)</h3>")
-    parts.append(
+    parts = [
+        "<h3>Passive tip damper (case C)</h3>",
         figure(
             to_svg(plot_dampers(study)),
             "Damping ratio of the first three modes versus the tip damper.",
-        )
-    )
+        ),
+    ]
     return "\n".join(parts)
 
 

@@ -7,16 +7,27 @@ few seconds: ``flexdyn robust`` runs any other set.
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any
 
-from flexdyn import UncertainSpec, robust_across_flight
+from flexdyn import UncertainSpec, robust_across_flight, robust_margin
 from flexdyn.app.html import figure, note, table, unstable
 from flexdyn.app.plots.figures import to_svg
 from flexdyn.app.plots.robust import mu_plot
 from flexdyn.app.vehicle.load import Vehicle
+from flexdyn.control.launch.schedule import frozen_points
+from flexdyn.control.robust import RobustMargin, RobustReport
 from flexdyn.exceptions import InputError
 
-__all__ = ["OPTIONS", "SPECS", "render", "robust_section"]
+__all__ = [
+    "OPTIONS",
+    "SPECS",
+    "render",
+    "robust_at",
+    "robust_combine",
+    "robust_parts",
+    "robust_section",
+]
 
 #: The section's uncertainty set and the options of :func:`flexdyn.robust_across_flight`.
 SPECS = (UncertainSpec("flight.attitude_gain", 30.0),)
@@ -29,6 +40,26 @@ def robust_section(v: Vehicle) -> str:
     if v.launch is None:
         raise InputError(f"{v.path}: the vehicle has no [flight] table")
     return render(robust_across_flight(v.launch, SPECS, **OPTIONS))
+
+
+def robust_parts(v: Vehicle) -> list[Any]:
+    """The section's parts for the report's processes: the margin at each frozen time,
+    as :func:`flexdyn.robust_across_flight` computes them one after the other."""
+    if v.launch is None:
+        raise InputError(f"{v.path}: the vehicle has no [flight] table")
+    return [partial(robust_at, k) for k in range(len(frozen_points(v.launch.schedule)))]
+
+
+def robust_at(k: int, v: Vehicle) -> RobustMargin:
+    """The margin at the schedule's ``k``-th frozen time (the section's options)."""
+    assert v.launch is not None
+    return robust_margin(v.launch, frozen_points(v.launch.schedule)[k], SPECS, **OPTIONS)
+
+
+def robust_combine(v: Vehicle, margins: list[RobustMargin]) -> str:
+    """The section from its parts: :func:`render` of the margins in the schedule's order."""
+    assert v.launch is not None
+    return render(RobustReport(v.launch.name, v.launch.law.blend, tuple(margins)))
 
 
 def render(r: Any) -> str:

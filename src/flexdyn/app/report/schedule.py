@@ -1,0 +1,234 @@
+"""The report's analyses over the cores: sections split into parts, longest first.
+
+A section registered in :data:`~flexdyn.app.report.sections.PARTS` is computed as
+independent parts (the robust margin at each frozen time; the attitude loop and the
+passive damper study) and assembled in this process; every other section is one part.
+This process computes parts too, beside ``workers - 1`` spawned processes, so that one
+fewer interpreter imports flexdyn and matplotlib, and its import overlaps the work. The
+pages do not depend on which process computed what: every part is a pure function of
+its vehicle (their seeds are fixed), and the parts are assembled in their own order.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+import time
+import traceback
+from collections import deque
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
+
+from flexdyn.app.html import esc
+from flexdyn.app.plots.figures import layout_at_draw
+from flexdyn.app.report.sections import PARTS, SECTIONS
+from flexdyn.app.report.units import ReportUnits, using
+from flexdyn.app.vehicle.load import Vehicle
+
+__all__ = ["COST", "failed", "run_sections"]
+
+#: CPU seconds of each analysis of the embedded vehicles (measured one by one in one
+#: process, with their figures), to start the longest first: the largest last in line
+#: would leave a core idle at the end. A split section's parts share its cost equally.
+COST = {
+    "robust": 10.6,
+    "attitude": 5.8,
+    "spacecraft": 3.7,
+    "modification": 2.4,
+    "modal_errors": 2.2,
+    "fly": 2.0,
+    "flight": 1.3,
+    "sweeps": 1.3,
+    "autopilot": 1.1,
+    "simulation": 1.0,
+    "blending": 0.5,
+    "inertance": 0.6,
+    "array_modes": 0.35,
+    "beam_modes": 0.2,
+}
+
+Part = Callable[[Vehicle], Any]
+Key = tuple[int, str]
+
+
+def failed(exc: BaseException) -> tuple[str, str]:
+    """The HTML shown in place of a section whose analysis raised, and its one-line error."""
+    body = (
+        "<div class='error'><b>This analysis failed:</b> "
+        f"{esc(type(exc).__name__)}: {esc(exc)}"
+        f"<pre>{esc(traceback.format_exc(limit=3))}</pre></div>"
+    )
+    return body, f"{type(exc).__name__}: {exc}"
+
+
+def run_part(v: Vehicle, part: Part, units: ReportUnits) -> tuple[bool, Any, float]:
+    """One part: ``(True, its value, seconds)``, or ``(False, (error html, error), seconds)``."""
+    t0 = time.perf_counter()
+    try:
+        with using(units), layout_at_draw():
+            value = part(v)
+        ok = True
+    except Exception as exc:  # one failing analysis must not lose the others
+        ok, value = False, failed(exc)
+    return ok, value, time.perf_counter() - t0
+
+
+def _parts(v: Vehicle, name: str) -> tuple[list[Part], bool]:
+    """The parts of one section and whether they are its registered split (else its
+    builder alone, which a test may have replaced: then the builder, never the split)."""
+    builder = SECTIONS[name][1]
+    split = PARTS.get(name)
+    if split is None or builder is not split[2]:
+        return [builder], False
+    try:
+        return list(split[0](v)), True
+    except Exception:  # the builder's own run shows the error
+        return [builder], False
+
+
+def _assemble(
+    v: Vehicle,
+    name: str,
+    done: Sequence[tuple[bool, Any, float]],
+    units: ReportUnits,
+    *,
+    split: bool,
+) -> tuple[str, dict[str, Any]]:
+    """A section's HTML and status from its parts' results (a split one assembled here)."""
+    title = SECTIONS[name][0]
+    seconds = sum(d[2] for d in done)
+    bad = [d[1] for d in done if not d[0]]
+    if bad:
+        (body, err), ok = bad[0], False
+    elif not split:
+        body, err, ok = done[0][1], None, True
+    else:
+        combine = PARTS[name][1]
+        values = [d[1] for d in done]
+        ok, value, extra = run_part(v, lambda vv: combine(vv, values), units)
+        seconds += extra
+        body, err = (value, None) if ok else value
+    status = {"analysis": name, "ok": ok, "error": err, "seconds": round(seconds, 3)}
+    return f"<h2 id='{esc(name)}'>{esc(title)}</h2>{body}", status
+
+
+def _ignore_interrupt() -> None:
+    """A report worker leaves Ctrl-C to the parent, which ends it (no worker tracebacks)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _stop(pool: Any) -> None:
+    """Cancel what has not started and end the running workers at once."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())  # gone after shutdown
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in procs:
+        with contextlib.suppress(Exception):
+            proc.terminate()
+    for proc in procs:
+        with contextlib.suppress(Exception):
+            proc.join(5)
+
+
+def run_sections(
+    vehicles: Sequence[Vehicle],
+    work: Sequence[Key],
+    *,
+    workers: int,
+    units: ReportUnits,
+    progress: Callable[[Iterator[Key], int], Iterator[Key]],
+) -> dict[Key, tuple[str, dict[str, Any]]]:
+    """Every section of ``work`` (vehicle index, analysis) over ``workers`` processes, this
+    one included; ``progress`` wraps the iterator of finished parts (and their count)."""
+    tasks: list[tuple[Key, int, Part, float]] = []
+    counts: dict[Key, int] = {}
+    split: set[Key] = set()
+    for key in work:
+        parts, is_split = _parts(vehicles[key[0]], key[1])
+        counts[key] = len(parts)
+        if is_split:
+            split.add(key)
+        cost = COST.get(key[1], 0.5) / len(parts)
+        tasks += [(key, k, p, cost) for k, p in enumerate(parts)]
+    queue = deque(sorted(tasks, key=lambda t: -t[3]))  # stable: equal costs keep their order
+    done: dict[tuple[Key, int], tuple[bool, Any, float]] = {}
+    out: dict[Key, tuple[str, dict[str, Any]]] = {}
+
+    def finish(key: Key) -> None:  # a section assembled as soon as its last part is in
+        if key not in out and all((key, k) in done for k in range(counts[key])):
+            results = [done[(key, k)] for k in range(counts[key])]
+            out[key] = _assemble(vehicles[key[0]], key[1], results, units, split=key in split)
+
+    if workers <= 1 or len(tasks) <= 1:
+
+        def serial() -> Iterator[Key]:
+            while queue:
+                key, k, part, _ = queue.popleft()
+                done[(key, k)] = run_part(vehicles[key[0]], part, units)
+                yield key
+
+        steps = serial()
+    else:
+        steps = _pooled(vehicles, queue, done, workers - 1, units)
+    for key in progress(steps, len(tasks)):
+        finish(key)
+    return {key: out[key] for key in work}
+
+
+def _pooled(
+    vehicles: Sequence[Vehicle],
+    queue: deque[tuple[Key, int, Part, float]],
+    done: dict[tuple[Key, int], tuple[bool, Any, float]],
+    n_pool: int,
+    units: ReportUnits,
+) -> Iterator[Key]:
+    """The parts over ``n_pool`` spawned processes and this one, yielding each finished
+    part's section: each process takes the longest part left when it is free (the pool is
+    kept one part ahead of its workers)."""
+    import multiprocessing
+    from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+
+    ctx = multiprocessing.get_context("spawn")  # no fork of a threaded process
+    pool = ProcessPoolExecutor(max_workers=n_pool, mp_context=ctx, initializer=_ignore_interrupt)
+    inflight: dict[Future[tuple[bool, Any, float]], tuple[Key, int, Part, float]] = {}
+    main = threading.current_thread() is threading.main_thread()
+
+    def top_up() -> None:
+        # Ctrl-C reaches the whole process group: the workers, started while SIGINT is
+        # ignored here (they inherit it), leave it to this process, which stops them
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+        try:
+            while queue and len(inflight) < 2 * n_pool:
+                task = queue.popleft()
+                inflight[pool.submit(run_part, vehicles[task[0][0]], task[2], units)] = task
+        finally:
+            if main:
+                signal.signal(signal.SIGINT, previous)
+
+    def collect(block: bool) -> Iterator[Key]:
+        ready, _ = wait(list(inflight), timeout=None if block else 0, return_when=FIRST_COMPLETED)
+        for f in ready:
+            key, k, _, _ = inflight.pop(f)
+            done[(key, k)] = f.result()
+            yield key
+
+    try:
+        while queue or inflight:
+            if queue:  # this process takes the longest part left, the pool the next
+                key, k, part, _ = queue.popleft()
+                top_up()
+                done[(key, k)] = run_part(vehicles[key[0]], part, units)
+                yield key
+            else:  # nothing left to start: take back what the pool has not started
+                for f, (key, k, part, _) in list(inflight.items()):
+                    if f.cancel():
+                        del inflight[f]
+                        done[(key, k)] = run_part(vehicles[key[0]], part, units)
+                        yield key
+            if inflight:
+                yield from collect(block=not queue)
+            top_up()
+    except BaseException:  # Ctrl-C or a failure: stop the workers now, not after their work
+        _stop(pool)
+        raise
+    pool.shutdown()
