@@ -106,8 +106,13 @@ def damper_study(
     spacing = math.pi / base.transit_time_s
     z0 = base.modes("unconstrained", n=n_modes).roots
 
+    last: list[tuple[float, Spacecraft]] = []  # the spacecraft at the damper last asked
+
     def f(z: ComplexArray, cc: float) -> ComplexArray:
-        return _with_damper(spacecraft, cc).zero_function(z, "none")
+        # Newton and the continuation ask at one damper many times: build it once per value
+        if not last or last[0][0] != cc:
+            last[:] = [(cc, _with_damper(spacecraft, cc))]
+        return last[0][1].zero_function(z, "none")
 
     res = continue_roots(f, z0, c, scale=spacing)
     zeta = -res.roots.real / np.abs(res.roots)
