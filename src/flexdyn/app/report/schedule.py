@@ -183,52 +183,90 @@ def _pooled(
     units: ReportUnits,
 ) -> Iterator[Key]:
     """The parts over ``n_pool`` spawned processes and this one, yielding each finished
-    part's section: each process takes the longest part left when it is free (the pool is
-    kept one part ahead of its workers)."""
+    part's section here: each process takes the longest part left when it is free. A
+    thread keeps the pool one part ahead of its workers while this process computes."""
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+    from queue import SimpleQueue
 
     ctx = multiprocessing.get_context("spawn")  # no fork of a threaded process
     pool = ProcessPoolExecutor(max_workers=n_pool, mp_context=ctx, initializer=_ignore_interrupt)
     inflight: dict[Future[tuple[bool, Any, float]], tuple[Key, int, Part, float]] = {}
-    main = threading.current_thread() is threading.main_thread()
+    lock = threading.Lock()
+    stop = threading.Event()
+    finished: SimpleQueue[Key | BaseException] = SimpleQueue()
 
-    def top_up() -> None:
-        # Ctrl-C reaches the whole process group: the workers, started while SIGINT is
-        # ignored here (they inherit it), leave it to this process, which stops them
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+    def top_up() -> None:  # with the lock held
+        while queue and len(inflight) < 2 * n_pool:
+            task = queue.popleft()
+            inflight[pool.submit(run_part, vehicles[task[0][0]], task[2], units)] = task
+
+    def feed() -> None:  # the pool's results in, its next parts out
         try:
-            while queue and len(inflight) < 2 * n_pool:
-                task = queue.popleft()
-                inflight[pool.submit(run_part, vehicles[task[0][0]], task[2], units)] = task
-        finally:
-            if main:
-                signal.signal(signal.SIGINT, previous)
+            while not stop.is_set():
+                with lock:
+                    pending = list(inflight)
+                if not pending:
+                    stop.wait(0.05)
+                    continue
+                ready, _ = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+                for f in ready:
+                    with lock:
+                        task = inflight.pop(f, None)
+                    if task is None or f.cancelled():  # taken back by this process
+                        continue
+                    done[(task[0], task[1])] = f.result()
+                    finished.put(task[0])
+                with lock:
+                    top_up()
+        except BaseException as exc:  # a broken pool: raised in this process's thread
+            finished.put(exc)
 
-    def collect(block: bool) -> Iterator[Key]:
-        ready, _ = wait(list(inflight), timeout=None if block else 0, return_when=FIRST_COMPLETED)
-        for f in ready:
-            key, k, _, _ = inflight.pop(f)
-            done[(key, k)] = f.result()
-            yield key
+    def take(item: Key | BaseException) -> Key:
+        if isinstance(item, BaseException):
+            raise item
+        return item
 
+    n_done = 0
+    total = len(queue)
+    feeder = threading.Thread(target=feed, name="report-feeder", daemon=True)
     try:
-        while queue or inflight:
-            if queue:  # this process takes the longest part left, the pool the next
-                key, k, part, _ = queue.popleft()
+        with lock:  # this process takes the longest part; the pool's workers the next
+            first = queue.popleft() if queue else None
+            # Ctrl-C reaches the whole process group: the workers, started while SIGINT
+            # is ignored here (they inherit it), leave it to this process, which stops them
+            main = threading.current_thread() is threading.main_thread()
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+            try:
                 top_up()
-                done[(key, k)] = run_part(vehicles[key[0]], part, units)
-                yield key
-            else:  # nothing left to start: take back what the pool has not started
-                for f, (key, k, part, _) in list(inflight.items()):
-                    if f.cancel():
-                        del inflight[f]
-                        done[(key, k)] = run_part(vehicles[key[0]], part, units)
-                        yield key
-            if inflight:
-                yield from collect(block=not queue)
-            top_up()
+            finally:
+                if main:
+                    signal.signal(signal.SIGINT, previous)
+        feeder.start()
+        task = first
+        while task is not None:
+            key, k, part, _ = task
+            done[(key, k)] = run_part(vehicles[key[0]], part, units)
+            n_done += 1
+            yield key
+            while not finished.empty():
+                n_done += 1
+                yield take(finished.get())
+            with lock:
+                task = queue.popleft() if queue else None
+                if task is None:  # nothing left to start: take back what has not started
+                    for f, t in list(inflight.items()):
+                        if f.cancel():
+                            del inflight[f]
+                            task = t
+                            break
+        while n_done < total:
+            n_done += 1
+            yield take(finished.get())
     except BaseException:  # Ctrl-C or a failure: stop the workers now, not after their work
+        stop.set()
         _stop(pool)
         raise
+    stop.set()
+    feeder.join()
     pool.shutdown()
