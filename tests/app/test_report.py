@@ -185,13 +185,14 @@ def _text(page: str) -> str:
 
 
 @pytest.mark.slow
-def test_parallel_report_equals_the_sequential_one(tmp_path):
+@pytest.mark.parametrize("name", ["booster", "hermes"])  # hermes: its attitude section in parts
+def test_parallel_report_equals_the_sequential_one(tmp_path, name):
     """The analyses in two processes give the same pages as in this one, in the same order."""
-    booster = str(embedded_path("booster"))
+    booster = str(embedded_path(name))
     one = write_report([booster], tmp_path / "one", workers=1)
     two = write_report([booster], tmp_path / "two", workers=2)
-    a = (tmp_path / "one" / "booster.html").read_text()
-    b = (tmp_path / "two" / "booster.html").read_text()
+    a = (tmp_path / "one" / f"{name}.html").read_text()
+    b = (tmp_path / "two" / f"{name}.html").read_text()
     assert _text(a) == _text(b)
     assert a.count("<svg") == b.count("<svg") > 0
     names = [[s["analysis"] for s in p["sections"]] for p in (one["pages"][0], two["pages"][0])]
