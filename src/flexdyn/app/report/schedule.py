@@ -32,19 +32,19 @@ __all__ = ["COST", "failed", "run_sections"]
 #: process, with their figures), to start the longest first: the largest last in line
 #: would leave a core idle at the end. A split section's parts share its cost equally.
 COST = {
-    "robust": 10.6,
-    "attitude": 5.8,
-    "spacecraft": 3.7,
-    "modification": 2.4,
-    "modal_errors": 2.2,
-    "fly": 2.0,
-    "flight": 1.3,
+    "robust": 10.4,
+    "attitude": 5.4,
+    "spacecraft": 3.9,
+    "modification": 2.6,
+    "fly": 2.5,
+    "modal_errors": 2.3,
+    "flight": 1.4,
+    "simulation": 1.4,
     "sweeps": 1.3,
-    "autopilot": 1.1,
-    "simulation": 1.0,
-    "blending": 0.5,
-    "inertance": 0.6,
-    "array_modes": 0.35,
+    "autopilot": 1.2,
+    "blending": 0.6,
+    "inertance": 0.7,
+    "array_modes": 0.3,
     "beam_modes": 0.2,
 }
 
