@@ -17,8 +17,26 @@ nominal closed loop, ``R_i = (C v_i)(u_i^H B)``::
 
 with ``|jw - p_i|`` bounded below by the distance from ``p_i`` to the interval. So the
 certificate at ``w_k`` holds with ``beta*`` (the target) on ``|w - w_k| <= h_k``, ``h_k``
-solved from these two inequalities. An interval whose two ends do not cover it is
-bisected (its midpoint gets its own certificate) until every interval is covered; the
+solved from these two inequalities.
+
+That Lipschitz extension fails next to a lightly damped pole with a real parameter in it (a
+bending frequency): ``M`` changes by ``1/zeta`` across the peak while the certificate's room
+``b (1 - f)`` shrinks like ``1 / ||Gt||^2``. There an interval ``[w_k, w_k+1]`` is covered
+instead by **convexity** (:mod:`.cover`): ``g(M) = sigma_max((Mt - j Gt)(b^2 + Gt^2)^-1/2)``
+is convex in ``M`` and ``g <= 1`` is the certificate, so it suffices that it holds at the
+vertices of a polytope holding ``M(jw)`` for all ``w`` of the interval (the near poles' arcs
+``1 / (jw - p_i)`` covered by polygons, the rest by the chord between the ends and the
+Peano remainder of each far pole). Those scalings are first the end points' own; if they
+fail, scalings are searched for the hull itself (BFGS on the soft maximum over its
+vertices), and the check is then made again, independently of the search.
+
+The bound proved is the target ``b``: ``(1 + tolerance)`` times the largest pointwise bound,
+or a larger ``target`` given by the caller (:mod:`.margin` gives ``(1 + gap) / k*``, ``k*`` a
+destabilising scaling found first: a weaker claim with more room). Each point's D-G bound is
+optimised until it is 0.85 of the target (or to its best, with other starts when it is not).
+
+An interval that no test covers is bisected (its midpoint gets its own certificate) until
+every interval is covered; the
 tail ``[w_max, inf)`` is covered the same way with ``|jw - p_i|`` bounded by the distance
 to the half-line. The first points are a logarithmic grid, ``w = 0``, and three points at
 every pole with damping below 0.2 (the peak and ``w (1 +- zeta)``), so the refinement
@@ -35,6 +53,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from flexdyn.control.robust.cover import (
+    covers_interval,
+    interval_scalings,
+    near_poles,
+    vertices,
+)
 from flexdyn.control.robust.mu import (
     Block,
     MuBound,
@@ -46,6 +70,12 @@ from flexdyn.control.robust.mu import (
 from flexdyn.exceptions import InputError
 
 __all__ = ["FrequencySearch", "guaranteed_peak"]
+
+#: A point's bound is optimised until it is this fraction of the target (room for the
+#: certificate to reach its neighbours), or to its best.
+_STOP = 0.85
+#: Largest hull (vertices) given its own scalings.
+_MAX_VERTICES = 120
 
 FloatArray = NDArray[Any]
 ComplexArray = NDArray[Any]
@@ -87,6 +117,10 @@ class _Cert:
     rho: FloatArray
     ab: float = np.inf  # ||L^H C R_k|| ||R_k B L^-H||, R_k = (j w_k - A)^-1
     s: float = np.inf  # ||R_k||
+    low: ComplexArray | None = None  # L (D = L L^H) and the modal channels in its coordinates
+    left: ComplexArray | None = None  # L^H C v_i (columns)
+    right: ComplexArray | None = None  # u_i^H B L^-H (rows)
+    halves: dict[float, ComplexArray] | None = None  # (target^2 + Gt^2)^-1/2 per target
 
 
 @dataclass
@@ -120,6 +154,7 @@ def guaranteed_peak(
     max_points: int = 4000,
     n_log: int = 60,
     penalty: float = 1e-4,
+    target: float = 0.0,
 ) -> FrequencySearch:
     """``sup_w mu(M(jw))`` for ``M = C (sI - A)^-1 B + D``, guaranteed between the points.
 
@@ -136,6 +171,9 @@ def guaranteed_peak(
         Points of the starting logarithmic grid.
     penalty : float
         Of :func:`~flexdyn.control.robust.mu.mu_upper_bound`: moderate scalings.
+    target : float
+        Prove at least this bound (0: the tolerance's target alone) (a weaker claim than the tightest, with more room
+        between points): the bound proved is the larger of it and the tolerance's target.
 
     Returns
     -------
@@ -171,13 +209,17 @@ def guaranteed_peak(
         li = np.linalg.inv(low)
         mt = low.conj().T @ mw @ li.conj().T
         gt = li @ gg @ li.conj().T
-        rho = np.linalg.norm(low.conj().T @ cv, axis=0) * np.linalg.norm(ub @ li.conj().T, axis=1)
+        left = low.conj().T @ cv
+        right = ub @ li.conj().T
+        rho = np.linalg.norm(left, axis=0) * np.linalg.norm(right, axis=1)
         if not ok:
             rho = np.full_like(rho, np.inf)  # the expansion failed: not this bound
         ab = float(
             np.linalg.norm(low.conj().T @ c @ res, 2) * np.linalg.norm(res @ b @ li.conj().T, 2)
         )
-        return _Cert(beta**2, mt, 0.5 * (gt + gt.conj().T), rho, ab, s_k)
+        if not ok:
+            return _Cert(beta**2, mt, 0.5 * (gt + gt.conj().T), rho, ab, s_k)
+        return _Cert(beta**2, mt, 0.5 * (gt + gt.conj().T), rho, ab, s_k, low, left, right, {})
 
     def robustify(p: _Point) -> None:
         """Add the certificate that proves the current target with the most room:
@@ -223,12 +265,26 @@ def guaranteed_peak(
         s_k = float(np.linalg.norm(res, 2))
         modal = cv @ (ub / (1j * w - lam)[:, None]) + d
         ok = float(np.linalg.norm(modal - mw)) <= 1e-7 * max(1.0, float(np.linalg.norm(mw)))
-        bd = mu_upper_bound(mw, blocks, theta0=theta, penalty=penalty)
+        # with a target known, stop once well under it (room for the neighbourhood)
+        goal = _STOP * target if target > 0 else None
+        bd = mu_upper_bound(mw, blocks, theta0=theta, penalty=penalty, target=goal)
         top = max((q.beta2 for q in pts.values()), default=0.0)
-        if bd.value**2 > 1.2 * top:  # a new peak, or a warm start that went astray: cold too
-            cold = mu_upper_bound(mw, blocks, penalty=penalty, maxiter=400)
+        # a new peak, a warm start that went astray, or a bound near the target: cold too
+        if bd.value**2 > 1.2 * top or (goal is not None and bd.value > goal):
+            cold = mu_upper_bound(mw, blocks, penalty=penalty, maxiter=400, target=goal)
             if cold.value < bd.value:
                 bd = cold
+        if goal is not None and bd.value > goal:  # still near the target: other starts
+            rng = np.random.default_rng(int(1e6 * w) % (2**32))
+            n_th = bd.theta.size
+            for th0, smooth in [(None, False)] + [(rng.normal(0, 1, n_th), False)] * 2:
+                alt = mu_upper_bound(
+                    mw, blocks, penalty=penalty, maxiter=600, target=goal, theta0=th0, smooth=smooth
+                )
+                if alt.value < bd.value:
+                    bd = alt
+                if bd.value <= goal:
+                    break
         certs = []
         d_opt, g_opt = bd.D, bd.G  # the certificate of mw itself (theta is normalised)
         sc = 1.0
@@ -243,12 +299,12 @@ def guaranteed_peak(
                 certs.append(cert)
         return _Point(w, bd.value**2, certs, bd, mw, res, ok)
 
+    target = float(target)
     theta = None
     for w in sorted(set(float(x) for x in start)):
         pts[w] = evaluate(w, theta)
         theta = pts[w].bound.theta
-    target = (1 + tolerance) * np.sqrt(max(p.beta2 for p in pts.values()))
-    target = max(target, 1e-12)
+    target = max(target, (1 + tolerance) * np.sqrt(max(p.beta2 for p in pts.values())), 1e-12)
 
     def _e_max(c: _Cert) -> float:
         """How large ``||E||`` may be with the certificate still proving ``beta*``.
@@ -264,6 +320,81 @@ def guaranteed_peak(
         half = (q / np.sqrt(target**2 + ev**2)) @ q.conj().T
         f = float(np.linalg.norm((c.mt - 1j * c.gt) @ half, 2))
         return max(0.0, target * (1.0 - f))
+
+    def _half(c: _Cert) -> ComplexArray:
+        assert c.halves is not None
+        key = float(target)
+        if key not in c.halves:
+            ev, q = np.linalg.eigh(c.gt)
+            c.halves.clear()
+            c.halves[key] = (q / np.sqrt(target**2 + ev**2)) @ q.conj().T
+        return c.halves[key]
+
+    def convex(p0: _Point, p1: _Point) -> bool:
+        """One certificate of either end proves the target on all of ``[p0.w, p1.w]``
+        by the convex hull of :mod:`.cover` (no Lipschitz bound)."""
+        for p in (p0, p1):
+            for c in p.certs:
+                if c.low is None or c.left is None or c.right is None or c.beta2 >= target**2:
+                    continue
+                low = c.low
+                li = np.linalg.inv(low)
+
+                def scaled(m: ComplexArray, low: ComplexArray = low, li: ComplexArray = li) -> Any:
+                    return low.conj().T @ m @ li.conj().T
+
+                if covers_interval(
+                    lam,
+                    c.left,
+                    c.right,
+                    c.rho,
+                    scaled(p0.mw),
+                    scaled(p1.mw),
+                    p0.w,
+                    p1.w,
+                    c.gt,
+                    _half(c),
+                    target,
+                ):
+                    stats["convex"] += 1
+                    return True
+        return False
+
+    rho0 = np.linalg.norm(cv, axis=0) * np.linalg.norm(ub, axis=1)
+
+    def joint(p0: _Point, p1: _Point) -> bool:
+        """Scalings found for the interval's hull itself (:func:`.cover.interval_scalings`),
+        then checked by :func:`.cover.covers_interval`."""
+        if not (p0.ok and p1.ok):
+            return False
+        near = near_poles(lam, rho0, p0.w, p1.w, target)
+        verts = vertices(lam, cv, ub, p0.mw, p1.mw, p0.w, p1.w, near)
+        if verts is None or verts.shape[0] > _MAX_VERTICES:
+            return False
+        sc = interval_scalings(verts, blocks, p0.bound.theta, target)
+        if sc is None:
+            return False
+        cert = make_cert(p0.mw, p0.res, float(np.linalg.norm(p0.res, 2)), True, *sc)
+        if cert is None or cert.low is None or cert.left is None or cert.right is None:
+            return False
+        li = np.linalg.inv(cert.low)
+        ends = [cert.low.conj().T @ q.mw @ li.conj().T for q in (p0, p1)]
+        ok = covers_interval(
+            lam,
+            cert.left,
+            cert.right,
+            cert.rho,
+            ends[0],
+            ends[1],
+            p0.w,
+            p1.w,
+            cert.gt,
+            _half(cert),
+            target,
+            near=near,
+        )
+        stats["joint"] += int(ok)
+        return ok
 
     def reach(p: _Point, toward: float) -> float:
         """How far from ``p.w`` toward ``toward`` a certificate of ``p`` holds with the target."""
@@ -297,6 +428,7 @@ def guaranteed_peak(
             lo_h, hi_h = (mid, hi_h) if growth(mid) <= e_max else (lo_h, mid)
         return max(lo_h, h_res)
 
+    stats = {"convex": 0, "joint": 0}
     guaranteed = True
     uncovered: list[tuple[float, float]] = []
     grid = sorted(pts)
@@ -304,12 +436,15 @@ def guaranteed_peak(
     while k < len(grid) - 1:
         w0, w1 = grid[k], grid[k + 1]
         p0, p1 = pts[w0], pts[w1]
-        if reach(p0, w1) + reach(p1, w0) >= w1 - w0:
+        if reach(p0, w1) + reach(p1, w0) >= w1 - w0 or (p0.ok and p1.ok and convex(p0, p1)):
             k += 1
             continue
         robustify(p0)
         robustify(p1)
-        if reach(p0, w1) + reach(p1, w0) >= w1 - w0:
+        if reach(p0, w1) + reach(p1, w0) >= w1 - w0 or (p0.ok and p1.ok and convex(p0, p1)):
+            k += 1
+            continue
+        if joint(p0, p1):
             k += 1
             continue
         if len(pts) >= max_points or w1 - w0 <= 1e-12 * max(1.0, w1):
@@ -321,7 +456,7 @@ def guaranteed_peak(
         pts[wm] = evaluate(wm, p0.bound.theta)
         grid.insert(k + 1, wm)
         if pts[wm].beta2 > (target / (1 + tolerance)) ** 2:  # a higher peak: raise the target
-            target = (1 + tolerance) * np.sqrt(pts[wm].beta2)
+            target = max(target, (1 + tolerance) * np.sqrt(pts[wm].beta2))
     # the tail [w_max, inf)
     w_end = grid[-1]
     tail_ok = False
@@ -347,8 +482,10 @@ def guaranteed_peak(
     om = np.array(sorted(pts))
     mu = np.array([np.sqrt(max(0.0, pts[w].beta2)) for w in om])
     how = (
-        f"{om.size} frequencies (0 to {om[-1]:.3g} rad/s): a D-G certificate at each, extended "
-        f"between them by the modal bound of M's change; every interval and the tail covered"
+        f"{om.size} frequencies (0 to {om[-1]:.3g} rad/s): a D-G certificate at each; "
+        f"{om.size - 1} intervals covered, {stats['convex']} by the convex hull of M near "
+        f"the lightly damped poles ({stats['joint']} of them with the hull's own scalings), "
+        "the rest by the modal bound of M's change; the tail covered"
         if guaranteed
         else f"{om.size} frequencies: NOT every interval covered (max_points or the modal "
         "expansion failed); the bound holds at the points only"

@@ -199,6 +199,34 @@ def _directions(lft: LoopLFT, hint: FloatArray | None, seed: int) -> list[FloatA
     return [u / np.max(np.abs(u)) for u in out if np.max(np.abs(u)) > 0]
 
 
+def _destabilise(
+    lft: LoopLFT,
+    hint: FloatArray | None,
+    t_max: float,
+    seed: int,
+    start: tuple[float, FloatArray | None] = (float("inf"), None),
+) -> tuple[float, FloatArray | None]:
+    """The smallest first crossing found along directions, then Nelder-Mead on the direction."""
+    best_t, best_u = start
+    for u in _directions(lft, hint, seed):
+        t = _first_crossing(lft, u, min(t_max, best_t))
+        if t < best_t:
+            best_t, best_u = t, u
+    if best_u is not None and np.isfinite(best_t) and len(lft.params) > 1:
+        from scipy.optimize import minimize
+
+        top = best_t
+
+        def first(u: FloatArray) -> float:  # the first crossing along u, |u|_inf = 1
+            un = u / max(np.max(np.abs(u)), 1e-12)
+            return _first_crossing(lft, un, 1.2 * top)
+
+        res = minimize(first, best_u, method="Nelder-Mead", options={"maxfev": 80})
+        if res.fun < best_t:
+            best_t, best_u = float(res.fun), res.x / np.max(np.abs(res.x))
+    return best_t, best_u
+
+
 def robust_margin(
     vehicle: LaunchVehicle,
     point: FrozenPoint,
@@ -209,6 +237,8 @@ def robust_margin(
     max_points: int = 300,
     worst_case: bool = True,
     seed: int = 0,
+    gap: float = 0.04,
+    penalty: float = 0.0,
 ) -> RobustMargin:
     """The robust stability margin at ``point`` over the box ``specs`` (module docstring).
 
@@ -232,6 +262,11 @@ def robust_margin(
     seed : int
         Seed of the random points of the LFT's check against direct substitution and of
         the lower bound's random starts.
+    gap : float
+        The certificate need only prove ``mu <= (1 + gap) / k*``, ``k*`` a destabilising
+        scaling found first (0: the tightest bound the search can prove).
+    penalty : float
+        Of the pointwise D-G bounds (:func:`~flexdyn.control.robust.mu.mu_upper_bound`).
 
     Returns
     -------
@@ -244,7 +279,22 @@ def robust_margin(
     lft = build_lft(vehicle, point, params)
     mismatch = lft_check(lft, vehicle, point, samples=2, seed=seed)
     a, b, c, d, blocks = regularised(lft, regularization)
-    search = guaranteed_peak(a, b, c, d, blocks, tolerance=tolerance, max_points=max_points)
+    # a destabilising point first (directions only): the bound to prove need only be
+    # (1 + gap) / that point's scaling, which leaves room between frequency points
+    cap0 = min(p.max_scale() for p in params)
+    start = _destabilise(lft, None, min(cap0 * 0.999, 12.0), seed)
+    floor = (1 + gap) / start[0] if gap > 0 and np.isfinite(start[0]) else 0.0
+    search = guaranteed_peak(
+        a,
+        b,
+        c,
+        d,
+        blocks,
+        tolerance=tolerance,
+        max_points=max_points,
+        penalty=penalty,
+        target=floor,
+    )
     cap = min(p.max_scale() for p in params)
     lower = min(1.0 / search.bound, cap) if search.bound > 0 else cap
     capped = bool(cap <= lower)
@@ -258,21 +308,7 @@ def robust_margin(
     # far enough past the certified lower bound that a loose bound does not hide the
     # crossing (the scan is cheap: eigenvalues of the LFT's closed loop)
     t_max = min(cap * 0.999, max(4.0 / max(search.bound, 1e-12), 8.0), 1e6)
-    best_t, best_u = float("inf"), None
-    for u in _directions(lft, hint, seed):
-        t = _first_crossing(lft, u, min(t_max, best_t))
-        if t < best_t:
-            best_t, best_u = t, u
-    if best_u is not None and np.isfinite(best_t) and len(params) > 1:
-        from scipy.optimize import minimize
-
-        def first(u: FloatArray) -> float:  # the first crossing along u, |u|_inf = 1
-            un = u / max(np.max(np.abs(u)), 1e-12)
-            return _first_crossing(lft, un, 1.2 * best_t)
-
-        res = minimize(first, best_u, method="Nelder-Mead", options={"maxfev": 80})
-        if res.fun < best_t:
-            best_t, best_u = float(res.fun), res.x / np.max(np.abs(res.x))
+    best_t, best_u = _destabilise(lft, hint, t_max, seed, start)
     verification: dict[str, float] = {}
     verified = False
     destab: dict[str, float] = {}
