@@ -1,9 +1,11 @@
 """Time to the certified robust margin against a brute-force eigenvalue grid and Monte Carlo,
 all three run in full, side by side in one process (nothing extrapolated).
 
-The job (issue 28, item 7): the robust stability margin of the embedded ``booster_flight``
-at 80 s over two uncertain parameters (``flight.attitude_gain`` +-30 %,
-``flight.normal_force`` +-10 %).
+The jobs (issue 28, item 7): the robust stability margin of the embedded ``booster_flight``
+at 80 s over two uncertain parameters: ``flight.attitude_gain`` +-30 % with
+``flight.normal_force`` +-10 %, and with the first bending frequency ``flight.frequencies[1]``
++-5 % (a 0.7 %-damped mode's frequency in the box: the certificate between frequency points
+is the convex hull of ``control/robust/cover.py``).
 
 - flexdyn: :func:`flexdyn.control.robust.robust_margin` -- the D-G bound with the frequency
   guarantee (certified lower bound), the destabilising point verified by eigenvalues (upper);
@@ -45,10 +47,23 @@ def _timed(fn):  # type: ignore[no-untyped-def]
     return out, time.perf_counter() - t0, time.process_time() - c0
 
 
+JOBS = {
+    "gain and normal force": ("flight.normal_force", 10.0),
+    "gain and bending-1 frequency": ("flight.frequencies[1]", 5.0),
+}
+
+
 def main(argv: list[str] | None = None) -> list[Row]:
+    rows: list[Row] = []
+    for name, (key, pct) in JOBS.items():
+        print(f"  {name}:")
+        rows += _job(name, [UncertainSpec("flight.attitude_gain", 30), UncertainSpec(key, pct)])
+    return rows
+
+
+def _job(name: str, specs: list[UncertainSpec]) -> list[Row]:
     v = load_vehicle(embedded_path("booster_flight")).launch
     pt = frozen_points(v.schedule, [80.0])[0]
-    specs = [UncertainSpec("flight.attitude_gain", 30), UncertainSpec("flight.normal_force", 10)]
     w = v.weights(pt)
     load = os.getloadavg()[0]
 
@@ -102,7 +117,7 @@ def main(argv: list[str] | None = None) -> list[Row]:
         f"  Monte Carlo: {n_mc} samples in the certified box (95 % confidence that the unstable "
         f"fraction is < {100 * P_MC:g} %), {bad} unstable: {wall_mc:.2f} s wall, {cpu_mc:.2f} s CPU"
     )
-    job = "robust margin, 2 parameters (CPU)"
+    job = f"robust margin, {name} (CPU)"
     return [
         Row(
             job,

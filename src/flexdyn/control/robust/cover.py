@@ -60,7 +60,27 @@ _DEBUG = bool(
 def arc_polygon(p: complex, w0: float, w1: float, piece: float = _PIECE) -> ComplexArray | None:
     """Vertices of a polygon holding ``{1 / (jw - p) : w0 <= w <= w1}`` (module docstring).
 
-    None when the arc is too long to cover with pieces below ``pi / 2`` (``p`` on the axis).
+    Parameters
+    ----------
+    p : complex
+        A pole, rad/s, in the open left half-plane.
+    w0, w1 : float
+        The interval of frequencies, rad/s.
+    piece : float
+        The largest arc angle of one polygon piece, rad.
+
+    Returns
+    -------
+    ndarray of complex or None
+        The arc's points at the pieces' ends, then the tangents' intersections (s/rad); None
+        when ``p`` is not in the open left half-plane.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> poly = arc_polygon(-0.01 + 1j, 0.99, 1.01)  # the circle: centre 50, radius 50
+    >>> bool(np.all(np.abs(poly - 50) >= 50 * (1 - 1e-12)))
+    True
     """
     a = -float(np.real(p))
     if a <= 0:
@@ -81,7 +101,25 @@ def arc_polygon(p: complex, w0: float, w1: float, piece: float = _PIECE) -> Comp
 def near_poles(
     lam: ComplexArray, rho: FloatArray, w0: float, w1: float, target: float, n_near: int = 2
 ) -> list[int]:
-    """The ``n_near`` poles of largest chord remainder on ``[w0, w1]`` (not negligible ones)."""
+    """The ``n_near`` poles of largest chord remainder on ``[w0, w1]`` (not negligible ones).
+
+    Parameters
+    ----------
+    lam : ndarray of complex
+        The poles, rad/s.
+    rho : ndarray
+        ``||R_i||`` (in the coordinates used), s/rad times the residue's units.
+    w0, w1 : float
+        The interval, rad/s.
+    target : float
+        The bound to prove (remainders below ``1e-6`` of it are not worth a polygon).
+    n_near : int
+        At most this many.
+
+    Returns
+    -------
+    list of int
+    """
     dl = w1 - w0
     dist = np.hypot(lam.real, lam.imag - np.clip(lam.imag, w0, w1))
     contrib = rho * dl * dl / (4 * np.maximum(dist, 1e-300) ** 3)
@@ -98,7 +136,25 @@ def vertices(
     w1: float,
     near: list[int],
 ) -> ComplexArray | None:
-    """The hull's vertices (module docstring), shape (k, nw, nw); None if an arc is too long."""
+    """The hull's vertices (module docstring); None if an arc cannot be covered.
+
+    Parameters
+    ----------
+    lam : ndarray of complex
+        The poles, rad/s.
+    left, right : ndarray of complex
+        The residues' factors (``R_i = outer(left[:, i], right[i])``).
+    m0, m1 : ndarray of complex
+        ``M`` at the ends (same coordinates), computed directly.
+    w0, w1 : float
+        The interval, rad/s.
+    near : list of int
+        The poles kept exactly.
+
+    Returns
+    -------
+    ndarray of complex, shape (k, nw, nw), or None
+    """
     polys: list[ComplexArray] = []
     for i in near:
         poly = arc_polygon(complex(lam[i]), w0, w1)
@@ -199,7 +255,24 @@ def interval_scalings(
     vertices of the D-G eigenvalue of :mod:`.mu` (each vertex's analytic gradient).
 
     Any ``(D, G)`` is checked afterwards by :func:`covers_interval`; this only searches.
-    Returns ``(D, G)`` for the unnormalised vertices, or None when the search failed.
+
+    Parameters
+    ----------
+    verts : ndarray of complex, shape (k, nw, nw)
+        The hull's vertices (dimensionless).
+    blocks : sequence of Block
+        The uncertainty's structure.
+    theta0 : ndarray, optional
+        Scalings to start from (a point's ``MuBound.theta``).
+    target : float
+        The bound to prove; the search stops at 0.95 of it.
+    maxiter : int
+        BFGS iterations at most.
+
+    Returns
+    -------
+    tuple of ndarray or None
+        ``(D, G)`` for the unnormalised vertices, or None when the search failed.
     """
     from scipy.optimize import minimize
 
