@@ -9,11 +9,11 @@ exactly when (complete the square in the D-G inequality of :mod:`.mu`)::
 ``g`` is the norm of an affine function of ``M``, hence **convex in M** (Boyd &
 Vandenberghe, *Convex Optimization*, 2004, sec. 3.1-3.2). So if ``M(jw)`` stays, for every
 ``w`` of an interval, within the convex hull of finitely many matrices ``V_v`` plus a
-remainder ``||E_t|| <= e`` (in the scaled coordinates), then::
+remainder ``E`` with ``||Et H|| <= e`` (``Et`` in the scaled coordinates), then::
 
-    g(M(jw)) <= max_v g(V_v) + e / b      (||H|| <= 1 / b),
+    g(M(jw)) <= max_v g(V_v) + e,
 
-and ``max_v g(V_v) + e / b <= 1`` proves ``mu(M(jw)) <= b`` on the whole interval.
+and ``max_v g(V_v) + e <= 1`` proves ``mu(M(jw)) <= b`` on the whole interval.
 
 The hull comes from the modal expansion ``M(s) = D + sum_i R_i u_i(s)``, ``u_i = 1 / (s -
 p_i)``, ``R_i`` rank one. On ``[w0, w1]`` (``Delta = w1 - w0``):
@@ -26,8 +26,10 @@ p_i)``, ``R_i`` rank one. On ``[w0, w1]`` (``Delta = w1 - w0``):
 * the rest of ``M`` (the direct ``M(jw0)``, ``M(jw1)`` minus the near terms) is the chord
   between the ends plus, per far pole, the interpolation remainder (Peano kernel, valid for
   complex functions): ``|u_i - chord| <= Delta^2 / 8 max |u_i''| = Delta^2 / (4 d_i^3)``,
-  ``d_i`` the distance from ``p_i`` to the segment ``j [w0, w1]``, so
-  ``e = sum_far ||L^H R_i L^-H|| Delta^2 / (4 d_i^3)``.
+  ``d_i`` the distance from ``p_i`` to the segment ``j [w0, w1]``, so with
+  ``L^H R_i L^-H = l_i r_i`` (a column times a row)
+  ``e = sum_far ||l_i|| ||r_i H|| Delta^2 / (4 d_i^3)`` (``H`` is small where ``Gt`` is
+  large, which keeps ``e`` small next to a resonance).
 
 The vertices are the products of the chord's two ends and the near poles' polygons (affine
 in each, so the curve lies in their hull). Unlike a Lipschitz bound ``||M(w) - M(w_k)||``
