@@ -8,7 +8,11 @@ bracketed:
   the real parameters regularised by a complex part ``eps`` of each (the matrix
   ``[[M, M], [eps M, eps M]]`` with the structure ``diag(Delta_real, Delta_complex)``:
   every real perturbation is one of these, so the bound is valid, and it is continuous
-  in frequency, which real mu is not); capped where a parameter leaves its model's range;
+  in frequency, which real mu is not); capped where a parameter leaves its model's range.
+  The bound proved is at least ``(1 + gap) / k*``, ``k*`` the first destabilising scaling
+  found (directions only, before the search): a weaker claim with room between frequency
+  points, within ``gap`` of ``k*``; the search's ``guaranteed`` says whether it holds
+  between every frequency point (the lightly damped poles by the convex hull of :mod:`.cover`);
 * **upper bound**: a destabilising ``d*``, found along directions in parameter space (the
   frequency-domain lower bound of :mod:`.mu` at the peak, the box's vertices and axes)
   by the first crossing of the LFT's closed-loop eigenvalues, and then **verified** on the
