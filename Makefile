@@ -12,19 +12,34 @@ comma  := ,
 LOCK   := requirements/lock.txt
 PIP    := pip==26.3.1
 EXTRAS := test,distributed,nastran,bench,frames,lock
+TEST_EXTRAS := test,distributed,nastran
 
 .PHONY: demo test lint typecheck pytest browser docs bench fuzz slow lock clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet '$(PIP)'
+
+# The installer: uv, the version the lock pins (its `lock` extra), fetched from PyPI into the
+# venv by the venv's own pip. It installs exactly what pip would from the same constraints
+# (the lock), about ten times faster on a fresh machine (parallel downloads, no byte
+# compilation up front: a module is compiled when first imported). uv reads no pip.conf: where
+# only pip can reach the packages (a mirror configured for pip alone), or with INSTALLER=pip,
+# pip installs instead, from the same lock.
+INSTALLER ?= uv
+UV_PIN    := $(firstword $(shell grep -m1 '^uv==' $(LOCK)))
+define install
+@if [ "$(INSTALLER)" = uv ] && $(PY) -m pip install --quiet '$(UV_PIN)' \
+   && $(VENV)/bin/uv pip install --quiet --python $(PY) -c $(LOCK) '$(PIP)' $(1); then :; \
+ else [ "$(INSTALLER)" = pip ] || echo "note: uv could not install; installing with pip"; \
+   $(PY) -m pip install --quiet '$(PIP)' && $(PY) -m pip install --quiet -c $(LOCK) $(1); fi
+endef
 
 $(VENV)/.installed: $(PY) pyproject.toml $(LOCK)
-	$(PY) -m pip install --quiet -c $(LOCK) -e .
+	$(call install,-e .)
 	touch $@
 
 $(VENV)/.installed-test: $(PY) pyproject.toml $(LOCK)
-	$(PY) -m pip install --quiet -c $(LOCK) -e '.[test,distributed,nastran]'
+	$(call install,-e '.[$(TEST_EXTRAS)]')
 	touch $@ $(VENV)/.installed
 
 # The main job: the HTML report of every analysis on the embedded reference vehicles.
@@ -85,7 +100,7 @@ fuzz: $(VENV)/.installed-test
 	FLEXDYN_EXAMPLES=$${FLEXDYN_EXAMPLES:-150} $(VENV)/bin/pytest -m fuzz
 
 $(VENV)/.installed-bench: $(VENV)/.installed-test
-	$(PY) -m pip install --quiet -c $(LOCK) -e '.[test,distributed,nastran,bench]'
+	$(call install,-e '.[$(TEST_EXTRAS)$(comma)bench]')
 	touch $@
 
 # Side-by-side timings against the fairest peers (cxroots and mpmath from the bench extra;
@@ -99,7 +114,7 @@ bench: $(VENV)/.installed-bench
 # 3.11 on (--universal), in seconds, into one constraints file that plain pip installs from.
 # uv itself comes pinned from the lock's own `lock` extra. Run `make test` afterwards.
 lock: $(PY)
-	$(PY) -m pip install --quiet -c $(LOCK) -e '.[lock]'
+	$(call install,-e '.[lock]')
 	$(VENV)/bin/uv pip compile pyproject.toml $(foreach e,$(subst $(comma), ,$(EXTRAS)),--extra $(e)) \
 	  --universal --python-version 3.11 --upgrade --no-header --annotation-style line -o $(LOCK)
 	rm -f $(VENV)/.installed $(VENV)/.installed-test $(VENV)/.installed-bench

@@ -88,12 +88,14 @@ def symbolic_matrices(p: dict[str, float], n_modes: int, n_tanks: int) -> dict[s
             s = sp.Symbol(f"{name}_{order}")
             sym[(name, order)] = s
             sub[f.diff(t, order) if order else f] = s
-    lin = [e.subs(sub) for e in eqs]
+    # xreplace, not subs: the same exact swap of each node (a derivative before its function),
+    # without subs' pattern matching (half the derivation's time)
+    lin = [e.xreplace(sub) for e in eqs]
     zero = {s: 0 for s in sym.values()}
 
     def jac(order, of):
         return np.array(
-            [[float(sp.diff(e, sym[(nm, order)]).subs(zero)) for nm in of] for e in lin],
+            [[float(sp.diff(e, sym[(nm, order)]).xreplace(zero)) for nm in of] for e in lin],
             dtype=float,
         )
 

@@ -102,16 +102,17 @@ def test_a_modal_appendage_has_its_state_space_modes_residues_and_effective_mass
 
 
 def test_effective_masses_of_exact_ports_rebuild_the_dynamic_mass(sc_modes):
-    asm = sc_modes[0]
-    more = assembly_modes(asm, 120, kind="constrained")
+    asm, _, more = sc_modes  # the 30 constrained modes the FE model checks
     sigma = 0.3 * more.omega_rad_s[0]  # real s: the partial fractions converge fast
     total = asm.dynamic_mass(sigma).real
     m_inf = asm.rigid_mass - more.residues.sum(axis=0)
     rebuilt = m_inf + np.einsum(
         "kij,k->ij", more.residues, more.omega_rad_s**2 / (sigma**2 + more.omega_rad_s**2)
     )
-    # the modes not kept would add at most (sigma / w_121)^2 of what remains
-    np.testing.assert_allclose(rebuilt, total, atol=1e-5 * np.abs(total).max())
+    # the modes not kept add about (sigma / w_31)^2 of what remains: 1e-8 of the total here,
+    # against 4e-2 for the modes' whole share (rigid_mass - total)
+    np.testing.assert_allclose(rebuilt, total, atol=1e-7 * np.abs(total).max())
+    assert np.abs(asm.rigid_mass - total).max() > 1e-2 * np.abs(total).max()
     # every kept mode takes a positive share, and the shares never exceed the total
     diag = more.effective_mass
     assert np.all(diag >= -1e-12 * diag.max()) and np.all(more.effective_mass_residual > -1e-9)
