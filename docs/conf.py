@@ -214,7 +214,9 @@ def _start_console_blocks() -> None:
     vehicle.write_text(text.replace('delay = "0.01 s"', 'delay = "0.01 s"\nblend = false'))
     table = embedded_path("booster_flight").parent / "booster_t80_modes.csv"
     (vehicle.parent / table.name).write_text(table.read_text())
-    robust_flight = ["robust", "--blend", "both", "--times", "60", "80", "100"]
+    # two frozen times, each blended and with the first gyro alone: about 23 s of CPU each
+    # (60, 80 and 100 s were 6 runs, about 90 s quiet; 80 s reads as 60 s does)
+    robust_flight = ["robust", "--blend", "both", "--times", "60", "100"]
     robust_flight += ["--uncertain", "flight.attitude_gain=30%", "flight.normal_force=10%"]
     robust_flight += ["--max-points", "200", "--no-worst-case"]
     robust_hermes = ["robust", "hermes", "--inner-gain", "11.06"]

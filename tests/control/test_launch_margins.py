@@ -17,6 +17,15 @@ from flexdyn.control.launch.plant import LaunchPlant
 control = pytest.importorskip("control")
 
 
+def zoomed(f, lo, hi, pick, n=4001):
+    """A brute-force sweep in two levels: ``n`` points on [lo, hi], then ``n`` more across
+    two coarse steps around each index ``pick`` chooses from the coarse values (as fine as a
+    single sweep of n^2 / 4 points there, for 2n evaluations of ``f``)."""
+    w = np.linspace(lo, hi, n)
+    h = w[1] - w[0]
+    return [np.linspace(w[i] - h, w[i] + h, n) for i in pick(f(w))]
+
+
 def booster_loop(a=(0.002, -0.003), filter=None, gain=1.0):
     params = load_vehicle("booster").autopilot
     plant, sensor = LaunchPlant.from_pitch_loop(params, a)
@@ -69,7 +78,8 @@ def test_small_slope_errors_leave_the_modes_gain_stabilised():
     v = assess_stability(loop, modes)
     assert [m.stabilisation for m in v.modes] == ["gain", "gain"]
     for m in v.modes:  # the peak against a brute-force sweep of the band
-        w = np.linspace(0.75 * m.frequency_rad_s, 1.25 * m.frequency_rad_s, 200_001)
+        band = 0.75 * m.frequency_rad_s, 1.25 * m.frequency_rad_s
+        (w,) = zoomed(loop.response, *band, lambda lw: [np.argmax(np.abs(lw))])
         brute = -20 * np.log10(np.abs(loop.response(w)).max())
         assert m.margin == pytest.approx(brute, abs=1e-6)
     # a_1 = 0.002 leaves bending 1 only 4.4 dB below 0 dB: short of the 6 dB asked
@@ -82,14 +92,19 @@ def test_a_mode_that_reaches_0_db_is_judged_by_its_phase():
     v = assess_stability(loop, modes)
     first = v.modes[0]
     assert first.stabilisation == "phase"
+
+    def crossings(lw):
+        return np.flatnonzero(np.diff(np.sign(np.abs(lw) - 1.0)))
+
     # its resonance reaches +37 dB and crosses 0 dB at 3.6 and 7.1 rad/s, outside the
     # +-25 % band: a brute-force sweep between the rigid crossover and bending 2
-    w = np.linspace(2.0, 9.0, 400_001)
-    lw = loop.response(w)
-    cross = np.flatnonzero(np.diff(np.sign(np.abs(lw) - 1.0)))
-    assert cross.size >= 1
-    brute = np.abs(np.rad2deg(np.angle(-lw[cross]))).min()
-    assert first.margin == pytest.approx(brute, abs=0.01)
+    phases = []
+    for w in zoomed(loop.response, 2.0, 9.0, crossings):
+        lw = loop.response(w)
+        phases += list(np.abs(np.rad2deg(np.angle(-lw[crossings(lw)]))))
+    assert len(phases) >= 1
+    brute = min(phases)
+    assert first.margin == pytest.approx(brute, abs=1e-4)  # the zoomed sweep: 1e-6
     d = v.to_dict()
     assert d["modes"][0]["stabilisation"] == "phase" and "margin_deg" in d["modes"][0]
     assert d["modes"][1]["stabilisation"] == "gain" and "margin_db" in d["modes"][1]

@@ -191,7 +191,8 @@ def random_point(rng: np.random.Generator, n_modes: int = 2, n_tanks: int = 2):
     return point, p
 
 
-@pytest.mark.parametrize("seed", [1, 2])
+# the second random point: a second derivation (a few s of CPU), in make slow
+@pytest.mark.parametrize("seed", [1, pytest.param(2, marks=pytest.mark.slow)])
 def test_equations_equal_an_independent_lagrange_derivation(seed):
     point, p = random_point(np.random.default_rng(seed))
     ours = LaunchPlant(point).second_order
@@ -209,7 +210,8 @@ def test_equations_equal_an_independent_lagrange_derivation(seed):
     assert np.all(theirs["b1"] == 0)
 
 
-@pytest.mark.parametrize("seed", [1, 2])
+# the second random point: a second derivation (a few s of CPU), in make slow
+@pytest.mark.parametrize("seed", [1, pytest.param(2, marks=pytest.mark.slow)])
 def test_mode_identification_equals_the_second_derivation_solved_apart(seed):
     """The coupled modes from the symbolic equations by QZ (no inverse of M), each named by the
     flexible coordinate holding most of its kinetic energy (M_ii |q_i|^2)."""
