@@ -113,7 +113,7 @@ def test_a_vehicle_file_on_a_nastran_run_drives_every_analysis(capsys, tmp_path)
         code, out, err = run(capsys, argv[0], vehicle, *argv[1:], "--json")
         assert code == 0, (argv, err)
         json.loads(out)
-    code, _, err = run(capsys, "report", vehicle, "--out", tmp_path / "report")
+    code, _, err = run(capsys, "report", vehicle, "--out", tmp_path / "report", "--workers", "1")
     assert code == 0, err
     assert any((tmp_path / "report").rglob("*.html"))
     autopilot = embedded_path("booster").read_text().split("[autopilot]", 1)[1]

@@ -202,7 +202,9 @@ def test_vehicle_names_cannot_escape_out(capsys, tmp_path, name):
 def test_two_vehicles_with_one_name_keep_both_pages(capsys, tmp_path):
     a = _vehicle(tmp_path, "same", "a.toml")
     b = _vehicle(tmp_path, "same", "b.toml")
-    code, out, err = run(capsys, "report", str(a), str(b), "--out", str(tmp_path / "rep"), "--json")
+    # in this process (--workers 1): the pages' names, not the pool, are what is checked here
+    argv = ["report", str(a), str(b), "--out", str(tmp_path / "rep"), "--json", "--workers", "1"]
+    code, out, err = run(capsys, *argv)
     assert code == 0, err
     files = [p["file"] for p in json.loads(out)["pages"]]
     assert files == ["same.html", "same-2.html"]
