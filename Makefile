@@ -21,15 +21,16 @@ $(PY):
 
 # The installer: uv, the version the lock pins (its `lock` extra), fetched from PyPI into the
 # venv by the venv's own pip. It installs exactly what pip would from the same constraints
-# (the lock), about ten times faster on a fresh machine (parallel downloads, no byte
-# compilation up front: a module is compiled when first imported). uv reads no pip.conf: where
+# (the lock; the editable build's setuptools from it too, -b), about ten times faster on a fresh
+# machine (parallel downloads, no byte compilation up front: a module is compiled when first
+# imported). uv reads no pip.conf: where
 # only pip can reach the packages (a mirror configured for pip alone), or with INSTALLER=pip,
 # pip installs instead, from the same lock.
 INSTALLER ?= uv
 UV_PIN    := $(firstword $(shell grep -m1 '^uv==' $(LOCK)))
 define install
 @if [ "$(INSTALLER)" = uv ] && $(PY) -m pip install --quiet '$(UV_PIN)' \
-   && $(VENV)/bin/uv pip install --quiet --python $(PY) -c $(LOCK) '$(PIP)' $(1); then :; \
+   && $(VENV)/bin/uv pip install --quiet --python $(PY) -c $(LOCK) -b $(LOCK) '$(PIP)' $(1); then :; \
  else [ "$(INSTALLER)" = pip ] || echo "note: uv could not install; installing with pip"; \
    $(PY) -m pip install --quiet '$(PIP)' && $(PY) -m pip install --quiet -c $(LOCK) $(1); fi
 endef
