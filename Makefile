@@ -23,9 +23,8 @@ $(PY):
 # venv by the venv's own pip. It installs exactly what pip would from the same constraints
 # (the lock; the editable build's setuptools from it too, -b), about ten times faster on a fresh
 # machine (parallel downloads, no byte compilation up front: a module is compiled when first
-# imported). uv reads no pip.conf: where
-# only pip can reach the packages (a mirror configured for pip alone), or with INSTALLER=pip,
-# pip installs instead, from the same lock.
+# imported). uv reads no pip.conf: where only pip can reach the packages (a mirror configured
+# for pip alone), or with INSTALLER=pip, pip installs instead, from the same lock.
 INSTALLER ?= uv
 UV_PIN    := $(firstword $(shell grep -m1 '^uv==' $(LOCK)))
 define install
