@@ -142,7 +142,7 @@ def test_flutter_onset_gain_against_the_fe_model(craft):
     sc, acc = craft
     ms = ModifiedSpacecraft(sc, acc, FeedbackLaw())
     lo, hi = 210.0, 225.0
-    for _ in range(30):
+    for _ in range(16):  # 15 / 2^16 = 2.3e-4 kg m wide, inside the 1e-3 asked (30 took 2x)
         mid = 0.5 * (lo + hi)
         tr = track_modes(ms, [mid], n_modes=2)
         lo, hi = (mid, hi) if np.all(tr.status[0] == "neutral") else (lo, mid)
