@@ -2,6 +2,13 @@
 # Both create .venv when it is missing and install what they need into it.
 
 PYTHON ?= python3
+# The suite's Python processes (the pytest workers, the CLI runs in subprocesses, the report's
+# workers, the docs build and its console blocks) share the bytecode the first of them writes:
+# with PYTHONDONTWRITEBYTECODE set by the caller, each would compile numpy, scipy, matplotlib,
+# python-control, sympy and flexdyn from source again (about 6 s of CPU per process; the
+# imports of flexdyn's report take 9 s of CPU without bytecode, 2.7 s with it). A stale .pyc is
+# never used: Python checks each against its source.
+unexport PYTHONDONTWRITEBYTECODE
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 OUT    ?= report
