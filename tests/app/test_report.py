@@ -18,7 +18,7 @@ from flexdyn.exceptions import InputError
 def built(tmp_path_factory):
     """One report of the embedded vehicles, shared by the read-only tests."""
     out = tmp_path_factory.mktemp("report") / "rep"
-    return out, write_report(None, out)
+    return out, write_report(None, out, workers=1)  # the pool is tested apart (workers 1 vs 2)
 
 
 def test_report_writes_index_and_pages(built):

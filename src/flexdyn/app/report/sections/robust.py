@@ -7,6 +7,7 @@ few seconds: ``flexdyn robust`` runs any other set.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import partial
 from typing import Any
 
@@ -15,8 +16,6 @@ from flexdyn.app.html import figure, note, table, unstable
 from flexdyn.app.plots.figures import to_svg
 from flexdyn.app.plots.robust import mu_plot
 from flexdyn.app.vehicle.load import Vehicle
-from flexdyn.control.launch.schedule import frozen_points
-from flexdyn.control.robust import RobustMargin, RobustReport
 from flexdyn.exceptions import InputError
 
 __all__ = [
@@ -47,19 +46,22 @@ def robust_parts(v: Vehicle) -> list[Any]:
     as :func:`flexdyn.robust_across_flight` computes them one after the other."""
     if v.launch is None:
         raise InputError(f"{v.path}: the vehicle has no [flight] table")
-    return [partial(robust_at, k) for k in range(len(frozen_points(v.launch.schedule)))]
+    return [partial(robust_at, k) for k in range(len(v.launch.schedule.matched[0]))]
 
 
-def robust_at(k: int, v: Vehicle) -> RobustMargin:
-    """The margin at the schedule's ``k``-th frozen time (the section's options)."""
+def robust_at(k: int, v: Vehicle) -> Any:
+    """The margin (a ``RobustMargin``) at the schedule's ``k``-th frozen time (its own
+    MAC-matched point, as :func:`flexdyn.robust_across_flight` takes them)."""
     assert v.launch is not None
-    return robust_margin(v.launch, frozen_points(v.launch.schedule)[k], SPECS, **OPTIONS)
+    return robust_margin(v.launch, v.launch.schedule.matched[0][k], SPECS, **OPTIONS)
 
 
-def robust_combine(v: Vehicle, margins: list[RobustMargin]) -> str:
+def robust_combine(v: Vehicle, margins: list[Any]) -> str:
     """The section from its parts: :func:`render` of the margins in the schedule's order."""
     assert v.launch is not None
-    return render(RobustReport(v.launch.name, v.launch.law.blend, tuple(margins)))
+    # the report of no times (nothing computed) carries the vehicle's name and law
+    empty = robust_across_flight(v.launch, SPECS, times_s=[], **OPTIONS)
+    return render(replace(empty, margins=tuple(margins)))
 
 
 def render(r: Any) -> str:
