@@ -13,8 +13,8 @@ The room's map:
   Fan, Tits and Doyle (1991), the lower bound by a real-spectral-radius search;
 * :mod:`.frequency` -- the frequency search that is guaranteed between its points
   (a certificate at each point, extended by an explicit bound of ``M``'s change);
-* :mod:`.delaycover` -- the delay's change covered by a complex dynamic uncertainty
-  (the rational cover proved at every frequency); :mod:`.lftdelay` -- the loop open at
+* ``control.robust.delaycover`` -- the delay's change covered by a complex dynamic uncertainty
+  (the rational cover proved at every frequency); ``control.robust.lftdelay`` -- the loop open at
   its delay, closed by a real delay's own Pade approximant;
 * :mod:`.worstcase` -- worst-case gain of the wind-to-attitude/gimbal channel: the worst
   found and its skewed-mu upper bound;

@@ -22,7 +22,7 @@ solved from these two inequalities.
 That Lipschitz extension fails next to a lightly damped pole with a real parameter in it (a
 bending frequency): ``M`` changes by ``1/zeta`` across the peak while the certificate's room
 ``b (1 - f)`` shrinks like ``1 / ||Gt||^2``. There an interval ``[w_k, w_k+1]`` is covered
-instead by **convexity** (:mod:`.cover`): ``g(M) = sigma_max((Mt - j Gt)(b^2 + Gt^2)^-1/2)``
+instead by **convexity** (``control.robust.cover``): ``g(M) = sigma_max((Mt - j Gt)(b^2 + Gt^2)^-1/2)``
 is convex in ``M`` and ``g <= 1`` is the certificate, so it suffices that it holds at the
 vertices of a polytope holding ``M(jw)`` for all ``w`` of the interval (the near poles' arcs
 ``1 / (jw - p_i)`` covered by polygons, the rest by the chord between the ends and the
@@ -332,7 +332,7 @@ def guaranteed_peak(
 
     def convex(p0: _Point, p1: _Point) -> bool:
         """One certificate of either end proves the target on all of ``[p0.w, p1.w]``
-        by the convex hull of :mod:`.cover` (no Lipschitz bound)."""
+        by the convex hull of ``control.robust.cover`` (no Lipschitz bound)."""
         for p in (p0, p1):
             for c in p.certs:
                 if c.low is None or c.left is None or c.right is None or c.beta2 >= target**2:

@@ -36,7 +36,7 @@ mass, frequency, damping; ``D`` the offset of a parameter from nominal):
   and of the directions its weight loads (``theta``, the modes at the hinge, ``psi``): 4
   with the drift and bending, 3 without the drift.
 * ``delay``: not a real parameter; a complex scalar block of the cover of
-  :mod:`.delaycover` on the command, **1**.
+  ``control.robust.delaycover`` on the command, **1**.
 """
 
 from __future__ import annotations
@@ -185,7 +185,7 @@ def build_lft(
         From :func:`~flexdyn.control.robust.uncertain.resolve` at this point.
     cover_from : float
         With ``flight.delay``: the smallest box scaling its cover must hold at
-        (:mod:`.delaycover`; a margin below it needs a new cover), dimensionless.
+        (``control.robust.delaycover``; a margin below it needs a new cover), dimensionless.
     weights : ndarray, optional
         The gyros' weights (default the vehicle's at ``point``), dimensionless.
 

@@ -1,7 +1,7 @@
 """The launch-vehicle LFT open at its delay: closing it with a real delay's own Pade approximant.
 
 With ``flight.delay`` uncertain, :mod:`.lft` covers the delay's change by a complex
-uncertainty (:mod:`.delaycover`) for mu, and keeps the loop open at the delay
+uncertainty (``control.robust.delaycover``) for mu, and keeps the loop open at the delay
 (inputs ``[w_real, alpha_w, u_a]``, outputs ``[z_real, theta, delta, u_c]``) so that a real
 delay can be substituted exactly, as the directly built loop does (the Pade approximant
 of the whole delay, ``LaunchPlant.state_space``'s): the destabilising delay and the

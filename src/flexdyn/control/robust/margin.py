@@ -12,7 +12,7 @@ bracketed:
   The bound proved is at least ``(1 + gap) / k*``, ``k*`` the first destabilising scaling
   found (directions only, before the search): a weaker claim with room between frequency
   points, within ``gap`` of ``k*``; the search's ``guaranteed`` says whether it holds
-  between every frequency point (the lightly damped poles by the convex hull of :mod:`.cover`);
+  between every frequency point (the lightly damped poles by the convex hull of ``control.robust.cover``);
 * **upper bound**: a destabilising ``d*``, found along directions in parameter space (the
   frequency-domain lower bound of :mod:`.mu` at the peak, the box's vertices and axes)
   by the first crossing of the LFT's closed-loop eigenvalues, and then **verified** on the
@@ -272,7 +272,7 @@ def robust_margin(
         the lower bound's random starts.
     cover_from : float
         With ``flight.delay``: the smallest box scaling its cover holds at
-        (:mod:`.delaycover`); a lower bound below it is recomputed with a new cover.
+        (``control.robust.delaycover``); a lower bound below it is recomputed with a new cover.
     gain_between : bool
         Prove the worst-case gain's upper bound between frequency points too.
     gap : float

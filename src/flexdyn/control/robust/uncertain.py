@@ -28,7 +28,7 @@ damping ``2 zeta sqrt(a / L) m_k L^2`` holds ``sqrt(1 / (m + sum m_k))``: not ra
 
 The delay ``tau`` is not rational: the loop keeps its nominal delay's Pade approximant and
 the change ``exp(-s (tau - tau0)) - 1`` is covered by a complex dynamic uncertainty
-(:mod:`.delaycover`); the margin is then that of the covering (larger) set.
+(``control.robust.delaycover``); the margin is then that of the covering (larger) set.
 
 Each parameter ``p`` lies in ``[lo, hi]`` around its nominal ``p0`` (``lo < p0 < hi``).
 It is normalised to ``d`` in ``[-1, 1]`` by the bilinear map (MATLAB ``ureal``'s for an
