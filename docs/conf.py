@@ -214,9 +214,10 @@ def _start_console_blocks() -> None:
     vehicle.write_text(text.replace('delay = "0.01 s"', 'delay = "0.01 s"\nblend = false'))
     table = embedded_path("booster_flight").parent / "booster_t80_modes.csv"
     (vehicle.parent / table.name).write_text(table.read_text())
-    # two frozen times, each blended and with the first gyro alone: about 23 s of CPU each
-    # (60, 80 and 100 s were 6 runs, about 90 s quiet; 80 s reads as 60 s does)
-    robust_flight = ["robust", "--blend", "both", "--times", "60", "100"]
+    # two frozen times, each blended and with the first gyro alone: 8-25 s of CPU each,
+    # about 50 s quiet in all (60 s blended alone took 91 s: its D-G optimisations run to
+    # their iteration limit; 80 s reads as 60 s does)
+    robust_flight = ["robust", "--blend", "both", "--times", "80", "100"]
     robust_flight += ["--uncertain", "flight.attitude_gain=30%", "flight.normal_force=10%"]
     robust_flight += ["--max-points", "200", "--no-worst-case"]
     robust_hermes = ["robust", "hermes", "--inner-gain", "11.06"]
