@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -90,6 +91,39 @@ class Winding:
     points: int
 
 
+def _accepted(
+    dz: NDArray[Any],
+    fa: ComplexArray,
+    fb: ComplexArray,
+    ga: ComplexArray,
+    gm: ComplexArray,
+    gb: ComplexArray,
+) -> tuple[NDArray[np.bool_], ComplexArray, ComplexArray]:
+    """The intervals a round accepts: ``(ok, log(f_b / f_a), Simpson's integral of f'/f)``.
+
+    An interval of length ``|dz|`` is accepted when it is shorter than the distance to the
+    nearest zero as ``f'/f`` sees it (``|dz| max|f'/f| <= 1``) and Simpson's rule of
+    ``f'/f`` agrees with the log of the end values to 0.05 (no branch of the log skipped).
+    """
+    simpson = dz / 6 * (ga + 4 * gm + gb)
+    logd = np.log(fb / fa)
+    steep = np.abs(dz) * np.maximum(np.maximum(np.abs(ga), np.abs(gb)), np.abs(gm))
+    ok = (steep <= 1.0) & (np.abs(simpson - logd) <= 0.05)
+    return ok, logd, simpson
+
+
+def _halves(
+    split: NDArray[np.bool_], *triples: tuple[NDArray[Any], NDArray[Any], NDArray[Any]]
+) -> list[tuple[NDArray[Any], NDArray[Any]]]:
+    """Each split interval's two halves: per ``(lo, mid, hi)``, the ends of ``[lo, mid]``
+    then ``[mid, hi]`` (lows first, in the order of the split intervals)."""
+    out = []
+    for lo, mid, hi in triples:
+        lo, mid, hi = lo[split], mid[split], hi[split]
+        out.append((np.concatenate([lo, mid]), np.concatenate([mid, hi])))
+    return out
+
+
 def _edge_winding(
     fdf: ValueAndDerivative,
     a: complex,
@@ -131,11 +165,7 @@ def _edge_winding(
         tm = 0.5 * (ta + tb)
         fm, gm = ev(tm)
         used += tm.size
-        dz = (b - a) * (tb - ta)
-        simpson = dz / 6 * (ga + 4 * gm + gb)
-        logd = np.log(fb / fa)
-        steep = np.abs(dz) * np.maximum(np.maximum(np.abs(ga), np.abs(gb)), np.abs(gm))
-        ok = (steep <= 1.0) & (np.abs(simpson - logd) <= 0.05)
+        ok, logd, simpson = _accepted((b - a) * (tb - ta), fa, fb, ga, gm, gb)
         phase += float(np.sum(logd.imag[ok]))
         quad += complex(np.sum(simpson[ok]))
         split = ~ok
@@ -148,12 +178,7 @@ def _edge_winding(
             raise ContourError(
                 f"a zero lies on or within round-off of the contour near {zb:.6g} ({why})", z=zb
             )
-        ta, tm_, tb = ta[split], tm[split], tb[split]
-        fa, fm_, fb = fa[split], fm[split], fb[split]
-        ga, gm_, gb = ga[split], gm[split], gb[split]
-        ta, tb = np.concatenate([ta, tm_]), np.concatenate([tm_, tb])
-        fa, fb = np.concatenate([fa, fm_]), np.concatenate([fm_, fb])
-        ga, gb = np.concatenate([ga, gm_]), np.concatenate([gm_, gb])
+        (ta, tb), (fa, fb), (ga, gb) = _halves(split, (ta, tm, tb), (fa, fm, fb), (ga, gm, gb))
     return phase, quad, used
 
 
@@ -196,11 +221,7 @@ def _edges_winding(
             return None
         fm, gm = mid
         used += tm.size
-        dz = ab[e] * (tb - ta)
-        simpson = dz / 6 * (ga + 4 * gm + gb)
-        logd = np.log(fb / fa)
-        steep = np.abs(dz) * np.maximum(np.maximum(np.abs(ga), np.abs(gb)), np.abs(gm))
-        ok = (steep <= 1.0) & (np.abs(simpson - logd) <= 0.05)
+        ok, logd, simpson = _accepted(ab[e] * (tb - ta), fa, fb, ga, gm, gb)
         phase += float(np.sum(logd.imag[ok]))
         quad += complex(np.sum(simpson[ok]))
         split = ~ok
@@ -208,13 +229,8 @@ def _edges_winding(
             break
         if np.any((tb - ta)[split] <= tiny[e[split]]) or used > budget:
             return None
-        e, ta, tm_, tb = e[split], ta[split], tm[split], tb[split]
-        fa, fm_, fb = fa[split], fm[split], fb[split]
-        ga, gm_, gb = ga[split], gm[split], gb[split]
-        e = np.concatenate([e, e])
-        ta, tb = np.concatenate([ta, tm_]), np.concatenate([tm_, tb])
-        fa, fb = np.concatenate([fa, fm_]), np.concatenate([fm_, fb])
-        ga, gb = np.concatenate([ga, gm_]), np.concatenate([gm_, gb])
+        e = np.concatenate([e[split], e[split]])
+        (ta, tb), (fa, fb), (ga, gb) = _halves(split, (ta, tm, tb), (fa, fm, fb), (ga, gm, gb))
     return phase, quad, used
 
 
