@@ -142,17 +142,20 @@ def test_killing_the_sweep_ends_its_workers(tmp_path):
         stderr=subprocess.DEVNULL,
     )
     workers: list[int] = []
-    for _ in range(200):  # wait for the pool to start
+    # wait for the pool to start: a deadline, not a count, since a loaded 2-core machine
+    # can take tens of seconds to start three interpreters that import flexdyn
+    deadline = time.monotonic() + 120.0
+    while time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.1)
         workers = [c for c in _children(proc.pid) if _alive(c)]
         if len(workers) >= 2:
             break
+    assert proc.poll() is None, f"the sweep ended (exit {proc.returncode}) before its pool"
     assert len(workers) >= 2, "the workers did not start"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    for _ in range(100):
-        if not any(_alive(w) for w in workers):
-            break
+    deadline = time.monotonic() + 30.0
+    while time.monotonic() < deadline and any(_alive(w) for w in workers):
         time.sleep(0.1)
     left = [w for w in workers if _alive(w)]
     for w in left:  # do not leave them running even if the test fails
