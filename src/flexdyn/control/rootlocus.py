@@ -17,15 +17,16 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from flexdyn.control import rootlocus_batched as batched
 from flexdyn.control.rootlocus_continuation import (
-    CHUNK_ELEMENTS,
     branch_roots,
     continued_eigenvalues,
     polished_rows,
     separations,
 )
+from flexdyn.control.rootlocus_refine import linear_sum_assignment, refine, track
 from flexdyn.display import Displayable
-from flexdyn.exceptions import ConvergenceError, InputError
+from flexdyn.exceptions import InputError
 
 __all__ = ["BranchCrossing", "RootLocus", "closed_loop_eigenvalues", "root_locus"]
 
@@ -181,7 +182,7 @@ def root_locus(
     move_fraction: float = 0.3,
     max_gains: int = 20000,
     loop: Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None = None,
-    engine: Literal["numpy", "numba"] = "numpy",
+    engine: Literal["numpy", "eigvals", "numba"] = "numpy",
 ) -> RootLocus:
     """Closed-loop roots of ``A - x B C`` tracked by continuity in the gain ``x``.
 
@@ -235,8 +236,8 @@ def root_locus(
             raise InputError("root-locus gains must be >= 0")
     if g[-1] >= 1.0:
         g = np.unique(np.concatenate([g, [1.0]]))
-    if engine not in ("numpy", "numba"):
-        raise InputError(f"engine must be 'numpy' or 'numba', got {engine!r}")
+    if engine not in ("numpy", "eigvals", "numba"):
+        raise InputError(f"engine must be 'numpy', 'eigvals' or 'numba', got {engine!r}")
     open_poles = np.linalg.eigvals(am).astype(complex)
     scale = max(1.0, float(np.max(np.abs(open_poles))))
     if loop is None and engine == "numba":
@@ -248,49 +249,21 @@ def root_locus(
         fast = fast_root_locus(am, bv, cv, g, row0, move_fraction, scale, max_gains)
         if fast is not None:
             return _assembled(*fast, labels, label_poles, n)
+    form = None
+    if loop is None and engine == "numpy" and n <= batched.MAX_STATES:
+        form = batched.product_form(am, bv, cv, scale, open_poles)
+    solver = _Solver(am, bv, cv, loop, form)
     if loop is not None:
         eig, sep, _ = continued_eigenvalues(am, bv, cv, g, loop)
+    elif form is not None:
+        eig, sep, _ = batched.initial_rows(form, am, bv, cv, g, open_poles)
     else:
         eig = closed_loop_eigenvalues(am, bv, cv, g)
         sep = separations(eig)
-    ratio = _move_ratio(eig[:-1], eig[1:], sep[:-1], sep[1:], move_fraction, scale)
-    for _ in range(60):
-        ratio[np.diff(g) <= 1e-9 * g[-1]] = 0.0  # stop splitting at this width
-        # an interval where a pair meets on the real axis (the number of real roots
-        # changes) holds a square-root branch point: the step and the separation both
-        # scale like sqrt(width), so splitting never settles it; resolved to 1e-4 of its
-        # gain, it is accepted (the two roots leaving it are interchangeable anyway)
-        n_real = np.sum(np.abs(eig.imag) <= 1e-10 * np.maximum(1.0, np.abs(eig)), axis=1)
-        ratio[(n_real[:-1] != n_real[1:]) & (np.diff(g) <= 1e-4 * g[1:])] = 0.0
-        bad = np.flatnonzero(ratio > 1.0)
-        if bad.size == 0:
-            break
-        # split each bad interval into about 1.5x its excess pieces at once (2..32):
-        # a root's step shrinks with the interval, so one round usually settles it
-        pieces = np.clip(np.ceil(1.5 * ratio[bad]), 2, 32).astype(np.intp)
-        if g.size + int(np.sum(pieces - 1)) > max_gains:
-            raise ConvergenceError(
-                f"root locus needs more than {max_gains} gains to track its branches; "
-                "raise max_gains or lower x_max"
-            )
-        at = np.repeat(bad, pieces - 1)
-        frac = np.concatenate([np.arange(1, m) / m for m in pieces])
-        mids = g[at] + frac * (g[at + 1] - g[at])
-        em, sm = _solve_inserted(am, bv, cv, eig, sep, bad, pieces, frac, mids, loop)
-        new_g = np.insert(g, at + 1, mids)
-        eig = np.insert(eig, at + 1, em, axis=0)
-        sep = np.insert(sep, at + 1, sm, axis=0)
-        fresh_point = np.insert(np.zeros(g.size, dtype=bool), at + 1, True)
-        g = new_g
-        fresh = fresh_point[:-1] | fresh_point[1:]  # intervals touching a new gain
-        ratio = np.zeros(g.size - 1)
-        j = np.flatnonzero(fresh)
-        ratio[j] = _move_ratio(eig[j], eig[j + 1], sep[j], sep[j + 1], move_fraction, scale)
-    else:  # pragma: no cover - safety net
-        raise ConvergenceError("root locus refinement did not settle")
-    ordered = _track(eig, sep)
+    g, eig, sep, cols = refine(g, eig, sep, solver.inserted, move_fraction, scale, max_gains)
+    ordered = track(eig, cols)
     names = _labels(ordered[0], labels, label_poles, n)
-    crossings = _crossings(am, bv, cv, g, ordered, names, loop)
+    crossings = _crossings(solver, g, ordered, names)
     return RootLocus(gains=g, roots=ordered, labels=names, crossings=crossings)
 
 
@@ -319,153 +292,75 @@ def _assembled(
     return RootLocus(gains=g, roots=ordered, labels=names, crossings=tuple(crossings))
 
 
-def _solve_inserted(
-    a: FloatArray,
-    b: FloatArray,
-    c: FloatArray,
-    eig: ComplexArray,
-    sep: FloatArray,
-    bad: NDArray[np.intp],
-    pieces: NDArray[np.intp],
-    frac: FloatArray,
-    mids: FloatArray,
-    loop: Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None,
-) -> tuple[ComplexArray, FloatArray]:
-    """Roots and separations at the gains inserted into the intervals ``bad``.
+@dataclass(frozen=True)
+class _Solver:
+    """How the roots at further gains are found: Newton on the closed-form loop, or on the
+    product form (:mod:`flexdyn.control.rootlocus_batched`), each result checked; eigenvalues
+    for the rest, and for everything when neither is at hand."""
 
-    With the closed-form loop, by Newton from the roots interpolated across each interval
-    (its ends matched first), every row checked; eigenvalues for the rest.
-    """
-    out = np.empty((mids.size, a.shape[0]), dtype=complex)
-    sm = np.empty(out.shape)
-    todo = np.arange(mids.size)
-    if loop is not None and mids.size:
-        cols, _ = _match_rows(eig[bad], eig[bad + 1], sep[bad], sep[bad + 1])
-        e0 = np.repeat(eig[bad], pieces - 1, axis=0)
-        e1 = np.repeat(np.take_along_axis(eig[bad + 1], cols, axis=1), pieces - 1, axis=0)
-        z, s, ok = polished_rows(a, b, c, mids, e0 + frac[:, None] * (e1 - e0), loop)
-        out[ok], sm[ok] = z[ok], s[ok]
-        todo = np.flatnonzero(~ok)
-    if todo.size:
-        out[todo] = closed_loop_eigenvalues(a, b, c, mids[todo])
-        sm[todo] = separations(out[todo])
-    return out, sm
+    a: FloatArray
+    b: FloatArray
+    c: FloatArray
+    loop: Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None
+    form: batched.ProductForm | None
+
+    def polish(
+        self, x: FloatArray, guesses: ComplexArray
+    ) -> tuple[ComplexArray, FloatArray, NDArray[np.bool_]] | None:
+        """Every root at gains ``x`` from rows of guesses, and which rows passed their checks."""
+        if self.loop is not None:
+            return polished_rows(self.a, self.b, self.c, x, guesses, self.loop)
+        if self.form is not None:
+            return batched.polished_rows(self.form, x, guesses)
+        return None
+
+    def follow(self, x: FloatArray, near: ComplexArray) -> tuple[ComplexArray, NDArray[np.bool_]]:
+        """One root at each gain ``x`` from each guess, and which converged."""
+        if self.loop is not None:
+            return branch_roots(x, near, self.loop)
+        if self.form is not None:
+            return batched.branch_roots(self.form, x, near)
+        return near, np.zeros(x.size, dtype=bool)
+
+    def inserted(
+        self, x: FloatArray, e0: ComplexArray, e1: ComplexArray, frac: FloatArray
+    ) -> tuple[ComplexArray, FloatArray]:
+        """Roots and separations at gains ``x`` inserted into intervals with end roots ``e0``
+        and ``e1`` (matched): by Newton from the interpolated roots, every row checked, when
+        there is a closed form and enough rows to pay for it; eigenvalues for the rest."""
+        out = np.empty(e0.shape, dtype=complex)
+        sm = np.empty(e0.shape)
+        todo = np.arange(x.size)
+        if self.loop is not None or (self.form is not None and x.size >= batched.MIN_ROWS):
+            polished = self.polish(x, e0 + frac[:, None] * (e1 - e0))
+            if polished is not None:
+                z, s, ok = polished
+                out[ok], sm[ok] = z[ok], s[ok]
+                todo = np.flatnonzero(~ok)
+        if todo.size:
+            out[todo] = self.eigenvalues(x[todo])
+            sm[todo] = separations(out[todo])
+        return out, sm
+
+    def eigenvalues(self, x: FloatArray) -> ComplexArray:
+        """Eigenvalues of ``A - x b c`` at every gain ``x``."""
+        return closed_loop_eigenvalues(self.a, self.b, self.c, x)
 
 
 def _branch_root(
-    a: FloatArray,
-    b: FloatArray,
-    c: FloatArray,
-    x: FloatArray,
-    near: ComplexArray,
-    start: ComplexArray,
-    reach: FloatArray,
-    loop: Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None,
+    solver: _Solver, x: FloatArray, near: ComplexArray, start: ComplexArray, reach: FloatArray
 ) -> ComplexArray:
-    """The root at each gain ``x`` of the branch last seen at ``near``: by Newton from it with
-    the closed-form loop where it lands within ``reach`` of the branch's bracket root
-    ``start``, otherwise the nearest eigenvalue."""
-    out = np.empty(x.size, dtype=complex)
-    todo = np.arange(x.size)
-    if loop is not None:
-        z, ok = branch_roots(x, near, loop)
-        ok &= np.abs(z - start) < reach
-        out[ok] = z[ok]
-        todo = np.flatnonzero(~ok)
+    """The root at each gain ``x`` of the branch last seen at ``near``: by Newton from it where
+    it lands within ``reach`` of the branch's bracket root ``start``, otherwise the nearest
+    eigenvalue."""
+    z, ok = solver.follow(x, near)
+    ok &= np.abs(z - start) < reach
+    out = np.where(ok, z, 0.0j)
+    todo = np.flatnonzero(~ok)
     if todo.size:
-        ev = closed_loop_eigenvalues(a, b, c, x[todo])
+        ev = solver.eigenvalues(x[todo])
         out[todo] = ev[np.arange(todo.size), np.argmin(np.abs(ev - near[todo, None]), axis=1)]
     return out
-
-
-def linear_sum_assignment(cost: NDArray[np.float64]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-    """scipy's optimal assignment, imported on first use (scipy.optimize is slow to import)."""
-    from scipy.optimize import linear_sum_assignment as lsa
-
-    rows, cols = lsa(cost)
-    return rows, cols
-
-
-def _match(e0: ComplexArray, e1: ComplexArray) -> tuple[NDArray[np.intp], FloatArray]:
-    """For each row pair, the root of ``e1`` that continues each root of ``e0`` and the step.
-
-    Nearest neighbours, all rows at once; a row where they do not form a permutation
-    (two roots claiming one) is settled by the optimal assignment. Returns the column
-    indices ``(K, n)`` and the distances moved ``(K, n)``.
-    """
-    k_rows, n = e0.shape
-    cols = np.empty((k_rows, n), dtype=np.intp)
-    step = np.empty((k_rows, n))
-    per = max(1, CHUNK_ELEMENTS // max(1, n * n))
-    for lo in range(0, k_rows, per):
-        hi = min(k_rows, lo + per)
-        cost = np.abs(e0[lo:hi, :, None] - e1[lo:hi, None, :])
-        c = np.argmin(cost, axis=2)
-        clash = np.flatnonzero(np.any(np.sort(c, axis=1) != np.arange(n), axis=1))
-        for r in clash:  # rare: only where two roots are closer than their steps
-            c[r] = linear_sum_assignment(cost[r])[1]
-        cols[lo:hi] = c
-        step[lo:hi] = np.take_along_axis(cost, c[:, :, None], axis=2)[..., 0]
-    return cols, step
-
-
-def _match_rows(
-    e0: ComplexArray, e1: ComplexArray, sep0: FloatArray, sep1: FloatArray
-) -> tuple[NDArray[np.intp], FloatArray]:
-    """:func:`_match`, settled in ``O(n)`` for the rows whose roots keep their order.
-
-    Where every root moves by less than half its distance to the nearest other root (in
-    both rows), each root's nearest neighbour across the interval is the root in the same
-    column, one to one (the triangle inequality), so the matching is the identity; only
-    the other rows are matched pair by pair.
-    """
-    step = np.abs(e1 - e0)
-    cols = np.broadcast_to(np.arange(e0.shape[1]), e0.shape).copy()
-    other = np.flatnonzero(~np.all(2.0 * step < np.minimum(sep0, sep1), axis=1))
-    if other.size:
-        cols[other], step[other] = _match(e0[other], e1[other])
-    return cols, step
-
-
-def _track(eig: ComplexArray, sep: FloatArray) -> ComplexArray:
-    """Order each row's roots to continue the previous row's (matching consecutive rows)."""
-    first = np.lexsort((eig[0].imag, eig[0].real))
-    cols, _ = _match_rows(eig[:-1], eig[1:], sep[:-1], sep[1:])  # raw row i -> raw row i+1
-    idx = np.empty(eig.shape, dtype=np.intp)
-    # compose the permutations: sequential by nature, but the order only changes at the
-    # rows whose matching is not the identity
-    start, cur = 0, first
-    for i in np.flatnonzero(np.any(cols != np.arange(eig.shape[1]), axis=1)) + 1:
-        idx[start:i] = cur
-        cur = cols[i - 1][cur]
-        start = int(i)
-    idx[start:] = cur
-    return np.take_along_axis(eig, idx, axis=1)
-
-
-def _move_ratio(
-    e0: ComplexArray,
-    e1: ComplexArray,
-    sep0: FloatArray,
-    sep1: FloatArray,
-    fraction: float,
-    scale: float,
-) -> FloatArray:
-    """For each interval, how many times too far its roots move to be tracked safely.
-
-    A root may move at most ``fraction`` of its distance to the nearest other root
-    (then its nearest neighbour across the interval is its continuation and the
-    matching is unambiguous); the ratio is the largest step over that allowance, and
-    an interval with a ratio above 1 is split. Intervals that touch a multiple root (a
-    branch point, where the roots leaving it are interchangeable) are accepted (0).
-    """
-    floor, branch = 1e-9 * scale, 1e-6 * scale
-    cols, step = _match_rows(e0, e1, sep0, sep1)
-    sep1 = np.take_along_axis(sep1, cols, axis=1)
-    near_branch = np.minimum(sep0.min(axis=1), sep1.min(axis=1)) < branch
-    allowed = np.maximum(fraction * np.maximum(sep0, sep1), floor)
-    ratio = np.max(step / allowed, axis=1)
-    return np.asarray(np.where(near_branch, 0.0, ratio))
 
 
 def _labels(
@@ -484,13 +379,10 @@ def _labels(
 
 
 def _crossings(
-    a: FloatArray,
-    b: FloatArray,
-    c: FloatArray,
+    solver: _Solver,
     g: FloatArray,
     ordered: ComplexArray,
     names: tuple[str, ...],
-    loop: Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None = None,
 ) -> tuple[BranchCrossing, ...]:
     re = ordered.real
     sg = np.sign(re)
@@ -513,6 +405,10 @@ def _crossings(
     z_last = z_lo.copy()
     side_kept = np.zeros(rows.size, dtype=np.int8)  # +1: lo kept twice, -1: hi kept twice
     live = np.ones(rows.size, dtype=bool)
+    if solver.form is not None:  # p(j w) = 0 solved for (x, w) directly, kept on its branch
+        xc, wc, ok = batched.axis_crossings(solver.form, lo, hi, z_lo, ordered[rows + 1, branches])
+        ok &= np.abs(1j * wc - z_start) < reach
+        lo[ok], hi[ok], z_last[ok], live[ok] = xc[ok], xc[ok], 1j * wc[ok], False
     for _ in range(100):
         live &= hi - lo > 1e-12 * np.maximum(1.0, hi)
         if not np.any(live):
@@ -521,7 +417,7 @@ def _crossings(
         xt = (lo[w] * f_hi[w] - hi[w] * f_lo[w]) / (f_hi[w] - f_lo[w])
         bad = ~((xt > lo[w]) & (xt < hi[w]))
         xt[bad] = 0.5 * (lo[w] + hi[w])[bad]
-        zm = _branch_root(a, b, c, xt, z_last[w], z_start[w], reach[w], loop)
+        zm = _branch_root(solver, xt, z_last[w], z_start[w], reach[w])
         fm = zm.real
         z_last[w] = zm
         same = np.sign(fm) == np.sign(f_lo[w])

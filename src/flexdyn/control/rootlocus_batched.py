@@ -1,0 +1,429 @@
+"""The root locus of a small loop in batched numpy: Newton's method on the loop's product form
+at every gain at once, eigenvalues only at a coarse subset of gains and wherever a check fails.
+
+One eigen-solve per gain (about 10 us at 8 states, most of it LAPACK's fixed cost) is most of
+:func:`flexdyn.control.rootlocus.root_locus`'s time on a small loop. Here, for loops of at most
+:data:`MAX_STATES` states without a closed-form loop:
+
+* the closed-loop roots at gain ``x`` are the zeros of ``p(s) = prod(s - p_i) + x K prod(s -
+  z_j)`` (:func:`product_form`: the poles are ``eigvals(A)``, the transmission zeros come from
+  the QZ algorithm on the Rosenbrock pencil, and the form is checked against the state space at
+  three points, else not used);
+* the roots are eigen-solved at every :data:`STRIDE`-th gain only; every other gain starts from
+  the nearest solved gain's roots moved by their first-order Taylor step ``dz/dx = -K q(z) /
+  p'(z)`` and is finished by Newton on ``p``, all gains at once (two to four steps), each root
+  until its step is at round-off or ``|p|`` is below its evaluation error bound;
+* a gain's set is kept only when it is complete: every root converged, the roots distinct
+  (1e-7 of the loop's scale apart), summing to ``trace(A - x b c)`` and closed under
+  conjugation (``n`` distinct zeros of the degree-``n`` polynomial ``p`` are all of them);
+  every other gain is eigen-solved;
+* the gains the refinement inserts are polished the same way from the guesses the caller
+  interpolates, and each imaginary-axis crossing is solved directly, ``p(j w) = 0`` for the real
+  pair ``(x, w)`` by Newton from the bracket's regula falsi point, kept only when it converges
+  inside its bracket (the caller also checks it is on its branch; the rest are bisected).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from flexdyn.control.rootlocus_continuation import separations
+
+__all__ = ["MAX_STATES", "MIN_ROWS", "STRIDE", "ProductForm", "product_form"]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+BoolArray = NDArray[np.bool_]
+
+#: More states than this: eigenvalues at every gain (a degree-n polynomial's Newton basins and
+#: the coarse gains' spacing are then less reliable, and the eigen-solves are the cost anyway).
+MAX_STATES = 40
+#: Eigen-solve every STRIDE-th gain; the gains between start from the nearest one.
+STRIDE = 16
+#: Fewer rows than this are eigen-solved (Newton's per-step numpy overhead would not pay).
+MIN_ROWS = 48
+EPS = float(np.finfo(float).eps)
+
+
+@dataclass(frozen=True)
+class ProductForm:
+    """The loop ``c (sI - A)^-1 b = K prod(s - z_j) / prod(s - p_i)`` in units of ``scale``.
+
+    Attributes
+    ----------
+    poles, zeros : ndarray of complex
+        ``p_i / scale`` and ``z_j / scale`` (dimensionless).
+    gain : float
+        ``K scale^(m - n)`` (dimensionless), so ``p(u) = prod(u - p_i) + x gain prod(u - z_j)``.
+    scale : float
+        The largest open-loop pole's size, at least 1, rad/s.
+    trace, cb : float
+        ``trace(A) / scale`` and ``c b / scale``: the roots at gain ``x`` sum to ``trace - x cb``.
+    """
+
+    poles: ComplexArray
+    zeros: ComplexArray
+    gain: float
+    scale: float
+    trace: float
+    cb: float
+
+    def evaluate(
+        self, z: ComplexArray, x: FloatArray
+    ) -> tuple[ComplexArray, ComplexArray, FloatArray, ComplexArray, ComplexArray]:
+        """``p(z)``, ``p'(z)``, ``|prod(z - p_i)| + |x K prod(z - z_j)|`` (the scale of ``p``'s
+        rounding error), ``q(z) = prod(z - z_j)`` and ``q'(z)``, elementwise.
+
+        Parameters
+        ----------
+        z : ndarray of complex
+            Points, in units of ``scale``.
+        x : ndarray
+            Gains (dimensionless), broadcast against ``z``.
+        """
+        pv, dpv = _product(z, self.poles)
+        qv, dqv = _product(z, self.zeros)
+        xq = x * self.gain
+        return pv + xq * qv, dpv + xq * dqv, np.abs(pv) + np.abs(xq * qv), qv, dqv
+
+
+def _product(z: ComplexArray, roots: ComplexArray) -> tuple[ComplexArray, ComplexArray]:
+    """``prod(z - r)`` and its derivative, factor by factor (no division: exact at a root)."""
+    if roots.size == 0:
+        return np.ones_like(z), np.zeros_like(z)
+    pv = z - roots[0]
+    dpv = np.ones_like(z)
+    for v in roots[1:]:
+        t = z - v
+        dpv = dpv * t + pv
+        pv = pv * t
+    return pv, dpv
+
+
+def product_form(
+    a: FloatArray, b: FloatArray, c: FloatArray, scale: float, poles: ComplexArray | None = None
+) -> ProductForm | None:
+    """The open loop's poles, finite zeros and high-frequency gain, in units of ``scale``.
+
+    Parameters
+    ----------
+    a, b, c : ndarray
+        The open loop, shapes ``(n, n)``, ``(n,)``, ``(n,)``.
+    scale : float
+        The largest open-loop pole's size, at least 1, rad/s.
+    poles : ndarray of complex, optional
+        ``eigvals(a)``, rad/s, when already known.
+
+    Returns
+    -------
+    ProductForm or None
+        None when the form does not reproduce the state space's loop to 1e-9 at three test
+        points (it is then not used).
+    """
+    from scipy.linalg import eigvals
+
+    n = a.shape[0]
+    pole = np.linalg.eigvals(a).astype(complex) if poles is None else np.asarray(poles, complex)
+    pencil = np.zeros((n + 1, n + 1))
+    pencil[:n, :n], pencil[:n, n], pencil[n, :n] = a, b, c
+    lhs = np.eye(n + 1)
+    lhs[n, n] = 0.0
+    with np.errstate(all="ignore"):
+        zz = eigvals(pencil, lhs, check_finite=False)
+    zeros = zz[np.isfinite(zz) & (np.abs(zz) < 1e8 * scale)].astype(complex)
+    s = np.array([0.31 + 1.13j, -0.27 + 0.71j, 1.37 + 0.43j]) * scale
+    with np.errstate(all="ignore"):
+        resolvent = s[:, None, None] * np.eye(n) - a[None]
+        loop = np.linalg.solve(resolvent, np.broadcast_to(b.astype(complex), (3, n))[..., None])
+        loop = loop[..., 0] @ c
+        ratio = np.prod((s[:, None] - pole) / scale, axis=1)
+        k_est = loop * ratio / np.prod((s[:, None] - zeros) / scale, axis=1)
+    k = complex(k_est[0])
+    if not (np.isfinite(k) and abs(k) > 0):
+        return None
+    if np.max(np.abs(k_est - k)) > 1e-9 * abs(k) or abs(k.imag) > 1e-9 * abs(k):
+        return None
+    # K in scaled units: p(s) / scale^n = prod(u - p') + x K scale^(m - n) prod(u - z')
+    return ProductForm(
+        poles=pole / scale,
+        zeros=zeros / scale,
+        gain=float(k.real),
+        scale=float(scale),
+        trace=float(np.trace(a)) / scale,
+        cb=float(c @ b) / scale,
+    )
+
+
+def newton(form: ProductForm, z0: ComplexArray, x: FloatArray) -> tuple[ComplexArray, BoolArray]:
+    """Newton on ``p`` from the rows of guesses ``z0`` (scaled) at gains ``x``, every root at once;
+    returns the roots and which rows converged entirely (see :func:`_newton`)."""
+    k_rows, n = z0.shape
+    z, ok = _newton(form, z0.reshape(-1), np.repeat(x, n))
+    return z.reshape(k_rows, n), np.asarray(ok.reshape(k_rows, n).all(axis=1))
+
+
+def _newton(
+    form: ProductForm, z0: ComplexArray, x: FloatArray, steps: int = 10
+) -> tuple[ComplexArray, BoolArray]:
+    """Newton on ``p`` from the guesses ``z0`` (scaled) at gains ``x``, elementwise.
+
+    A root stops when ``|p|`` is below its evaluation error bound, when its step is at
+    round-off, or when quadratic convergence has set in and the error left (about ``step^3 /
+    previous step^2``) is; it fails when its step is not finite or stops shrinking (a double
+    root near, or no convergence). The stopped roots are dropped from the arrays only when
+    they are most of them (an index costs as much as a step).
+    """
+    z = z0.copy()
+    live = np.arange(z.size)
+    zl, xl = z, x
+    last = np.zeros(z.size)  # the previous step of each root (0: none yet)
+    going = np.ones(z.size, dtype=bool)  # of the live ones: not yet stopped
+    good = np.zeros(z.size, dtype=bool)
+    bound = 4.0 * (form.poles.size + form.zeros.size + 2) * EPS
+    with np.errstate(all="ignore"):
+        for it in range(steps):
+            p, dp, mag, _, _ = form.evaluate(zl, xl)
+            w = p / dp
+            size = np.abs(w)
+            floor = np.abs(p) <= bound * mag
+            finite = np.isfinite(w)
+            zl = np.where(floor | ~finite | ~going, zl, zl - w)
+            # an imaginary part below round-off of the real one is zero (a real root's 1e-22
+            # would make complex products subnormal, ~50x slower)
+            zl.imag[np.abs(zl.imag) <= EPS * np.abs(zl.real)] = 0.0
+            unit = EPS * np.maximum(np.abs(zl), 1e-3)
+            done = going & (floor | (size <= 4.0 * unit) | (size**3 <= unit * last**2))
+            fail = going & ~done & (~finite | ((it >= 3) & (size > 0.5 * last)))
+            good[live[done]] = True
+            going &= ~(done | fail)
+            last = np.where(going, size, last)
+            n_going = int(np.count_nonzero(going))
+            if n_going == 0:
+                break
+            if 2 * n_going < going.size:
+                z[live] = zl
+                keep = np.flatnonzero(going)
+                live, zl, xl, last = live[keep], zl[keep], xl[keep], last[keep]
+                going = np.ones(keep.size, dtype=bool)
+    z[live] = zl
+    return z, good
+
+
+def _complete(
+    form: ProductForm, z: ComplexArray, x: FloatArray, partner: NDArray[np.intp] | None
+) -> tuple[FloatArray, BoolArray]:
+    """Separations of rows of roots (scaled) and which rows are complete root sets: distinct,
+    summing to the trace and closed under conjugation (each root's conjugate is its
+    ``partner``'s, or without partners some root's)."""
+    sep = separations(z)
+    trace = form.trace - x * form.cb
+    ok = np.abs(np.sum(z, axis=1) - trace) <= 1e-9 * (np.sum(np.abs(z), axis=1) + 1.0)
+    ok &= sep.min(axis=1) >= 1e-7
+    if partner is not None:
+        mirror = np.abs(z - np.conj(np.take_along_axis(z, partner, axis=1))).max(axis=1)
+    else:
+        mirror = np.abs(z[:, :, None] - np.conj(z)[:, None, :]).min(axis=2).max(axis=1)
+    return sep, ok & (mirror <= 1e-8)
+
+
+def initial_rows(
+    form: ProductForm,
+    a: FloatArray,
+    b: FloatArray,
+    c: FloatArray,
+    g: FloatArray,
+    open_poles: ComplexArray,
+) -> tuple[ComplexArray, FloatArray, int]:
+    """The closed-loop roots at every gain ``g`` (ascending from 0), their separations, and how
+    many gains were eigen-solved.
+
+    Parameters
+    ----------
+    form : ProductForm
+        The loop's product form.
+    a, b, c : ndarray
+        The open loop, shapes ``(n, n)``, ``(n,)``, ``(n,)``.
+    g : ndarray, shape (k,)
+        Gains (dimensionless), ascending, the first 0.
+    open_poles : ndarray of complex, shape (n,)
+        ``eigvals(a)`` (the roots at gain 0), rad/s.
+
+    Returns
+    -------
+    roots : ndarray of complex, shape (k, n)
+        Unordered within a row, rad/s.
+    separation : ndarray, shape (k, n)
+        Each root's distance to the nearest other root of its row, rad/s.
+    n_eig : int
+        Gains eigen-solved (the coarse ones and those whose Newton set failed a check).
+    """
+    from flexdyn.control.rootlocus import closed_loop_eigenvalues
+
+    scale, size, n = form.scale, g.size, open_poles.size
+    rows = np.empty((size, n), dtype=complex)
+    rows[0] = open_poles / scale
+    solved = np.unique(np.concatenate([np.arange(1, size, STRIDE), [size - 1]]))
+    solved = solved[solved > 0]
+    rows[solved] = closed_loop_eigenvalues(a, b, c, g[solved]) / scale
+    is_fine = np.ones(size, dtype=bool)
+    is_fine[0] = is_fine[solved] = False
+    fine = np.flatnonzero(is_fine)
+    redo = fine[:0]
+    if fine.size:
+        # the nearest solved gain (never gain 0: a multiple open-loop pole has no slope)
+        gs = g[solved]
+        above = np.minimum(np.searchsorted(gs, g[fine]), solved.size - 1)
+        below = np.maximum(above - 1, 0)
+        pos = np.where(g[fine] - gs[below] < gs[above] - g[fine], below, above)
+        guess, upper, partner = _predicted(form, rows[solved], gs, pos, g[fine] - gs[pos])
+        # Newton on one root of each conjugate pair and on the real roots; the rest mirrored
+        z = _newton_rows(form, guess, upper, g[fine])
+        mirror = np.conj(np.take_along_axis(z, partner, axis=1))
+        z = np.where(upper, z, mirror)
+        real = upper & (partner == np.arange(n))
+        trace = form.trace - g[fine] * form.cb
+        ok = np.all(np.isfinite(z), axis=1) & ~np.any(real & (z.imag != 0.0), axis=1)
+        ok &= np.abs(np.sum(z, axis=1) - trace) <= 1e-9 * (np.sum(np.abs(z), axis=1) + 1.0)
+        rows[fine] = np.where(np.isfinite(z), z, 0.0)
+    sep = separations(rows)
+    if fine.size:
+        ok &= sep[fine].min(axis=1) >= 1e-7
+        redo = fine[~ok]
+        if redo.size:
+            rows[redo] = closed_loop_eigenvalues(a, b, c, g[redo]) / scale
+            sep[redo] = separations(rows[redo])
+    return np.asarray(rows * scale, dtype=complex), sep * scale, int(solved.size + redo.size)
+
+
+def _predicted(
+    form: ProductForm,
+    zc: ComplexArray,
+    xc: FloatArray,
+    pos: NDArray[np.intp],
+    dx: FloatArray,
+) -> tuple[ComplexArray, BoolArray, NDArray[np.intp]]:
+    """Guesses from the solved rows ``zc`` (scaled, at gains ``xc``): row ``pos[i]`` moved by
+    ``dx[i]`` along its second-order Taylor expansion in the gain; which columns are the
+    upper (or real) root of their conjugate pair; and each column's conjugate partner.
+
+    On the branch ``p(z(x), x) = 0``: ``p_s z' = -K q`` and ``p_s z'' = -(p_ss z'^2 + 2 K q' z')``.
+    """
+    with np.errstate(all="ignore"):
+        _, dpv, d2pv = _product2(zc, form.poles)
+        qv, dqv, d2qv = _product2(zc, form.zeros)
+        xk = xc[:, None] * form.gain
+        ps, pss = dpv + xk * dqv, d2pv + xk * d2qv
+        d1 = -form.gain * qv / ps
+        d2 = -(pss * d1 * d1 + 2.0 * form.gain * dqv * d1) / ps
+        h = dx[:, None]
+        guess = zc[pos] + h * (d1[pos] + 0.5 * h * d2[pos])
+    bad = ~np.isfinite(guess)
+    guess[bad] = zc[pos][bad]
+    # eigvals returns real roots with a zero imaginary part and pairs exactly conjugate
+    partner = np.argmin(np.abs(zc[:, :, None] - np.conj(zc)[:, None, :]), axis=2)[pos]
+    upper = zc[pos].imag >= 0.0
+    real = zc[pos].imag == 0.0
+    guess.imag[real] = 0.0
+    return guess, upper, partner
+
+
+def _product2(
+    z: ComplexArray, roots: ComplexArray
+) -> tuple[ComplexArray, ComplexArray, ComplexArray]:
+    """``prod(z - r)`` and its first two derivatives, factor by factor."""
+    pv, dpv, d2pv = np.ones_like(z), np.zeros_like(z), np.zeros_like(z)
+    for v in roots:
+        t = z - v
+        d2pv = d2pv * t + 2.0 * dpv
+        dpv = dpv * t + pv
+        pv = pv * t
+    return pv, dpv, d2pv
+
+
+def _newton_rows(
+    form: ProductForm, guess: ComplexArray, which: BoolArray, x: FloatArray
+) -> ComplexArray:
+    """Newton on the entries ``which`` of the rows of ``guess`` (scaled) at gains ``x``; the
+    entries that did not converge are NaN (their rows then fail their checks)."""
+    out = guess.copy()
+    xs = np.broadcast_to(x[:, None], guess.shape)[which]
+    # four steps: a root that needs more (a poor start) is cheaper eigen-solved with its row
+    z, good = _newton(form, guess[which], xs, steps=4)
+    z[~good] = np.nan
+    out[which] = z
+    return out
+
+
+def polished_rows(
+    form: ProductForm, x: FloatArray, guesses: ComplexArray
+) -> tuple[ComplexArray, FloatArray, BoolArray]:
+    """Newton on every row of ``guesses`` (rad/s) at its gain ``x``, with the checks of
+    :func:`initial_rows`: the roots (in the guesses' order), their separations (rad/s) and
+    which rows passed (the others are not to be used)."""
+    scale = form.scale
+    z, converged = newton(form, guesses / scale, x)
+    sep, ok = _complete(form, z, x, None)
+    return z * scale, sep * scale, ok & converged
+
+
+def branch_roots(
+    form: ProductForm, x: FloatArray, guesses: ComplexArray
+) -> tuple[ComplexArray, BoolArray]:
+    """One root of ``p`` per gain ``x``, by Newton from each guess (rad/s); and which converged.
+
+    The caller decides whether the root found is the branch it follows.
+    """
+    z, ok = newton(form, guesses[:, None] / form.scale, x)
+    return z[:, 0] * form.scale, ok
+
+
+def axis_crossings(
+    form: ProductForm,
+    lo: FloatArray,
+    hi: FloatArray,
+    z_lo: ComplexArray,
+    z_hi: ComplexArray,
+) -> tuple[FloatArray, FloatArray, BoolArray]:
+    """Where branches cross the imaginary axis: ``p(j w) = 0`` for the real pair ``(x, w)``.
+
+    Parameters
+    ----------
+    lo, hi : ndarray
+        Each crossing's bracket of gains (dimensionless).
+    z_lo, z_hi : ndarray of complex
+        The branch's root at each end, rad/s, with real parts of opposite signs.
+
+    Returns
+    -------
+    gain, omega : ndarray
+        The crossing's gain and (signed) frequency, rad/s.
+    ok : ndarray of bool
+        Newton converged inside the bracket (the others are not to be used).
+    """
+    scale = form.scale
+    f_lo, f_hi = z_lo.real, z_hi.real
+    x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+    t = (x - lo) / (hi - lo)
+    w = (z_lo.imag + t * (z_hi.imag - z_lo.imag)) / scale
+    done = np.zeros(x.size, dtype=bool)
+    bound = 4.0 * (form.poles.size + form.zeros.size + 2) * EPS
+    with np.errstate(all="ignore"):
+        for _ in range(12):
+            p, dp, mag, q, _ = form.evaluate((1j * w).astype(complex), x)
+            fx, fw = form.gain * q, 1j * dp  # dp/dx and dp/dw
+            det = fx.real * fw.imag - fx.imag * fw.real
+            dx = -(p.real * fw.imag - p.imag * fw.real) / det
+            dw = -(fx.real * p.imag - fx.imag * p.real) / det
+            floor = np.abs(p) <= bound * mag
+            x = np.where(floor | done, x, x + dx)
+            w = np.where(floor | done, w, w + dw)
+            done |= floor | (
+                (np.abs(dx) <= 4.0 * EPS * np.abs(x)) & (np.abs(dw) <= 4.0 * EPS * np.abs(w))
+            )
+            if np.all(done | ~np.isfinite(x)):
+                break
+    ok = done & np.isfinite(x) & np.isfinite(w) & (x >= lo) & (x <= hi)
+    return x, w * scale, ok
