@@ -6,12 +6,15 @@ tracking, no crossings). flexdyn's ``PitchLoop.root_locus`` also tracks every br
 refines the grid where a branch moves fast and locates each imaginary-axis crossing.
 Median of 5 alternating runs (wall and CPU time, the load printed beside).
 
-1. The booster's loop: 8 states (two bending modes), with ``engine="numba"`` (the
-   compiled pass of ``flexdyn.control.rootlocus_fast``: Aberth-Ehrlich on the loop's
-   product form gain by gain, refinement, tracking and crossings in one pass; numba is the
-   optional ``fast`` extra). The numpy path (the default, and the reference the tests
-   compare against) is timed beside it, and a new process's first call (numba's import and
-   the kernels' load from numba's disk cache) is printed: the compiled pass pays in a loop.
+1. The booster's loop: 8 states (two bending modes), with what a user gets by default
+   (``engine="numpy"``: batched Newton on the loop's product form at most gains, eigenvalues
+   at every 16th gain and wherever a gain's root set fails its checks; see
+   ``flexdyn.control.rootlocus_batched``). Printed beside it: the eigen-solve reference
+   (``engine="eigvals"``, the path the tests compare against, with the same refined grid),
+   and the opt-in compiled pass (``engine="numba"``, the optional ``fast`` extra) both warm
+   and as a new process's first call (numba's import and the kernels' load from its disk
+   cache), so the figure a user gets is the default one unless they call the compiled pass
+   in a loop.
 2. The same loop with 40 bending modes: 84 states (flexdyn continues the roots on the
    closed-form ``1 + x L(s)`` instead of one eigen-solve per gain, and solves the gains its
    refinement inserts and the axis crossings the same way). Here the locus's own
@@ -144,16 +147,22 @@ def main() -> list[Row]:
         sys_ = loop.open_loop()
         load = os.getloadavg()[0]
         if params.n_modes == 2:
-            compiled = first_call_s()  # compiles once if numba's cache is empty
-            first = first_call_s()
-            med, cpu, last = alternate_cpu(
-                7,
-                flexdyn=lambda loop=loop: loop.root_locus(gains=gains, engine="numba"),
-                numpy=lambda loop=loop: loop.root_locus(gains=gains),
-                pc=lambda sys_=sys_: control.root_locus_map(sys_, gains=gains),
-            )
-            rl, ref = last["flexdyn"], last["numpy"]
-            same = rl.gains.size == ref.gains.size and all(
+            numba = True
+            try:
+                compiled = first_call_s()  # compiles once if numba's cache is empty
+                first = first_call_s()
+            except subprocess.CalledProcessError:  # numba not installed
+                numba = False
+            runs = {
+                "flexdyn": lambda loop=loop: loop.root_locus(gains=gains),
+                "eigvals": lambda loop=loop: loop.root_locus(gains=gains, engine="eigvals"),
+                "pc": lambda sys_=sys_: control.root_locus_map(sys_, gains=gains),
+            }
+            if numba:
+                runs["numba"] = lambda loop=loop: loop.root_locus(gains=gains, engine="numba")
+            med, cpu, last = alternate_cpu(15, **runs)
+            rl, ref = last["flexdyn"], last["eigvals"]
+            same = np.array_equal(rl.gains, ref.gains) and all(
                 abs(x.gain - y.gain) <= 1e-10 * y.gain
                 for x, y in zip(
                     sorted(rl.crossings, key=lambda c: c.gain),
@@ -162,14 +171,19 @@ def main() -> list[Row]:
                 )
             )
             note = (
-                f"engine='numba'; {rl.gains.size} gains after refinement, "
-                f"{len(rl.crossings)} crossings refined (the numpy path's: {same}); CPU "
-                f"{cpu['flexdyn'] * 1e3:.1f} vs {cpu['pc'] * 1e3:.1f} ms "
-                f"({cpu['pc'] / cpu['flexdyn']:.1f}x); numpy path {med['numpy'] * 1e3:.1f} ms "
-                f"wall, {cpu['numpy'] * 1e3:.1f} ms CPU ({cpu['pc'] / cpu['numpy']:.1f}x); a new "
-                f"process's first call {first:.2f} s CPU (numba import, cached kernels; "
-                f"{compiled:.2f} s in the first run); load {load:.1f} on {os.cpu_count()} cores"
+                f"default engine; {rl.gains.size} gains after refinement, "
+                f"{len(rl.crossings)} crossings (the eigen-solve reference's grid and "
+                f"crossings: {same}); CPU {cpu['flexdyn'] * 1e3:.1f} vs {cpu['pc'] * 1e3:.1f} ms "
+                f"({cpu['pc'] / cpu['flexdyn']:.1f}x); engine='eigvals' {cpu['eigvals'] * 1e3:.1f} "
+                f"ms CPU ({cpu['pc'] / cpu['eigvals']:.1f}x)"
             )
+            if numba:
+                note += (
+                    f"; engine='numba' warm {cpu['numba'] * 1e3:.1f} ms CPU "
+                    f"({cpu['pc'] / cpu['numba']:.1f}x), a new process's first call {first:.2f} s "
+                    f"CPU (numba import, cached kernels; {compiled:.2f} s in the first run)"
+                )
+            note += f"; load {load:.1f} on {os.cpu_count()} cores"
         else:
             med, cpu, last = alternate_cpu(
                 5,

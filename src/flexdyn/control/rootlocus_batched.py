@@ -123,7 +123,7 @@ def product_form(
         None when the form does not reproduce the state space's loop to 1e-9 at three test
         points (it is then not used).
     """
-    from scipy.linalg import eigvals
+    from scipy.linalg import lapack
 
     n = a.shape[0]
     pole = np.linalg.eigvals(a).astype(complex) if poles is None else np.asarray(poles, complex)
@@ -131,8 +131,12 @@ def product_form(
     pencil[:n, :n], pencil[:n, n], pencil[n, :n] = a, b, c
     lhs = np.eye(n + 1)
     lhs[n, n] = 0.0
+    # the QZ algorithm straight from LAPACK (scipy.linalg.eigvals adds ~50 us of checks)
+    alpha_r, alpha_i, beta, *_, info = lapack.dggev(pencil, lhs, compute_vl=0, compute_vr=0)
+    if info != 0:
+        return None
     with np.errstate(all="ignore"):
-        zz = eigvals(pencil, lhs, check_finite=False)
+        zz = (alpha_r + 1j * alpha_i) / beta
     zeros = zz[np.isfinite(zz) & (np.abs(zz) < 1e8 * scale)].astype(complex)
     s = np.array([0.31 + 1.13j, -0.27 + 0.71j, 1.37 + 0.43j]) * scale
     with np.errstate(all="ignore"):
@@ -166,7 +170,11 @@ def newton(form: ProductForm, z0: ComplexArray, x: FloatArray) -> tuple[ComplexA
 
 
 def _newton(
-    form: ProductForm, z0: ComplexArray, x: FloatArray, steps: int = 10
+    form: ProductForm,
+    z0: ComplexArray,
+    x: FloatArray,
+    steps: int = 10,
+    spacing: FloatArray | None = None,
 ) -> tuple[ComplexArray, BoolArray]:
     """Newton on ``p`` from the guesses ``z0`` (scaled) at gains ``x``, elementwise.
 
@@ -175,6 +183,11 @@ def _newton(
     previous step^2``) is; it fails when its step is not finite or stops shrinking (a double
     root near, or no convergence). The stopped roots are dropped from the arrays only when
     they are most of them (an index costs as much as a step).
+
+    With ``spacing`` (a lower estimate of each root's distance to the others), a first step
+    ``w`` already leaves an error of about ``|p'' / 2 p'| |w|^2 <= (n - 1) |w|^2 / spacing``
+    (the polynomial's other roots are at least ``spacing`` away); the root stops after it
+    when four times that is at round-off.
     """
     z = z0.copy()
     live = np.arange(z.size)
@@ -196,6 +209,9 @@ def _newton(
             zl.imag[np.abs(zl.imag) <= EPS * np.abs(zl.real)] = 0.0
             unit = EPS * np.maximum(np.abs(zl), 1e-3)
             done = going & (floor | (size <= 4.0 * unit) | (size**3 <= unit * last**2))
+            if it == 0 and spacing is not None:
+                degree = form.poles.size
+                done |= going & (4.0 * (degree - 1) * size * size <= unit * spacing)
             fail = going & ~done & (~finite | ((it >= 3) & (size > 0.5 * last)))
             good[live[done]] = True
             going &= ~(done | fail)
@@ -280,7 +296,9 @@ def initial_rows(
         pos = np.where(g[fine] - gs[below] < gs[above] - g[fine], below, above)
         guess, upper, partner = _predicted(form, rows[solved], gs, pos, g[fine] - gs[pos])
         # Newton on one root of each conjugate pair and on the real roots; the rest mirrored
-        z = _newton_rows(form, guess, upper, g[fine])
+        # half the solved row's separations: a lower estimate of the roots' spacing here
+        spacing = 0.5 * separations(rows[solved])[pos]
+        z = _newton_rows(form, guess, upper, g[fine], spacing)
         mirror = np.conj(np.take_along_axis(z, partner, axis=1))
         z = np.where(upper, z, mirror)
         real = upper & (partner == np.arange(n))
@@ -344,14 +362,15 @@ def _product2(
 
 
 def _newton_rows(
-    form: ProductForm, guess: ComplexArray, which: BoolArray, x: FloatArray
+    form: ProductForm, guess: ComplexArray, which: BoolArray, x: FloatArray, spacing: FloatArray
 ) -> ComplexArray:
-    """Newton on the entries ``which`` of the rows of ``guess`` (scaled) at gains ``x``; the
-    entries that did not converge are NaN (their rows then fail their checks)."""
+    """Newton on the entries ``which`` of the rows of ``guess`` (scaled) at gains ``x``, given
+    a lower estimate of each root's distance to the others; the entries that did not
+    converge are NaN (their rows then fail their checks)."""
     out = guess.copy()
     xs = np.broadcast_to(x[:, None], guess.shape)[which]
     # four steps: a root that needs more (a poor start) is cheaper eigen-solved with its row
-    z, good = _newton(form, guess[which], xs, steps=4)
+    z, good = _newton(form, guess[which], xs, steps=4, spacing=spacing[which])
     z[~good] = np.nan
     out[which] = z
     return out

@@ -1,0 +1,167 @@
+"""The default root locus (batched Newton on the loop's product form) against eigenvalues per
+gain, written apart; against the eigen-solve reference path (engine="eigvals"), whose grid and
+crossings it must reproduce; against analytic loci (a breakaway, a double pole, the Routh
+crossing); and the refinement's rule checked on the grid it returns."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.optimize import linear_sum_assignment
+
+from flexdyn import PitchLoop, load_vehicle
+from flexdyn.control import rootlocus_batched as batched
+from flexdyn.control.rootlocus import root_locus
+from flexdyn.control.rootlocus_continuation import separations
+from flexdyn.control.rootlocus_refine import move_ratio
+from flexdyn.exceptions import InputError
+
+
+def companion(num: list[float], den: list[float]) -> tuple[np.ndarray, ...]:
+    """Controllable canonical form of num/den (den monic), written apart from flexdyn."""
+    n = len(den) - 1
+    a = np.zeros((n, n))
+    a[:-1, 1:] = np.eye(n - 1)
+    a[-1] = -np.asarray(den[::-1][:-1], float)
+    b = np.zeros(n)
+    b[-1] = 1.0
+    c = np.zeros(n)
+    c[: len(num)] = np.asarray(num[::-1], float)
+    return a, b, c
+
+
+def worst_against_eigenvalues(a, b, c, gains, roots) -> float:
+    """Largest distance (relative to max(1, |z|)) between each gain's roots and
+    ``np.linalg.eigvals(A - x b c^T)``, one to one (optimal assignment)."""
+    worst = 0.0
+    for x, z in zip(gains, roots, strict=True):
+        ev = np.linalg.eigvals(a - x * np.outer(b, c))
+        cost = np.abs(z[:, None] - ev[None, :])
+        r, k = linear_sum_assignment(cost)
+        worst = max(worst, float(np.max(cost[r, k] / np.maximum(1.0, np.abs(z[r])))))
+    return worst
+
+
+def same_crossings(x, y) -> None:
+    key = lambda cr: (cr.label, cr.direction, round(cr.gain, 6))  # noqa: E731
+    assert sorted(map(key, x.crossings)) == sorted(map(key, y.crossings))
+    for f, r in zip(sorted(x.crossings, key=key), sorted(y.crossings, key=key), strict=True):
+        assert f.gain == pytest.approx(r.gain, rel=1e-10)
+        assert f.omega_rad_s == pytest.approx(r.omega_rad_s, rel=1e-10)
+
+
+@pytest.fixture(scope="module")
+def booster():
+    loop = PitchLoop(load_vehicle("booster").autopilot, (-0.00204, -0.00274))
+    gains = np.geomspace(1e-3, 50.0, 500)
+    return loop, gains, loop.root_locus(gains=gains), loop.root_locus(gains=gains, engine="eigvals")
+
+
+def test_booster_locus_is_the_eigenvalues_and_the_reference_locus(booster):
+    loop, gains, fast, ref = booster
+    a, b, c = loop.matrices()
+    assert worst_against_eigenvalues(a, b, c, fast.gains, fast.roots) < 1e-10
+    assert np.array_equal(fast.gains, ref.gains) and set(gains) <= set(fast.gains)
+    assert fast.labels == ref.labels
+    same_crossings(fast, ref)
+    assert len(fast.crossings) == 4
+    # continuous columns: the tracked roots are the reference's, column for column, except
+    # where a pair is interchangeable (a conjugate pair, or two roots leaving a meeting)
+    assert np.sort_complex(fast.roots) == pytest.approx(np.sort_complex(ref.roots), abs=1e-9)
+
+
+def test_most_gains_are_not_eigen_solved(booster):
+    loop, gains, _, _ = booster
+    a, b, c = loop.matrices()
+    poles = np.linalg.eigvals(a)
+    scale = max(1.0, float(np.abs(poles).max()))
+    form = batched.product_form(a, b, c, scale, poles)
+    assert form is not None
+    g = np.concatenate([[0.0], gains])
+    rows, sep, n_eig = batched.initial_rows(form, a, b, c, g, poles)
+    assert n_eig <= 0.2 * g.size  # every 16th gain, and the few whose checks failed
+    assert worst_against_eigenvalues(a, b, c, g, rows) < 1e-10
+    np.testing.assert_allclose(sep, separations(rows), rtol=1e-12)
+
+
+def test_every_interval_obeys_the_refinement_rule(booster):
+    """The rule, checked on the returned grid apart from how it was built: every root moves
+    at most 0.3 of its separation between consecutive gains, unless the interval is exempt
+    (next to a multiple root, or a real-axis meeting resolved to 1e-4 of its gain)."""
+    loop, _, fast, _ = booster
+    e, x = fast.roots, fast.gains
+    sep = separations(e)
+    scale = max(1.0, float(np.abs(e[0]).max()))
+    ratio, _ = move_ratio(e[:-1], e[1:], sep[:-1], sep[1:], 0.3, scale)
+    n_real = np.sum(np.abs(e.imag) <= 1e-10 * np.maximum(1.0, np.abs(e)), axis=1)
+    meeting = (n_real[:-1] != n_real[1:]) & (np.diff(x) <= 1e-4 * x[1:])
+    assert np.all((ratio <= 1.0) | meeting)
+    assert np.count_nonzero(meeting) == 2  # two pairs meet on the real axis
+
+
+def test_breakaway_and_roots_to_infinity_are_analytic():
+    # 1 / (s (s + 2)): s^2 + 2 s + x = 0, a double root at x = 1 (s = -1), then
+    # -1 +- j sqrt(x - 1) (the pair leaves along Re s = -1 to infinity)
+    a, b, c = companion([1.0], [1.0, 2.0, 0.0])
+    rl = root_locus(a, b, c, gains=np.linspace(0.0, 400.0, 301))
+    exact = -1.0 + np.sqrt((1.0 - rl.gains).astype(complex))
+    lo = np.sort_complex(np.stack([exact, -2.0 - exact], axis=1))
+    got = np.sort_complex(rl.roots)
+    # a double root is sqrt(eps)-conditioned: compare near x = 1 to 1e-6
+    tol = np.where(np.abs(rl.gains - 1.0) < 1e-3, 1e-6, 1e-12)
+    assert np.all(np.abs(got - lo).max(axis=1) <= tol * np.maximum(1.0, np.abs(lo).max(axis=1)))
+    assert np.abs(rl.roots[-1]).max() > 19.0  # gone towards infinity (|s| = sqrt(x))
+    assert rl.crossings == ()
+
+
+def test_routh_crossing_solved_directly_and_a_double_pole():
+    # 1 / (s (s + 1) (s + 2)): s^3 + 3 s^2 + 2 s + x, on the axis at x = 6, w = sqrt(2)
+    a, b, c = companion([1.0], [1.0, 3.0, 2.0, 0.0])
+    rl = root_locus(a, b, c, x_max=50.0)
+    (up, down) = sorted(rl.crossings, key=lambda cr: cr.branch)
+    for cr in (up, down):
+        assert cr.gain == pytest.approx(6.0, rel=1e-12)
+        assert cr.omega_rad_s == pytest.approx(np.sqrt(2.0), rel=1e-12)
+        assert cr.direction == "unstable"
+    form = batched.product_form(a, b, c, 2.0)
+    assert form is not None
+    x, w, ok = batched.axis_crossings(
+        form, np.array([5.0]), np.array([7.0]), np.array([-0.1 + 1.3j]), np.array([0.1 + 1.5j])
+    )
+    assert ok[0] and x[0] == pytest.approx(6.0, rel=1e-14) and w[0] == pytest.approx(2**0.5)
+    # a bracket that holds no crossing is refused
+    _, _, ok = batched.axis_crossings(
+        form, np.array([1.0]), np.array([2.0]), np.array([-0.1 + 1.3j]), np.array([0.1 + 1.5j])
+    )
+    assert not ok[0]
+    # (s + 3) / (s^2 (s + 10)): a double pole at 0 (a Jordan block), the pair leaves it
+    a, b, c = companion([1.0, 3.0], [1.0, 10.0, 0.0, 0.0])
+    gains = np.geomspace(1e-4, 1e4, 200)
+    rl = root_locus(a, b, c, gains=gains)
+    assert worst_against_eigenvalues(a, b, c, rl.gains[1:], rl.roots[1:]) < 1e-9
+    ref = root_locus(a, b, c, gains=gains, engine="eigvals")
+    assert np.array_equal(rl.gains, ref.gains)
+    same_crossings(rl, ref)
+
+
+def test_a_set_that_fails_its_checks_is_not_used():
+    a, b, c = companion([1.0], [1.0, 3.0, 2.0, 0.0])
+    form = batched.product_form(a, b, c, 2.0)
+    assert form is not None
+    x = np.array([0.5, 0.5])
+    exact = np.linalg.eigvals(a - 0.5 * np.outer(b, c))
+    # every start on one root: Newton finds that root three times (not distinct, wrong trace)
+    guesses = np.stack([exact * (1 + 1e-3), np.full(3, exact[0])])
+    z, _, ok = batched.polished_rows(form, x, guesses)
+    assert ok[0] and not ok[1]
+    assert np.sort_complex(z[0]) == pytest.approx(np.sort_complex(exact), rel=1e-13)
+
+
+def test_what_has_no_product_form_goes_to_eigenvalues():
+    a, b, c = companion([1.0], [1.0, 3.0, 2.0, 0.0])
+    assert batched.product_form(a, b, 0.0 * c, 2.0) is None  # no loop at all
+    zero = root_locus(a, b, 0.0 * c, x_max=5.0)
+    ref = root_locus(a, b, 0.0 * c, x_max=5.0, engine="eigvals")
+    assert np.array_equal(zero.gains, ref.gains) and np.array_equal(zero.roots, ref.roots)
+    with pytest.raises(InputError, match="engine"):
+        root_locus(a, b, c, engine="fortran")  # type: ignore[arg-type]
