@@ -88,7 +88,7 @@ def test_every_interval_obeys_the_refinement_rule(booster):
     """The rule, checked on the returned grid apart from how it was built: every root moves
     at most 0.3 of its separation between consecutive gains, unless the interval is exempt
     (next to a multiple root, or a real-axis meeting resolved to 1e-4 of its gain)."""
-    loop, _, fast, _ = booster
+    _, _, fast, _ = booster
     e, x = fast.roots, fast.gains
     sep = separations(e)
     scale = max(1.0, float(np.abs(e[0]).max()))
