@@ -9,7 +9,7 @@ Median of 5 alternating runs (wall and CPU time, the load printed beside).
 1. The booster's loop: 8 states (two bending modes), with what a user gets by default
    (``engine="numpy"``: batched Newton on the loop's product form at most gains, eigenvalues
    at every 16th gain and wherever a gain's root set fails its checks; see
-   ``flexdyn.control.rootlocus_batched``). Printed beside it: the eigen-solve reference
+   ``flexdyn.control.locus.batched``). Printed beside it: the eigen-solve reference
    (``engine="eigvals"``, the path the tests compare against, with the same refined grid),
    and the opt-in compiled pass (``engine="numba"``, the optional ``fast`` extra) both warm
    and as a new process's first call (numba's import and the kernels' load from its disk

@@ -10,10 +10,10 @@ import pytest
 from scipy.optimize import linear_sum_assignment
 
 from flexdyn import PitchLoop, load_vehicle
-from flexdyn.control import rootlocus_batched as batched
+from flexdyn.control.locus import batched
+from flexdyn.control.locus.continuation import separations
+from flexdyn.control.locus.refine import move_ratio
 from flexdyn.control.rootlocus import root_locus
-from flexdyn.control.rootlocus_continuation import separations
-from flexdyn.control.rootlocus_refine import move_ratio
 from flexdyn.exceptions import InputError
 
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from flexdyn import PitchLoop, load_vehicle
+from flexdyn.control.locus.continuation import continued_eigenvalues
 from flexdyn.control.rootlocus import closed_loop_eigenvalues
-from flexdyn.control.rootlocus_continuation import continued_eigenvalues
 
 
 @pytest.fixture(scope="module")
@@ -92,7 +92,7 @@ def test_zero_error_coefficients_take_the_eigenvalue_path(big):
 def test_polished_rows_are_the_eigenvalues_and_refuse_a_lost_root(big):
     """Interpolated guesses polished at once give the eigenvalues; a guess that sends two
     Newton runs to one root (a root lost) is refused, not kept."""
-    from flexdyn.control.rootlocus_continuation import polished_rows
+    from flexdyn.control.locus.continuation import polished_rows
 
     a, b, c = big.matrices()
     ends = closed_loop_eigenvalues(a, b, c, np.array([0.30, 0.32, 2.0, 2.05]))
@@ -115,7 +115,7 @@ def test_polished_rows_are_the_eigenvalues_and_refuse_a_lost_root(big):
 
 
 def test_branch_roots_follow_the_nearest_eigenvalue(big):
-    from flexdyn.control.rootlocus_continuation import branch_roots
+    from flexdyn.control.locus.continuation import branch_roots
 
     a, b, c = big.matrices()
     x = np.array([0.5, 1.0, 3.0])
@@ -130,7 +130,7 @@ def test_branch_roots_follow_the_nearest_eigenvalue(big):
 
 
 def test_separations_of_a_single_root_and_of_pairs():
-    from flexdyn.control.rootlocus_continuation import separations
+    from flexdyn.control.locus.continuation import separations
 
     np.testing.assert_array_equal(separations(np.array([[1 + 1j], [2.0]])), np.inf)
     e = np.array([[0.0, 3.0, 3 + 4j], [1j, -1j, 5.0]])

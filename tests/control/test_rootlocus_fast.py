@@ -30,7 +30,7 @@ def companion(num: list[float], den: list[float]) -> tuple[np.ndarray, ...]:
 
 def took_the_compiled_pass(a, b, c, gains) -> None:
     """The compiled pass vouched for this locus itself (no hand-back to numpy)."""
-    from flexdyn.control.rootlocus_fast import fast_root_locus
+    from flexdyn.control.locus.fast import fast_root_locus
 
     g = np.unique(np.concatenate([[0.0], gains, [1.0]]))
     ev = np.linalg.eigvals(a)
@@ -114,6 +114,6 @@ def test_what_the_pass_cannot_vouch_for_goes_to_numpy(monkeypatch):
     assert np.array_equal(zero.gains, ref.gains) and np.array_equal(zero.roots, ref.roots)
     with pytest.raises(InputError, match="engine"):
         root_locus(a, b, c, engine="fortran")  # type: ignore[arg-type]
-    monkeypatch.setattr("flexdyn.control.rootlocus_fast.available", lambda: False)
+    monkeypatch.setattr("flexdyn.control.locus.fast.available", lambda: False)
     with pytest.raises(InputError, match="numba"):
         root_locus(a, b, c, engine="numba")

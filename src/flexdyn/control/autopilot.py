@@ -342,14 +342,14 @@ class PitchLoop(Displayable):
         *,
         x_max: float = 50.0,
         gains: ArrayLike | None = None,
-        engine: Literal["numpy", "numba"] = "numpy",
+        engine: Literal["numpy", "eigvals", "numba"] = "numpy",
     ) -> RootLocus:
         """Closed-loop roots versus the gain multiplier (the loop's own ``gain`` is the unit).
 
         With many bending modes (and the report's first-order filter and servo) the roots
         are continued from gain to gain on ``1 + x L(s)`` in closed form, each gain's set
         checked, instead of one eigen-solve per gain (see
-        ``flexdyn.control.rootlocus_continuation``).
+        ``flexdyn.control.locus.continuation``).
 
         Parameters
         ----------
@@ -358,9 +358,11 @@ class PitchLoop(Displayable):
         gains : array_like, optional
             Gain multipliers to evaluate (dimensionless, relative to the loop's own ``gain``);
             default: a grid from 0 to ``x_max`` refined near crossings.
-        engine : {"numpy", "numba"}
-            ``"numba"``: the compiled pass for the loops solved by eigenvalues (see
-            :func:`flexdyn.control.rootlocus.root_locus`); the continued loops ignore it.
+        engine : {"numpy", "eigvals", "numba"}
+            How the loops without a closed form are solved: batched Newton on the product
+            form (the default), eigenvalues at every gain (the reference), or the compiled
+            pass (see :func:`flexdyn.control.rootlocus.root_locus`); the continued loops
+            ignore it.
         """
         a, b, c = self._abc
         poles, names = self.open_loop_poles()

@@ -17,14 +17,14 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from flexdyn.control import rootlocus_batched as batched
-from flexdyn.control.rootlocus_continuation import (
+from flexdyn.control.locus import batched
+from flexdyn.control.locus.continuation import (
     branch_roots,
     continued_eigenvalues,
     polished_rows,
     separations,
 )
-from flexdyn.control.rootlocus_refine import linear_sum_assignment, refine, track
+from flexdyn.control.locus.refine import linear_sum_assignment, refine, track
 from flexdyn.display import Displayable
 from flexdyn.exceptions import InputError
 
@@ -213,12 +213,18 @@ def root_locus(
         ``L(s) = C (sI - A)^-1 B`` and ``dL/ds`` in closed form: the roots at the initial
         gains are then continued by Newton's method (every gain's set checked, eigenvalues
         where a check fails) instead of one eigen-solve per gain.
-    engine : {"numpy", "numba"}
-        Without ``loop``: ``"numpy"`` solves batched eigenvalue problems (the reference);
-        ``"numba"`` runs the compiled pass of ``flexdyn.control.rootlocus_fast`` (needs
-        numba, ``pip install 'flexdyn[fast]'``; at most 40 states; it hands back to numpy
-        whatever it cannot vouch for). About 3x faster per call, but a new process first
-        pays numba's import and the kernels' load from its disk cache (about 0.5 s; the very
+    engine : {"numpy", "eigvals", "numba"}
+        Without ``loop``: ``"numpy"`` (the default) eigen-solves every 16th gain only and
+        finds the roots at the others by batched Newton on the loop's product form from
+        second-order Taylor starts, keeping a gain's set only when it is complete (converged,
+        distinct, summing to the trace, closed under conjugation) and eigen-solving the rest
+        (:mod:`flexdyn.control.locus.batched`; at most 40 states, else as ``"eigvals"``);
+        ``"eigvals"`` solves a batched eigenvalue problem at every gain (the reference the
+        tests compare against; the same refined grid); ``"numba"`` runs the compiled pass of
+        ``flexdyn.control.locus.fast`` (needs numba, ``pip install 'flexdyn[fast]'``; at
+        most 40 states; it hands back to numpy whatever it cannot vouch for). The compiled
+        pass is about 3x faster per call than the default, but a new process first pays
+        numba's import and the kernels' load from its disk cache (about 0.8 s; the very
         first call compiles them, about 10 s), so it pays in a loop, not in a one-off call.
 
     Returns
@@ -241,7 +247,7 @@ def root_locus(
     open_poles = np.linalg.eigvals(am).astype(complex)
     scale = max(1.0, float(np.max(np.abs(open_poles))))
     if loop is None and engine == "numba":
-        from flexdyn.control.rootlocus_fast import available, fast_root_locus
+        from flexdyn.control.locus.fast import available, fast_root_locus
 
         if not available():
             raise InputError("engine='numba' needs numba: pip install 'flexdyn[fast]'")
@@ -295,7 +301,7 @@ def _assembled(
 @dataclass(frozen=True)
 class _Solver:
     """How the roots at further gains are found: Newton on the closed-form loop, or on the
-    product form (:mod:`flexdyn.control.rootlocus_batched`), each result checked; eigenvalues
+    product form (:mod:`flexdyn.control.locus.batched`), each result checked; eigenvalues
     for the rest, and for everything when neither is at hand."""
 
     a: FloatArray

@@ -1,4 +1,4 @@
-"""The compiled kernels of :mod:`flexdyn.control.rootlocus_fast` (imported only when numba is
+"""The compiled kernels of :mod:`flexdyn.control.locus.fast` (imported only when numba is
 installed; numba caches them on disk, so a new process loads rather than compiles them).
 
 Scaled units throughout: roots, poles and zeros divided by the open loop's largest pole.

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from flexdyn.control.rootlocus_continuation import separations
+from flexdyn.control.locus.continuation import separations
 
 __all__ = ["MAX_STATES", "MIN_ROWS", "STRIDE", "ProductForm", "product_form"]
 
@@ -170,11 +170,7 @@ def newton(form: ProductForm, z0: ComplexArray, x: FloatArray) -> tuple[ComplexA
 
 
 def _newton(
-    form: ProductForm,
-    z0: ComplexArray,
-    x: FloatArray,
-    steps: int = 10,
-    spacing: FloatArray | None = None,
+    form: ProductForm, z0: ComplexArray, x: FloatArray, steps: int = 10
 ) -> tuple[ComplexArray, BoolArray]:
     """Newton on ``p`` from the guesses ``z0`` (scaled) at gains ``x``, elementwise.
 
@@ -183,11 +179,6 @@ def _newton(
     previous step^2``) is; it fails when its step is not finite or stops shrinking (a double
     root near, or no convergence). The stopped roots are dropped from the arrays only when
     they are most of them (an index costs as much as a step).
-
-    With ``spacing`` (a lower estimate of each root's distance to the others), a first step
-    ``w`` already leaves an error of about ``|p'' / 2 p'| |w|^2 <= (n - 1) |w|^2 / spacing``
-    (the polynomial's other roots are at least ``spacing`` away); the root stops after it
-    when four times that is at round-off.
     """
     z = z0.copy()
     live = np.arange(z.size)
@@ -209,9 +200,6 @@ def _newton(
             zl.imag[np.abs(zl.imag) <= EPS * np.abs(zl.real)] = 0.0
             unit = EPS * np.maximum(np.abs(zl), 1e-3)
             done = going & (floor | (size <= 4.0 * unit) | (size**3 <= unit * last**2))
-            if it == 0 and spacing is not None:
-                degree = form.poles.size
-                done |= going & (4.0 * (degree - 1) * size * size <= unit * spacing)
             fail = going & ~done & (~finite | ((it >= 3) & (size > 0.5 * last)))
             good[live[done]] = True
             going &= ~(done | fail)
@@ -276,14 +264,12 @@ def initial_rows(
     n_eig : int
         Gains eigen-solved (the coarse ones and those whose Newton set failed a check).
     """
-    from flexdyn.control.rootlocus import closed_loop_eigenvalues
-
     scale, size, n = form.scale, g.size, open_poles.size
     rows = np.empty((size, n), dtype=complex)
     rows[0] = open_poles / scale
     solved = np.unique(np.concatenate([np.arange(1, size, STRIDE), [size - 1]]))
     solved = solved[solved > 0]
-    rows[solved] = closed_loop_eigenvalues(a, b, c, g[solved]) / scale
+    rows[solved] = _eigenvalues(a, b, c, g[solved]) / scale
     is_fine = np.ones(size, dtype=bool)
     is_fine[0] = is_fine[solved] = False
     fine = np.flatnonzero(is_fine)
@@ -296,9 +282,7 @@ def initial_rows(
         pos = np.where(g[fine] - gs[below] < gs[above] - g[fine], below, above)
         guess, upper, partner = _predicted(form, rows[solved], gs, pos, g[fine] - gs[pos])
         # Newton on one root of each conjugate pair and on the real roots; the rest mirrored
-        # half the solved row's separations: a lower estimate of the roots' spacing here
-        spacing = 0.5 * separations(rows[solved])[pos]
-        z = _newton_rows(form, guess, upper, g[fine], spacing)
+        z = _newton_rows(form, guess, upper, g[fine])
         mirror = np.conj(np.take_along_axis(z, partner, axis=1))
         z = np.where(upper, z, mirror)
         real = upper & (partner == np.arange(n))
@@ -311,9 +295,14 @@ def initial_rows(
         ok &= sep[fine].min(axis=1) >= 1e-7
         redo = fine[~ok]
         if redo.size:
-            rows[redo] = closed_loop_eigenvalues(a, b, c, g[redo]) / scale
+            rows[redo] = _eigenvalues(a, b, c, g[redo]) / scale
             sep[redo] = separations(rows[redo])
     return np.asarray(rows * scale, dtype=complex), sep * scale, int(solved.size + redo.size)
+
+
+def _eigenvalues(a: FloatArray, b: FloatArray, c: FloatArray, x: FloatArray) -> ComplexArray:
+    """Eigenvalues of ``A - x b c`` at every gain ``x`` (as ``closed_loop_eigenvalues``)."""
+    return np.linalg.eigvals(a[None] - x[:, None, None] * np.outer(b, c)[None]).astype(complex)
 
 
 def _predicted(
@@ -362,15 +351,14 @@ def _product2(
 
 
 def _newton_rows(
-    form: ProductForm, guess: ComplexArray, which: BoolArray, x: FloatArray, spacing: FloatArray
+    form: ProductForm, guess: ComplexArray, which: BoolArray, x: FloatArray
 ) -> ComplexArray:
-    """Newton on the entries ``which`` of the rows of ``guess`` (scaled) at gains ``x``, given
-    a lower estimate of each root's distance to the others; the entries that did not
-    converge are NaN (their rows then fail their checks)."""
+    """Newton on the entries ``which`` of the rows of ``guess`` (scaled) at gains ``x``; the
+    entries that did not converge are NaN (their rows then fail their checks)."""
     out = guess.copy()
     xs = np.broadcast_to(x[:, None], guess.shape)[which]
     # four steps: a root that needs more (a poor start) is cheaper eigen-solved with its row
-    z, good = _newton(form, guess[which], xs, steps=4, spacing=spacing[which])
+    z, good = _newton(form, guess[which], xs, steps=4)
     z[~good] = np.nan
     out[which] = z
     return out

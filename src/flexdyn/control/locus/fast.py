@@ -13,7 +13,7 @@ pass, gain by gain:
   is used); each gain's set is found by the Aberth-Ehrlich iteration (all roots at once,
   no two converging to one) from the previous gains' linear predictor, each root until its
   step is at round-off or ``|p|`` is below its evaluation error bound;
-* every set is checked as :mod:`flexdyn.control.rootlocus_continuation` checks its rows
+* every set is checked as :mod:`flexdyn.control.locus.continuation` checks its rows
   (converged, distinct, summing to ``trace(A - x b c)``, closed under conjugation);
 * an interval whose roots move more than ``move_fraction`` of their separation is split
   (into ``ceil(1.5 ratio)`` pieces, 2..32) before its far gain is accepted, with the same
@@ -33,7 +33,9 @@ import functools
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["available", "fast_root_locus", "product_form"]
+from flexdyn.control.locus.batched import product_form
+
+__all__ = ["available", "fast_root_locus"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -50,42 +52,6 @@ def available() -> bool:
     except ImportError:
         return False
     return True
-
-
-def product_form(
-    a: FloatArray, b: FloatArray, c: FloatArray, scale: float
-) -> tuple[ComplexArray, ComplexArray, float] | None:
-    """The open loop's poles, finite zeros and high-frequency gain, in units of ``scale``.
-
-    ``c (sI - A)^-1 b = K prod(s - z_j) / prod(s - p_i)``; returns ``(p_i / scale,
-    z_j / scale, K scale^(m - n))``, or None when that form does not reproduce the state
-    space's loop to 1e-9 at three test points (then it is not used).
-    """
-    from scipy.linalg import eigvals
-
-    n = a.shape[0]
-    poles = np.linalg.eigvals(a).astype(complex)
-    pencil = np.zeros((n + 1, n + 1))
-    pencil[:n, :n], pencil[:n, n], pencil[n, :n] = a, b, c
-    lhs = np.eye(n + 1)
-    lhs[n, n] = 0.0
-    with np.errstate(all="ignore"):
-        zz = eigvals(pencil, lhs)
-    zeros = zz[np.isfinite(zz) & (np.abs(zz) < 1e8 * scale)].astype(complex)
-    s = np.array([0.31 + 1.13j, -0.27 + 0.71j, 1.37 + 0.43j]) * scale
-    with np.errstate(all="ignore"):
-        resolvent = s[:, None, None] * np.eye(n) - a[None]
-        loop = np.linalg.solve(resolvent, np.broadcast_to(b.astype(complex), (3, n))[..., None])
-        loop = loop[..., 0] @ c
-        ratio = np.prod((s[:, None] - poles) / scale, axis=1)
-        k_est = loop * ratio / np.prod((s[:, None] - zeros) / scale, axis=1)
-    k = complex(k_est[0])
-    if not (np.isfinite(k) and abs(k) > 0):
-        return None
-    if np.max(np.abs(k_est - k)) > 1e-9 * abs(k) or abs(k.imag) > 1e-9 * abs(k):
-        return None
-    # K in scaled units: p(s) / scale^n = prod(u - p') + x K scale^(m - n) prod(u - z')
-    return poles / scale, zeros / scale, float(k.real)
 
 
 def fast_root_locus(
@@ -122,8 +88,8 @@ def fast_root_locus(
     form = product_form(a, b, c, scale)
     if form is None:
         return None
-    lam, zer, kk = form
-    from flexdyn.control.rootlocus_kernels import crossings, locus
+    lam, zer, kk = form.poles, form.zeros, form.gain
+    from flexdyn.control.locus.kernels import crossings, locus
 
     trace_a, cb = float(np.trace(a)) / scale, float(c @ b) / scale
     with np.errstate(all="ignore"):

@@ -17,7 +17,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import NDArray
 
-from flexdyn.control.rootlocus_continuation import CHUNK_ELEMENTS
+from flexdyn.control.locus.continuation import CHUNK_ELEMENTS
 from flexdyn.exceptions import ConvergenceError
 
 __all__ = ["linear_sum_assignment", "match_rows", "move_ratio", "refine", "track"]
