@@ -10,6 +10,7 @@ between consecutive root sets) and cannot swap.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -256,17 +257,18 @@ def root_locus(
         if fast is not None:
             return _assembled(*fast, labels, label_poles, n)
     form = None
-    if loop is None and engine == "numpy" and n <= batched.MAX_STATES:
+    if loop is None and n <= batched.MAX_STATES:  # also places the eigvals path's grid
         form = batched.product_form(am, bv, cv, scale, open_poles)
-    solver = _Solver(am, bv, cv, loop, form)
+    solver = _Solver(am, bv, cv, loop, form if engine != "eigvals" else None)
+    meet = None if form is None else functools.partial(batched.meetings, form)
     if loop is not None:
         eig, sep, _ = continued_eigenvalues(am, bv, cv, g, loop)
-    elif form is not None:
-        eig, sep, _ = batched.initial_rows(form, am, bv, cv, g, open_poles)
+    elif solver.form is not None:
+        eig, sep, _ = batched.initial_rows(solver.form, am, bv, cv, g, open_poles)
     else:
         eig = closed_loop_eigenvalues(am, bv, cv, g)
         sep = separations(eig)
-    g, eig, sep, cols = refine(g, eig, sep, solver.inserted, move_fraction, scale, max_gains)
+    g, eig, sep, cols = refine(g, eig, sep, solver.inserted, move_fraction, scale, max_gains, meet)
     ordered = track(eig, cols)
     names = _labels(ordered[0], labels, label_poles, n)
     crossings = _crossings(solver, g, ordered, names)

@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from flexdyn.control.locus.continuation import separations
 
-__all__ = ["MAX_STATES", "MIN_ROWS", "STRIDE", "ProductForm", "product_form"]
+__all__ = ["MAX_STATES", "MIN_ROWS", "STRIDE", "ProductForm", "meetings", "product_form"]
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -319,8 +319,17 @@ def _predicted(
     On the branch ``p(z(x), x) = 0``: ``p_s z' = -K q`` and ``p_s z'' = -(p_ss z'^2 + 2 K q' z')``.
     """
     with np.errstate(all="ignore"):
-        _, dpv, d2pv = _product2(zc, form.poles)
-        qv, dqv, d2qv = _product2(zc, form.zeros)
+        # all factors at once, derivatives from the sums of 1/t and 1/t^2 (a start only:
+        # a root on a pole or zero gives no finite guess and starts where it was)
+        t = zc[:, :, None] - np.concatenate([form.poles, form.zeros])
+        inv = 1.0 / t
+        inv2 = inv * inv
+        m = form.poles.size
+        pv, qv = np.prod(t[..., :m], axis=2), np.prod(t[..., m:], axis=2)
+        s1p, s1q = inv[..., :m].sum(axis=2), inv[..., m:].sum(axis=2)
+        s2p, s2q = inv2[..., :m].sum(axis=2), inv2[..., m:].sum(axis=2)
+        dpv, d2pv = pv * s1p, pv * (s1p * s1p - s2p)
+        dqv, d2qv = qv * s1q, qv * (s1q * s1q - s2q)
         xk = xc[:, None] * form.gain
         ps, pss = dpv + xk * dqv, d2pv + xk * d2qv
         d1 = -form.gain * qv / ps
@@ -387,6 +396,44 @@ def branch_roots(
     return z[:, 0] * form.scale, ok
 
 
+def _scalar_product(z: complex, roots: list[complex]) -> tuple[complex, complex, complex]:
+    """``prod(z - r)`` and its first two derivatives at one point, in Python scalars (a
+    handful of points cost less so than as numpy calls)."""
+    pv, dpv, d2pv = 1.0 + 0.0j, 0.0j, 0.0j
+    for v in roots:
+        t = z - v
+        d2pv = d2pv * t + 2.0 * dpv
+        dpv = dpv * t + pv
+        pv = pv * t
+    return pv, dpv, d2pv
+
+
+def meetings(form: ProductForm, x: FloatArray, s: FloatArray) -> FloatArray:
+    """The gains where a pair of roots meets on the real axis: Newton on ``p = p' = 0`` for the
+    real pair ``(x, s)`` from the estimates ``x`` (gains) and ``s`` (rad/s); NaN where it does
+    not converge."""
+    poles, zeros, kk = form.poles.tolist(), form.zeros.tolist(), form.gain
+    out = np.full(len(x), np.nan)
+    for i, (xv, sv) in enumerate(zip(np.asarray(x, float), np.asarray(s, float), strict=True)):
+        u = complex(sv / form.scale)
+        for _ in range(12):
+            pv, dpv, d2pv = _scalar_product(u, poles)
+            qv, dqv, d2qv = _scalar_product(u, zeros)
+            xk = xv * kk
+            f1, f2 = (pv + xk * qv).real, (dpv + xk * dqv).real
+            # the Jacobian of (p, p') in (s, x)
+            a11, a12, a21, a22 = f2, kk * qv.real, (d2pv + xk * d2qv).real, kk * dqv.real
+            det = a11 * a22 - a12 * a21
+            if not (np.isfinite(det) and det != 0.0):
+                break
+            ds, dx = -(f1 * a22 - f2 * a12) / det, -(a11 * f2 - a21 * f1) / det
+            u, xv = u + ds, xv + dx
+            if abs(dx) <= 1e-13 * abs(xv) and abs(ds) <= 1e-13 * abs(u):
+                out[i] = xv
+                break
+    return out
+
+
 def axis_crossings(
     form: ProductForm,
     lo: FloatArray,
@@ -410,27 +457,31 @@ def axis_crossings(
     ok : ndarray of bool
         Newton converged inside the bracket (the others are not to be used).
     """
-    scale = form.scale
-    f_lo, f_hi = z_lo.real, z_hi.real
-    x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
-    t = (x - lo) / (hi - lo)
-    w = (z_lo.imag + t * (z_hi.imag - z_lo.imag)) / scale
-    done = np.zeros(x.size, dtype=bool)
-    bound = 4.0 * (form.poles.size + form.zeros.size + 2) * EPS
-    with np.errstate(all="ignore"):
+    scale, kk = form.scale, form.gain
+    poles, zeros = form.poles.tolist(), form.zeros.tolist()
+    bound = 4.0 * (len(poles) + len(zeros) + 2) * EPS
+    xs, ws = np.full(lo.size, np.nan), np.full(lo.size, np.nan)
+    for i in range(lo.size):  # a handful: Python scalars cost less than numpy calls
+        f_lo, f_hi = float(z_lo[i].real), float(z_hi[i].real)
+        x = (lo[i] * f_hi - hi[i] * f_lo) / (f_hi - f_lo)
+        t = (x - lo[i]) / (hi[i] - lo[i])
+        w = float(z_lo[i].imag + t * (z_hi[i].imag - z_lo[i].imag)) / scale
         for _ in range(12):
-            p, dp, mag, q, _ = form.evaluate((1j * w).astype(complex), x)
-            fx, fw = form.gain * q, 1j * dp  # dp/dx and dp/dw
+            pv, dpv, _ = _scalar_product(1j * w, poles)
+            qv, dqv, _ = _scalar_product(1j * w, zeros)
+            p, dp = pv + x * kk * qv, dpv + x * kk * dqv
+            if abs(p) <= bound * (abs(pv) + abs(x * kk * qv)):
+                xs[i], ws[i] = x, w
+                break
+            fx, fw = kk * qv, 1j * dp  # dp/dx and dp/dw
             det = fx.real * fw.imag - fx.imag * fw.real
+            if not (np.isfinite(det) and det != 0.0):
+                break
             dx = -(p.real * fw.imag - p.imag * fw.real) / det
             dw = -(fx.real * p.imag - fx.imag * p.real) / det
-            floor = np.abs(p) <= bound * mag
-            x = np.where(floor | done, x, x + dx)
-            w = np.where(floor | done, w, w + dw)
-            done |= floor | (
-                (np.abs(dx) <= 4.0 * EPS * np.abs(x)) & (np.abs(dw) <= 4.0 * EPS * np.abs(w))
-            )
-            if np.all(done | ~np.isfinite(x)):
+            x, w = x + dx, w + dw
+            if abs(dx) <= 4.0 * EPS * abs(x) and abs(dw) <= 4.0 * EPS * abs(w):
+                xs[i], ws[i] = x, w
                 break
-    ok = done & np.isfinite(x) & np.isfinite(w) & (x >= lo) & (x <= hi)
-    return x, w * scale, ok
+    ok = np.isfinite(xs) & (xs >= lo) & (xs <= hi)
+    return xs, ws * scale, ok

@@ -136,6 +136,11 @@ def _exempt(
     return out
 
 
+#: ``meet(x, s)``: the gains where a pair meets on the real axis, solved from the estimates
+#: ``x`` (gains) and ``s`` (the meeting point, rad/s); NaN where not solved.
+Meet = Callable[[FloatArray, FloatArray], FloatArray]
+
+
 def _towards_meetings(
     lo_x: FloatArray,
     hi_x: FloatArray,
@@ -143,6 +148,7 @@ def _towards_meetings(
     e1: ComplexArray,
     real0: IntArray,
     real1: IntArray,
+    meet: Meet | None = None,
 ) -> list[tuple[int, FloatArray]]:
     """For each interval where one pair meets on the real axis, the fractions of the interval
     at which to split it: graded by factors of 5 towards the meeting's estimated gain, down to
@@ -152,9 +158,9 @@ def _towards_meetings(
     at the complex end and its spread ``d`` at the real end, ``x*`` lies ``b^2 / (b^2 + d^2/4)``
     of the way from the complex end; and a root moving from ``x* + h`` to ``x* + 5 h`` moves
     less than 0.3 of its separation (the refinement's rule). An estimate that misses only
-    costs another round.
+    costs another round; with ``meet`` the estimate is solved exactly (``p = p' = 0``).
     """
-    out: list[tuple[int, FloatArray]] = []
+    found: list[tuple[int, float, float]] = []
     for k in np.flatnonzero(np.abs(real1 - real0) == 2):
         is0 = np.abs(e0[k].imag) <= 1e-10 * np.maximum(1.0, np.abs(e0[k]))
         is1 = np.abs(e1[k].imag) <= 1e-10 * np.maximum(1.0, np.abs(e1[k]))
@@ -169,11 +175,24 @@ def _towards_meetings(
         t = b2 / (b2 + d2)
         lo, hi = float(lo_x[k]), float(hi_x[k])
         x_meet = lo + (t if real0[k] < real1[k] else 1.0 - t) * (hi - lo)
+        s_meet = float(np.mean(real[pair].real)) * t + float(cplx[pair[0]].real) * (1.0 - t)
+        found.append((int(k), x_meet, s_meet))
+    if found and meet is not None:
+        solved = meet(np.array([f[1] for f in found]), np.array([f[2] for f in found]))
+        which = [f[0] for f in found]
+        inside = np.isfinite(solved) & (solved > lo_x[which]) & (solved < hi_x[which])
+        found = [
+            (k, float(v) if ok else x, s)
+            for (k, x, s), v, ok in zip(found, solved, inside, strict=True)
+        ]
+    out: list[tuple[int, FloatArray]] = []
+    for k_meet, x_meet, _ in found:
+        lo, hi = float(lo_x[k_meet]), float(hi_x[k_meet])
         steps = 4e-5 * x_meet * 5.0 ** np.arange(12)
         pts = np.concatenate([x_meet - steps, x_meet + steps])
         pts = np.sort(pts[(pts > lo) & (pts < hi)])
         if pts.size:
-            out.append((int(k), (pts - lo) / (hi - lo)))
+            out.append((int(k_meet), (pts - lo) / (hi - lo)))
     return out
 
 
@@ -185,6 +204,7 @@ def refine(
     fraction: float,
     scale: float,
     max_gains: int,
+    meet: Meet | None = None,
 ) -> tuple[FloatArray, ComplexArray, FloatArray, IntArray]:
     """The refined gains, their roots and separations, and every interval's end matching.
 
@@ -202,6 +222,8 @@ def refine(
         The size of the open loop's largest pole, rad/s (at least 1).
     max_gains : int
         The refined grid's bound; exceeding it raises ConvergenceError.
+    meet : callable, optional
+        Solves the gains where pairs meet on the real axis (see :data:`Meet`).
 
     Returns
     -------
@@ -230,7 +252,7 @@ def refine(
         # interval where a pair meets on the real axis is split towards the meeting instead
         e1 = np.take_along_axis(hi_e, c, axis=1)  # the far ends in the near ends' order
         fracs = [np.arange(1, m) / m for m in np.clip(np.ceil(1.5 * r), 2, 32).astype(np.intp)]
-        for k, f in _towards_meetings(lo_x, hi_x, lo_e, e1, lo_r, hi_r):
+        for k, f in _towards_meetings(lo_x, hi_x, lo_e, e1, lo_r, hi_r, meet):
             fracs[k] = f
         pieces = np.array([f.size + 1 for f in fracs], dtype=np.intp)
         total += int(np.sum(pieces - 1))
