@@ -191,3 +191,20 @@ def test_what_has_no_product_form_goes_to_eigenvalues():
     assert np.array_equal(zero.gains, ref.gains) and np.array_equal(zero.roots, ref.roots)
     with pytest.raises(InputError, match="engine"):
         root_locus(a, b, c, engine="fortran")  # type: ignore[arg-type]
+
+
+def test_the_default_path_does_not_import_numba():
+    """The default engine is numpy's: a one-off call never pays numba's import."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "import numpy as np\n"
+        "from flexdyn.control.rootlocus import root_locus\n"
+        "a = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, -2.0, -3.0]])\n"
+        "rl = root_locus(a, np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]), x_max=50.0)\n"
+        "print(round(rl.crossings[0].gain, 9), 'numba' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    assert out.stdout.split() == ["6.0", "False"]  # 1 / (s (s + 1) (s + 2)): Routh's x = 6
