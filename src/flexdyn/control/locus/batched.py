@@ -10,17 +10,23 @@ One eigen-solve per gain (about 10 us at 8 states, most of it LAPACK's fixed cos
   the QZ algorithm on the Rosenbrock pencil, and the form is checked against the state space at
   three points, else not used);
 * the roots are eigen-solved at every :data:`STRIDE`-th gain only; every other gain starts from
-  the nearest solved gain's roots moved by their first-order Taylor step ``dz/dx = -K q(z) /
-  p'(z)`` and is finished by Newton on ``p``, all gains at once (two to four steps), each root
-  until its step is at round-off or ``|p|`` is below its evaluation error bound;
-* a gain's set is kept only when it is complete: every root converged, the roots distinct
-  (1e-7 of the loop's scale apart), summing to ``trace(A - x b c)`` and closed under
-  conjugation (``n`` distinct zeros of the degree-``n`` polynomial ``p`` are all of them);
-  every other gain is eigen-solved;
-* the gains the refinement inserts are polished the same way from the guesses the caller
-  interpolates, and each imaginary-axis crossing is solved directly, ``p(j w) = 0`` for the real
-  pair ``(x, w)`` by Newton from the bracket's regula falsi point, kept only when it converges
-  inside its bracket (the caller also checks it is on its branch; the rest are bisected).
+  the nearest solved gain's roots moved along their second-order Taylor expansion in the gain
+  (``p_s z' = -K q``, ``p_s z'' = -(p_ss z'^2 + 2 K q' z')``) and is finished by Newton on ``p``,
+  all gains at once (two steps for most roots, at most four), each root until its step is at
+  round-off, or quadratic convergence leaves an error at round-off, or ``|p|`` is below its
+  evaluation error bound; Newton runs on the upper root of each conjugate pair and on the
+  real roots only, the lower roots are their mirror images;
+* a gain's set is kept only when it is complete: every root converged, the real roots still
+  real, the roots distinct (1e-7 of the loop's scale apart) and summing to ``trace(A - x b c)``
+  (``n`` distinct zeros of the degree-``n`` polynomial ``p`` are all of them); every other gain
+  is eigen-solved;
+* the gains the refinement inserts are eigen-solved when few (:data:`MIN_ROWS`), else polished
+  the same way from the guesses the caller interpolates (checked for conjugate symmetry too);
+* each imaginary-axis crossing is solved directly, ``p(j w) = 0`` for the real pair ``(x, w)``
+  by Newton from the bracket's regula falsi point, kept only when it converges inside its
+  bracket (the caller also checks it is on its branch; the rest are bisected), and each
+  real-axis meeting, ``p = p' = 0`` for the real pair ``(x, s)`` (:func:`meetings`), so the
+  refinement can grade its split towards it.
 """
 
 from __future__ import annotations

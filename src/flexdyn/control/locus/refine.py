@@ -4,10 +4,11 @@
 Between consecutive gains no root may move more than ``move_fraction`` of its distance to the
 nearest other root; an interval where one does is split, and its pieces judged again, until
 every interval passes (or is exempt: next to a multiple root, resolved to 1e-9 of the range,
-or a real-axis meeting resolved to 1e-4 of its gain). The split intervals are worked on as a
-list of their own, so a round costs what its few intervals cost, not what the whole locus
-does; every interval's root matching is kept from the round that accepted it, and the
-branches are ordered from those matchings at the end.
+or a real-axis meeting resolved to 1e-4 of its gain; an interval holding a meeting is split
+at points graded towards it, its gain solved when the caller can). The split intervals are
+worked on as a list of their own, so a round costs what its few intervals cost, not what the
+whole locus does; every interval's root matching is kept from the round that accepted it,
+and the branches are ordered from those matchings at the end.
 """
 
 from __future__ import annotations
