@@ -84,9 +84,7 @@ ARRAY_UNCERTAIN_KEYS: dict[str, tuple[str, str]] = {
 }
 
 #: Termination parameters: one boundary row each, so the inertance is Moebius in it.
-_MOBIUS = {
-    f for k, (f, _) in ARRAY_UNCERTAIN_KEYS.items() if not k.endswith(("tension", "area_density"))
-}
+_MOBIUS = {f for k, (f, _) in ARRAY_UNCERTAIN_KEYS.items() if not k.endswith(("tension", "area_density"))}
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -228,8 +226,7 @@ class _Problem:
 
     def plant(self, d: FloatArray) -> ModifiedSpacecraft:
         vals = {
-            ARRAY_UNCERTAIN_KEYS[p.key][0]: p.value(float(x))
-            for p, x in zip(self.params, d, strict=True)
+            ARRAY_UNCERTAIN_KEYS[p.key][0]: p.value(float(x)) for p, x in zip(self.params, d, strict=True)
         }
         arr = replace(self.base, **vals)
         sc = Spacecraft.with_arrays(self.hub, arr, self.description.count)
