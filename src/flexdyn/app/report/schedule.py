@@ -3,21 +3,25 @@
 A section registered in :data:`~flexdyn.app.report.sections.PARTS` is computed as
 independent parts (the robust margin at each frozen time; the attitude loop and the
 passive damper study) and assembled in this process; every other section is one part.
-This process computes parts too, beside ``workers - 1`` spawned processes, so that one
-fewer interpreter imports flexdyn and matplotlib, and its import overlaps the work. The
-pages do not depend on which process computed what: every part is a pure function of
-its vehicle (their seeds are fixed), and the parts are assembled in their own order.
+This process computes parts too, beside ``workers - 1`` worker processes, so that one
+fewer interpreter is started. The workers are forked where that is safe (Linux, and this
+process has no other thread yet: they start at once with flexdyn and matplotlib already
+imported, where a spawned one spends seconds importing them), else spawned. The pages do
+not depend on which process computed what: every part is a pure function of its vehicle
+(their seeds are fixed), and the parts are assembled in their own order.
 """
 
 from __future__ import annotations
 
 import contextlib
 import signal
+import sys
 import threading
 import time
 import traceback
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import Future
 from typing import Any
 
 from flexdyn.app.html import esc
@@ -113,6 +117,10 @@ def _assemble(
     return f"<h2 id='{esc(name)}'>{esc(title)}</h2>{body}", status
 
 
+def _nothing() -> None:
+    """No workers to stop."""
+
+
 def _ignore_interrupt() -> None:
     """A report worker leaves Ctrl-C to the parent, which ends it (no worker tracebacks)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -159,6 +167,7 @@ def run_sections(
             results = [done[(key, k)] for k in range(counts[key])]
             out[key] = _assemble(vehicles[key[0]], key[1], results, units, split=key in split)
 
+    abort: Callable[[], None] = _nothing
     if workers <= 1 or len(tasks) <= 1:
 
         def serial() -> Iterator[Key]:
@@ -169,10 +178,26 @@ def run_sections(
 
         steps = serial()
     else:
-        steps = _pooled(vehicles, queue, done, workers - 1, units)
-    for key in progress(steps, len(tasks)):
-        finish(key)
+        # the pool starts before the progress bar, whose thread would rule out a fork
+        steps, abort = _pooled(vehicles, queue, done, workers - 1, units)
+    try:
+        for key in progress(steps, len(tasks)):
+            finish(key)
+    except BaseException:  # the workers end with the run, even if it never iterated them
+        abort()
+        raise
     return {key: out[key] for key in work}
+
+
+def _context() -> Any:
+    """The workers' start method: fork where it is safe (Linux, a process with no other
+    thread: a fork copies only the calling thread, and a lock another one held would stay
+    held), else spawn."""
+    import multiprocessing
+
+    if sys.platform.startswith("linux") and threading.active_count() == 1:
+        return multiprocessing.get_context("fork")
+    return multiprocessing.get_context("spawn")
 
 
 def _pooled(
@@ -181,25 +206,63 @@ def _pooled(
     done: dict[tuple[Key, int], tuple[bool, Any, float]],
     n_pool: int,
     units: ReportUnits,
-) -> Iterator[Key]:
-    """The parts over ``n_pool`` spawned processes and this one, yielding each finished
+) -> tuple[Iterator[Key], Callable[[], None]]:
+    """The parts over ``n_pool`` worker processes and this one, yielding each finished
     part's section here: each process takes the longest part left when it is free. A
-    thread keeps the pool one part ahead of its workers while this process computes."""
-    import multiprocessing
-    from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-    from queue import SimpleQueue
+    thread keeps the pool one part ahead of its workers while this process computes.
+    The workers start here, at the call; the parts run as the iterator returned is
+    iterated; the callable returned beside it stops the workers (if it never is)."""
+    from concurrent.futures import ProcessPoolExecutor
 
-    ctx = multiprocessing.get_context("spawn")  # no fork of a threaded process
-    pool = ProcessPoolExecutor(max_workers=n_pool, mp_context=ctx, initializer=_ignore_interrupt)
+    pool = ProcessPoolExecutor(
+        max_workers=n_pool, mp_context=_context(), initializer=_ignore_interrupt
+    )
     inflight: dict[Future[tuple[bool, Any, float]], tuple[Key, int, Part, float]] = {}
     lock = threading.Lock()
-    stop = threading.Event()
-    finished: SimpleQueue[Key | BaseException] = SimpleQueue()
 
     def top_up() -> None:  # with the lock held
         while queue and len(inflight) < 2 * n_pool:
             task = queue.popleft()
             inflight[pool.submit(run_part, vehicles[task[0][0]], task[2], units)] = task
+
+    total = len(queue)
+    try:
+        with lock:  # this process takes the longest part; the pool's workers the next
+            first = queue.popleft() if queue else None
+            # Ctrl-C reaches the whole process group: the workers, started while SIGINT
+            # is ignored here (they inherit it), leave it to this process, which stops them
+            main = threading.current_thread() is threading.main_thread()
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+            try:
+                top_up()  # the first submission starts the workers
+            finally:
+                if main:
+                    signal.signal(signal.SIGINT, previous)
+    except BaseException:
+        _stop(pool)
+        raise
+    steps = _pooled_steps(vehicles, queue, done, units, pool, inflight, lock, top_up, first, total)
+    return steps, lambda: _stop(pool)
+
+
+def _pooled_steps(
+    vehicles: Sequence[Vehicle],
+    queue: deque[tuple[Key, int, Part, float]],
+    done: dict[tuple[Key, int], tuple[bool, Any, float]],
+    units: ReportUnits,
+    pool: Any,
+    inflight: dict[Future[tuple[bool, Any, float]], tuple[Key, int, Part, float]],
+    lock: threading.Lock,
+    top_up: Callable[[], None],
+    first: tuple[Key, int, Part, float] | None,
+    total: int,
+) -> Iterator[Key]:
+    """:func:`_pooled`'s parts as they finish, this process computing beside the pool."""
+    from concurrent.futures import FIRST_COMPLETED, wait
+    from queue import SimpleQueue
+
+    stop = threading.Event()
+    finished: SimpleQueue[Key | BaseException] = SimpleQueue()
 
     def feed() -> None:  # the pool's results in, its next parts out
         try:
@@ -228,20 +291,8 @@ def _pooled(
         return item
 
     n_done = 0
-    total = len(queue)
     feeder = threading.Thread(target=feed, name="report-feeder", daemon=True)
     try:
-        with lock:  # this process takes the longest part; the pool's workers the next
-            first = queue.popleft() if queue else None
-            # Ctrl-C reaches the whole process group: the workers, started while SIGINT
-            # is ignored here (they inherit it), leave it to this process, which stops them
-            main = threading.current_thread() is threading.main_thread()
-            previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
-            try:
-                top_up()
-            finally:
-                if main:
-                    signal.signal(signal.SIGINT, previous)
         feeder.start()
         task = first
         while task is not None:
