@@ -32,6 +32,21 @@ def _at(
     return f(z, p)
 
 
+FunctionAndDerivative = Callable[[ComplexArray, float], tuple[ComplexArray, ComplexArray]]
+
+
+def _with_derivative(
+    fdf: FunctionAndDerivative, p: float, z: ComplexArray
+) -> tuple[ComplexArray, ComplexArray]:
+    return fdf(z, p)
+
+
+def _fdf_at(
+    fdf: FunctionAndDerivative | None, p: float
+) -> Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None:
+    return None if fdf is None else functools.partial(_with_derivative, fdf, p)
+
+
 @dataclass(frozen=True, eq=False)
 class ContinuationResult:
     """Roots followed along a parameter.
@@ -167,6 +182,7 @@ def continue_roots(
     max_halvings: int = 40,
     check_back: bool = True,
     conjugate: bool = False,
+    fdf: FunctionAndDerivative | None = None,
 ) -> ContinuationResult:
     """Follow roots of ``f(z, p)`` as ``p`` runs through ``params`` (starting at the roots ``z0``).
 
@@ -198,6 +214,11 @@ def continue_roots(
         representatives of conjugate pairs: a root that meets its own conjugate on
         the real axis (critical damping, divergence) is followed onto the real axis,
         taking the larger of the two real roots (the one that destabilises).
+    fdf : callable, optional
+        ``fdf(z, p) -> (f(z, p), df/dz)``, an exact derivative sharing ``f``'s work: the
+        Newton corrections, their backward checks and the mates then take one evaluation
+        per iterate instead of five (the same iteration and acceptance rules; a re-seeded
+        pair's disc still uses ``f``).
 
     Returns
     -------
@@ -232,18 +253,24 @@ def continue_roots(
                 else:
                     pred = z.copy()
                 g = functools.partial(_at, f, p_new)
+                gd = _fdf_at(fdf, p_new)
                 try:
-                    z_new = newton(g, pred, tol=tol, max_step=sep / 3, h=h)
+                    z_new = newton(g, pred, tol=tol, max_step=sep / 3, h=h, fdf=gd)
                     ok = bool(np.all(np.abs(z_new - pred) <= sep / 3 + 1e-12 * scale))
                     if ok and check_back:
                         back = newton(
-                            functools.partial(_at, f, p), z_new, tol=tol, max_step=sep / 3, h=h
+                            functools.partial(_at, f, p),
+                            z_new,
+                            tol=tol,
+                            max_step=sep / 3,
+                            h=h,
+                            fdf=_fdf_at(fdf, p),
                         )
                         ok = bool(np.all(np.abs(back - z) <= 1e-6 * sep + 1e-9 * scale))
                 except ConvergenceError:
                     ok = False
                 if ok:
-                    new_mates = _follow_mates(g, mates, z_new, tol=tol, h=h)
+                    new_mates = _follow_mates(g, mates, z_new, tol=tol, h=h, fdf=gd)
                     if new_mates is not None:
                         break
                 i = int(np.argmin(sep))
@@ -265,10 +292,10 @@ def continue_roots(
                         try:
                             if np.any(rest):
                                 seeded[rest] = newton(
-                                    g, pred[rest], tol=tol, max_step=sep[rest] / 3, h=h
+                                    g, pred[rest], tol=tol, max_step=sep[rest] / 3, h=h, fdf=gd
                                 )
                             z_new = seeded
-                            new_mates = _follow_mates(g, mates, z_new, tol=tol, h=h)
+                            new_mates = _follow_mates(g, mates, z_new, tol=tol, h=h, fdf=gd)
                             if new_mates is not None:
                                 if mate is not None:
                                     new_mates[i] = mate
@@ -297,7 +324,13 @@ def continue_roots(
 
 
 def _follow_mates(
-    g: ComplexFunction, mates: ComplexArray, z: ComplexArray, *, tol: float, h: float
+    g: ComplexFunction,
+    mates: ComplexArray,
+    z: ComplexArray,
+    *,
+    tol: float,
+    h: float,
+    fdf: Callable[[ComplexArray], tuple[ComplexArray, ComplexArray]] | None = None,
 ) -> ComplexArray | None:
     """The mates (second real roots) polished at the new parameter; ``None`` if one is lost."""
     have = np.isfinite(mates)
@@ -306,7 +339,7 @@ def _follow_mates(
         return out
     cap = np.abs(mates[have] - z[have]) / 3
     try:
-        new = newton(g, mates[have], tol=tol, max_step=cap, h=h)
+        new = newton(g, mates[have], tol=tol, max_step=cap, h=h, fdf=fdf)
     except ConvergenceError:
         return None
     if np.any(np.abs(new - mates[have]) > cap + 1e-12):

@@ -20,6 +20,7 @@ from flexdyn.exceptions import InputError
 from flexdyn.numerics.continuation import continue_roots
 from flexdyn.numerics.roots import newton
 from flexdyn.structures.membrane import MembraneArray
+from flexdyn.structures.membrane_derivative import zero_function_and_derivative
 from flexdyn.structures.spacecraft import Spacecraft
 
 __all__ = ["DamperStudy", "damper_study"]
@@ -108,21 +109,34 @@ def damper_study(
 
     last: list[tuple[float, Spacecraft]] = []  # the spacecraft at the damper last asked
 
-    def f(z: ComplexArray, cc: float) -> ComplexArray:
+    def at(cc: float) -> Spacecraft:
         # Newton and the continuation ask at one damper many times: build it once per value
         if not last or last[0][0] != cc:
             last[:] = [(cc, _with_damper(spacecraft, cc))]
-        return last[0][1].zero_function(z, "none")
+        return last[0][1]
 
-    res = continue_roots(f, z0, c, scale=spacing)
+    def f(z: ComplexArray, cc: float) -> ComplexArray:
+        return at(cc).zero_function(z, "none")
+
+    # the exact derivative when every appendage is a membrane array (else differences)
+    exact = all(isinstance(a, MembraneArray) for a, _ in spacecraft.appendages)
+
+    def fdf(z: ComplexArray, cc: float) -> tuple[ComplexArray, ComplexArray]:
+        return zero_function_and_derivative(at(cc), z)
+
+    res = continue_roots(f, z0, c, scale=spacing, fdf=fdf if exact else None)
     zeta = -res.roots.real / np.abs(res.roots)
     start_k = int(np.argmax(zeta[:, 0]))
     critical = bool(zeta[start_k, 0] > 1 - 1e-6)
 
     def zeta1(cc: float, near: complex) -> float:
-        z = newton(lambda w: f(w, cc), np.array([near]), max_step=0.2 * spacing, h=1e-6 * spacing)[
-            0
-        ]
+        z = newton(
+            lambda w: f(w, cc),
+            np.array([near]),
+            max_step=0.2 * spacing,
+            h=1e-6 * spacing,
+            fdf=(lambda w: fdf(w, cc)) if exact else None,
+        )[0]
         return float(-z.real / abs(z))
 
     if critical:  # the smallest damper that makes mode 1 non-oscillatory (two refinements)
@@ -131,7 +145,7 @@ def damper_study(
         zs = res.roots[k - 1]
         for _ in range(2):
             sub = np.linspace(lo, hi, 41)
-            tr = continue_roots(f, zs, sub, scale=spacing).roots
+            tr = continue_roots(f, zs, sub, scale=spacing, fdf=fdf if exact else None).roots
             real = np.abs(tr[:, 0].imag) <= 1e-9 * np.abs(tr[:, 0])
             j = int(np.argmax(real))
             lo, hi, zs = float(sub[j - 1]), float(sub[j]), tr[j - 1]
