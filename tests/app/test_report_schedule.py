@@ -89,3 +89,24 @@ def test_every_part_is_counted_longest_first():
     """The costs order the work: every analysis has a cost, the robust margin the largest."""
     assert set(schedule.COST) == set(sections.SECTIONS)
     assert max(schedule.COST, key=schedule.COST.__getitem__) == "robust"
+
+
+def test_the_workers_fork_only_from_a_single_threaded_process():
+    """A fork copies the calling thread alone (a lock another thread holds stays held in
+    the child): with a second thread running the workers are spawned."""
+    import sys
+    import threading
+
+    if threading.active_count() != 1:  # a test runner with threads of its own
+        assert schedule._context().get_start_method() == "spawn"
+        return
+    want = "fork" if sys.platform.startswith("linux") else "spawn"
+    assert schedule._context().get_start_method() == want
+    go = threading.Event()
+    t = threading.Thread(target=go.wait)
+    t.start()
+    try:
+        assert schedule._context().get_start_method() == "spawn"
+    finally:
+        go.set()
+        t.join()
