@@ -25,6 +25,12 @@ from flexdyn.numerics.continuation import continue_roots
 from flexdyn.numerics.contour import half_plane_count
 from flexdyn.numerics.origin import check_origin
 from flexdyn.numerics.roots import bracket_roots
+from flexdyn.structures.membrane import MembraneArray
+from flexdyn.structures.membrane_derivative import (
+    numerator_denominator_derivative,
+    rotation_numerator_derivative,
+    zero_function_and_derivative,
+)
 
 __all__ = [
     "DelayMargin",
@@ -150,6 +156,37 @@ class RootTrack(Displayable):
         return table
 
 
+def _characteristic_and_derivative(
+    modified: ModifiedSpacecraft, s: ArrayLike, scale: str = "right"
+) -> tuple[ComplexArray, ComplexArray]:
+    """``G(s)`` of :meth:`ModifiedSpacecraft.characteristic
+    <flexdyn.control.spacecraft.feedback.ModifiedSpacecraft.characteristic>` and ``dG/ds``:
+    ``G = Z + x K R prod_(k != i) Delta_k`` by the product rule, every factor's derivative
+    in closed form (the law's from :meth:`FeedbackLaw.derivative
+    <flexdyn.control.spacecraft.feedback.FeedbackLaw.derivative>`).
+
+    Parameters
+    ----------
+    modified : ModifiedSpacecraft
+        Every appendage a :class:`~flexdyn.structures.membrane.MembraneArray`.
+    s : array_like of complex
+        Laplace variable, rad/s, any shape, nonzero.
+    scale : {"right", "left"}
+        The fixed analytic factor of the appendages' functions.
+    """
+    sv = np.asarray(s, dtype=complex)
+    sc = modified.spacecraft
+    acc = modified.accelerometer
+    z, dz = zero_function_and_derivative(sc, sv, scale)
+    r, dr = rotation_numerator_derivative(modified._array(), acc.y_m, sv, scale)
+    for k, (a, _) in enumerate(sc.appendages):
+        if k != acc.appendage:
+            _, d, _, dd = numerator_denominator_derivative(a, sv, scale)  # type: ignore[arg-type]
+            r, dr = r * d, dr * d + r * dd
+    law, dlaw = modified.law(sv), modified.law.derivative(sv)
+    return np.asarray(z + acc.x_m * law * r), np.asarray(dz + acc.x_m * (dlaw * r + law * dr))
+
+
 def track_modes(
     modified: ModifiedSpacecraft, gains_kg_m: ArrayLike, *, n_modes: int = 5
 ) -> RootTrack:
@@ -184,13 +221,23 @@ def track_modes(
         with np.errstate(over="ignore", invalid="ignore", under="ignore"):
             return modified.with_law(modified.law.with_gain(k)).characteristic(z, "right") / z
 
+    def fdf(z: ComplexArray, k: float) -> tuple[ComplexArray, ComplexArray]:
+        # f and its exact derivative (the same function): one evaluation per Newton step
+        with np.errstate(over="ignore", invalid="ignore", under="ignore", divide="ignore"):
+            g, dg = _characteristic_and_derivative(
+                modified.with_law(modified.law.with_gain(k)), z, "right"
+            )
+            return g / z, (dg - g / z) / z
+
+    exact = all(isinstance(a, MembraneArray) for a, _ in sc.appendages)
+
     roots = np.empty((g.size, n_modes), dtype=complex)
     pos, neg = g[g >= 0], g[g < 0][::-1]
     for part, sel in ((pos, g >= 0), (neg, g < 0)):
         if part.size == 0:
             continue
         path = np.concatenate([[0.0], part])
-        res = continue_roots(f, z0, path, scale=spacing, conjugate=True)
+        res = continue_roots(f, z0, path, scale=spacing, conjugate=True, fdf=fdf if exact else None)
         vals = res.roots[1:]
         roots[np.flatnonzero(sel)] = vals if part is pos else vals[::-1]
     return RootTrack(gains_kg_m=g, roots=roots, delay_s=modified.law.delay_s, open_loop=z0)
