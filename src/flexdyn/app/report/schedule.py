@@ -33,16 +33,17 @@ from flexdyn.app.vehicle.load import Vehicle
 __all__ = ["COST", "failed", "run_sections"]
 
 #: CPU seconds of each analysis of the embedded vehicles (measured one by one in one
-#: process, with their figures; issue 30's fourth pass), to start the longest first: the largest last in line
+#: process, with their figures; issue 30's fourth pass: attitude and modification
+#: on exact derivatives), to start the longest first: the largest last in line
 #: would leave a core idle at the end. A split section's parts share its cost equally.
 COST = {
     "robust": 4.0,
     "spacecraft": 3.6,
     "modal_errors": 2.6,
-    "modification": 2.3,
     "fly": 2.3,
     "sweeps": 2.2,
     "attitude": 2.0,
+    "modification": 1.4,
     "simulation": 1.3,
     "flight": 1.1,
     "autopilot": 1.0,
