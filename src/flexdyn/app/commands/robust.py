@@ -73,6 +73,8 @@ def _cmd_robust(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
         lines.append(f"gyros {'blended' if r.blend else 'first gyro alone'}:")
         for m in r.margins:
             up = f"{m.upper:.4g}" if m.verified else "not verified"
+            if m.stable_to_cap:
+                up = "none: stable up to the model's cap"
             lines.append(
                 f"  t = {m.time_s:>6.4g} s  margin [{m.lower:.4g}, {up}] of the box"
                 f"{' (gap ' + format(100 * m.gap, '.1f') + ' %)' if m.verified else ''}"

@@ -35,6 +35,7 @@ from flexdyn.control.robust.delaycover import next_cover
 from flexdyn.control.robust.frequency import FrequencySearch, guaranteed_peak
 from flexdyn.control.robust.lft import LoopLFT, build_lft, direct_loop, direct_wind, lft_check
 from flexdyn.control.robust.mu import Block, mu_lower_bound
+from flexdyn.control.robust.single import exact_search
 from flexdyn.control.robust.uncertain import UncertainParameter, UncertainSpec, resolve
 from flexdyn.control.robust.worstcase import WorstCaseGain, worst_case_gain
 from flexdyn.display import Displayable
@@ -75,9 +76,16 @@ class RobustMargin(Displayable):
         return bool(not self.verified or self.lower <= self.upper * (1 + 1e-9))
 
     @property
+    def stable_to_cap(self) -> bool:
+        """The certified lower bound reaches the parameters' cap: no destabilising
+        perturbation exists in the admissible range (so no upper bound)."""
+        return bool(self.capped and self.search.guaranteed)
+
+    @property
     def certified(self) -> bool:
-        """The lower bound holds between every frequency point and the upper is verified."""
-        return bool(self.search.guaranteed and self.verified)
+        """The lower bound holds between every frequency point and the upper is verified
+        (or the lower bound reaches the cap: :attr:`stable_to_cap`)."""
+        return bool(self.search.guaranteed and (self.verified or self.stable_to_cap))
 
     def to_dict(self) -> dict[str, object]:
         units = {p.key: p.unit for p in self.params}
@@ -91,6 +99,15 @@ class RobustMargin(Displayable):
                 "frequency_rad_s": self.frequency_rad_s,
                 "lower_guaranteed_between_frequencies": self.search.guaranteed,
                 "capped_by_parameter_range": self.capped,
+                "stable_to_cap": self.stable_to_cap,
+                "upper_side": (
+                    "none: stable up to the model's cap (no destabilising perturbation in "
+                    "the admissible range)"
+                    if self.stable_to_cap
+                    else "verified destabilising perturbation"
+                    if self.verified
+                    else "not verified"
+                ),
             },
             "box_at_lower": {
                 p.key: {"range": list(p.range_at(self.lower)), "unit": p.unit} for p in self.params
@@ -108,6 +125,8 @@ class RobustMargin(Displayable):
 
     def _summary(self) -> str:
         up = f"{self.upper:.4g}" if self.verified else "not verified"
+        if self.stable_to_cap:
+            up = "none: stable up to the model's cap"
         return f"t = {self.time_s:g} s: margin in [{self.lower:.4g}, {up}]"
 
     def _table(self) -> Mapping[str, Any]:
@@ -293,23 +312,29 @@ def robust_margin(
         raise InputError(f"t = {point.time_s:g} s: the nominal loop is unstable; no margin")
     lft = build_lft(vehicle, point, params, cover_from=cover_from)
     mismatch = lft_check(lft, vehicle, point, samples=2, seed=seed)
-    a, b, c, d, blocks = regularised(lft, regularization)
-    # a destabilising point first (directions only): the bound to prove need only be
-    # (1 + gap) / that point's scaling, which leaves room between frequency points
     cap0 = min(p.max_scale() for p in params)
-    start = _destabilise(lft, None, min(cap0 * 0.999, 12.0), seed)
-    floor = (1 + gap) / start[0] if gap > 0 and np.isfinite(start[0]) else 0.0
-    search = guaranteed_peak(
-        a,
-        b,
-        c,
-        d,
-        blocks,
-        tolerance=tolerance,
-        max_points=max_points,
-        penalty=penalty,
-        target=floor,
-    )
+    start: tuple[float, FloatArray | None] = (float("inf"), None)
+    if len(params) == 1 and lft.blocks[0].kind == "real":  # exact, no frequency grid
+        search, x_b = exact_search(lft.A, lft.B, lft.C, lft.D, cap0)
+        if np.isfinite(x_b):  # the boundary itself: verified below like any other
+            start = (abs(x_b), np.array([np.sign(x_b)]))
+    else:
+        a, b, c, d, blocks = regularised(lft, regularization)
+        # a destabilising point first (directions only): the bound to prove need only be
+        # (1 + gap) / that point's scaling, which leaves room between frequency points
+        start = _destabilise(lft, None, min(cap0 * 0.999, 12.0), seed)
+        floor = (1 + gap) / start[0] if gap > 0 and np.isfinite(start[0]) else 0.0
+        search = guaranteed_peak(
+            a,
+            b,
+            c,
+            d,
+            blocks,
+            tolerance=tolerance,
+            max_points=max_points,
+            penalty=penalty,
+            target=floor,
+        )
     cap = min(p.max_scale() for p in params)
     lower = min(1.0 / search.bound, cap) if search.bound > 0 else cap
     capped = bool(cap <= lower)
