@@ -25,8 +25,8 @@ both in the open left half-plane is impossible). The margin is the smaller side'
 parameter's own cap (its model's range) when no candidate lies inside it: then **no
 destabilising value exists in the admissible range** and the result says so instead of an
 upper bound. This is the real mu of a repeated real scalar, ``max |real eigenvalue of M(jw)|``,
-taken over every frequency at once (Fu & Barmish's eigenvalue test of a one-parameter family;
-Bialternate/Kronecker sums: Guardabassi, Locatelli & Rinaldi 1974; Fu & Barmish 1988). The
+taken over every frequency at once (the Kronecker/bialternate sum: Fuller 1968; the eigenvalue
+test of a one-parameter family: Fu & Barmish 1988). The
 eigenvalues are computed in floating point: the result holds to round-off (an eigenvalue is
 taken as real when its imaginary part is below ``1e-7`` of its modulus; more candidates only
 lower the margin).
