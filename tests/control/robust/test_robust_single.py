@@ -105,3 +105,17 @@ def test_resolves_only_one_real_parameter(flight):
     lft = build_lft(v, pt, params)
     s = single_parameter_margin(lft.A, lft.B, lft.C, lft.D, params[0].max_scale())
     assert s.stable_to_cap
+
+
+def test_many_states_take_the_sylvester_path():
+    """41 decoupled stable states added to the damping example (above 40 states the
+    Kronecker sum is solved column by column): the same boundary, d = 1."""
+    import scipy.linalg
+
+    a = scipy.linalg.block_diag([[0.0, 1.0], [-1.0, -1.0]], -np.diag(np.arange(1.0, 42.0)))
+    b = np.zeros((43, 1))
+    b[1, 0] = 1.0
+    c = np.zeros((1, 43))
+    c[0, 1] = 1.0
+    s = single_parameter_margin(a, b, c, np.zeros((1, 1)))
+    assert s.kind == "imaginary pair" and s.positive == pytest.approx(1.0, rel=1e-9)

@@ -27,9 +27,12 @@ destabilising value exists in the admissible range** and the result says so inst
 upper bound. This is the real mu of a repeated real scalar, ``max |real eigenvalue of M(jw)|``,
 taken over every frequency at once (the Kronecker/bialternate sum: Fuller 1968; the eigenvalue
 test of a one-parameter family: Fu & Barmish 1988). The
-eigenvalues are computed in floating point: the result holds to round-off (an eigenvalue is
-taken as real when its imaginary part is below ``1e-7`` of its modulus; more candidates only
-lower the margin).
+eigenvalues are computed in floating point: the result holds to round-off. Each pair
+crossing appears twice in ``N`` (as ``(i, j)`` and ``(j, i)``: a semisimple double eigenvalue,
+which round-off may split into a complex pair of relative imaginary part ~1e-11, measured), so
+an eigenvalue is taken as real when its imaginary part is below ``1e-6`` of its modulus; more
+candidates only lower the margin. ``K0^-1 B_K`` is a dense solve up to 40 states and
+column-wise Sylvester solves (``A X + X A^T = Y``, Bartels-Stewart) above.
 """
 
 from __future__ import annotations
@@ -47,7 +50,7 @@ __all__ = ["SingleMargin", "exact_search", "single_parameter_margin"]
 FloatArray = NDArray[np.float64]
 
 #: An eigenvalue is real when its imaginary part is below this fraction of its modulus.
-_REAL = 1e-7
+_REAL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -83,6 +86,21 @@ def _real_inverses(m: Any) -> FloatArray:
     return np.asarray(1.0 / lam.real, dtype=float)
 
 
+def _kron_sum_solve(a: FloatArray, y: FloatArray) -> FloatArray:
+    """``(A x I + I x A)^-1 Y`` (row-major Kronecker products, as ``np.kron``)."""
+    n = a.shape[0]
+    if n <= 40:
+        eye = np.eye(n)
+        return np.asarray(np.linalg.solve(np.kron(a, eye) + np.kron(eye, a), y))
+    import scipy.linalg
+
+    out = np.empty_like(y)
+    for k in range(y.shape[1]):  # row-major vec: (A x I + I x A) vec(X) = vec(A X + X A^T)
+        x = scipy.linalg.solve_sylvester(a, a.T, y[:, k].reshape(n, n))
+        out[:, k] = x.reshape(-1)
+    return out
+
+
 def single_parameter_margin(
     a: FloatArray, b: FloatArray, c: FloatArray, d: FloatArray, cap: float = np.inf
 ) -> SingleMargin:
@@ -115,14 +133,13 @@ def single_parameter_margin(
     kinds: list[tuple[FloatArray, str]] = [(_real_inverses(d), "ill-posed")]
     m0 = d - c @ np.linalg.solve(a, b)
     kinds.append((_real_inverses(m0), "pole at 0"))
-    k0 = np.kron(a, eye) + np.kron(eye, a)
     bk = np.hstack([np.kron(b, eye), np.kron(eye, b)])
     ck = np.vstack([np.kron(c, eye), np.kron(eye, c)])
     r = d.shape[0]
     dk = np.zeros((2 * r * n, 2 * r * n))
     dk[: r * n, : r * n] = np.kron(d, eye)
     dk[r * n :, r * n :] = np.kron(eye, d)
-    nk = dk - ck @ np.linalg.solve(k0, bk)
+    nk = dk - ck @ _kron_sum_solve(a, bk)
     kinds.append((_real_inverses(nk), "imaginary pair"))
     best = {1.0: (np.inf, "cap"), -1.0: (np.inf, "cap")}
     count = 0
