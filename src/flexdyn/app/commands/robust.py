@@ -75,11 +75,19 @@ def _cmd_robust(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
             up = f"{m.upper:.4g}" if m.verified else "not verified"
             if m.stable_to_cap:
                 up = "none: stable up to the model's cap"
+            exact = m.search.how.startswith("one real parameter: exact")
+            where = "" if m.stable_to_cap else f" at {m.frequency_rad_s:.4g} rad/s"
+            how = (
+                "exact at every frequency (one real parameter)"
+                if exact
+                else "lower bound certified between frequencies"
+                if m.search.guaranteed
+                else "lower bound NOT certified between frequencies"
+            )
             lines.append(
                 f"  t = {m.time_s:>6.4g} s  margin [{m.lower:.4g}, {up}] of the box"
                 f"{' (gap ' + format(100 * m.gap, '.1f') + ' %)' if m.verified else ''}"
-                f" at {m.frequency_rad_s:.4g} rad/s; "
-                f"{'lower bound certified between frequencies' if m.search.guaranteed else 'lower bound NOT certified between frequencies'}"
+                f"{where}; {how}"
             )
             if not m.consistent:
                 lines.append(
