@@ -82,13 +82,20 @@ def render(r: Any) -> str:
         )
     keys = ", ".join(f"{s.key} ±{s.percent:g} %" for s in SPECS)
     b = r.binding
+    exact = all(m.search.how.startswith("one real parameter: exact") for m in r.margins)
+    how = (
+        "exact (one real parameter: the real eigenvalues of the loop's Kronecker sum, every "
+        "frequency at once)"
+        if exact
+        else "certified by D-G mu scalings between every frequency point"
+    )
     parts = [
         unstable("a robust margin below 1: the loop is NOT robust over the box")
         if b.lower < 1
         else "",
         f"<p>The box: {keys}. The margin is the largest scaling of the box for which the "
-        f"loop stays stable; the lower bound is certified by D-G mu scalings between every "
-        f"frequency point, the upper is a destabilising perturbation verified by the "
+        f"loop stays stable; the lower bound is {how}, the upper is a destabilising "
+        f"perturbation verified by the "
         f"closed-loop eigenvalues at 0.99 and 1.01 of it. Smallest: <b>{b.lower:.4g}</b> at "
         f"t = {b.time_s:g} s.</p>",
         table(
@@ -108,8 +115,13 @@ def render(r: Any) -> str:
         ),
         figure(
             to_svg(mu_plot(r)),
-            "The D-G upper bound of mu against frequency at each time, the certified level "
-            "1 / margin dashed, the destabilising frequency starred, the modes as lines.",
+            (
+                "The exact level 1 / margin at each time dashed (one real parameter: no "
+                "frequency curve), the destabilising frequency starred, the modes as lines."
+                if exact
+                else "The D-G upper bound of mu against frequency at each time, the certified "
+                "level 1 / margin dashed, the destabilising frequency starred, the modes as lines."
+            ),
         ),
         note(
             "A light set keeps the report fast; flexdyn robust --uncertain KEY=PCT% ... "
