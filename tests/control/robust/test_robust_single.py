@@ -119,3 +119,22 @@ def test_many_states_take_the_sylvester_path():
     c[0, 1] = 1.0
     s = single_parameter_margin(a, b, c, np.zeros((1, 1)))
     assert s.kind == "imaginary pair" and s.positive == pytest.approx(1.0, rel=1e-9)
+
+
+def test_first_crossing_along_a_direction_finds_a_narrow_window(flight):
+    """Gain and bending 1 at 80 s along the direction (0, -1): the window of instability
+    between about -3.78 and -5, which a coarse scan of t can step over; the exact crossing
+    agrees with bisection on the LFT's eigenvalues started inside the window."""
+    from flexdyn.control.robust.single import first_crossing
+
+    v, pt = flight
+    specs = [UncertainSpec("flight.attitude_gain", 30), UncertainSpec("flight.frequencies[1]", 5)]
+    lft = build_lft(v, pt, resolve(v, pt, specs))
+    u = np.array([0.0, -1.0])
+    t = first_crossing(lft.A, lft.B, lft.C, lft.D, lft.delta(u))
+    assert not lft.is_stable(4.0 * u) and lft.is_stable(5.2 * u)  # the window
+    lo, hi = 0.0, 4.0
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if lft.is_stable(mid * u) else (lo, mid)
+    assert t == pytest.approx(hi, rel=1e-9)

@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 
 from flexdyn.control.robust.frequency import FrequencySearch
 
-__all__ = ["SingleMargin", "exact_search", "single_parameter_margin"]
+__all__ = ["SingleMargin", "exact_search", "first_crossing", "single_parameter_margin"]
 
 FloatArray = NDArray[np.float64]
 
@@ -209,3 +209,45 @@ def exact_search(
     bound = 1.0 / s.margin if s.margin > 0 else np.inf
     om = np.array([w])
     return FrequencySearch(float(bound), w, om, np.array([bound]), True, how), x
+
+
+def first_crossing(
+    a: FloatArray,
+    b: FloatArray,
+    c: FloatArray,
+    d: FloatArray,
+    delta: FloatArray,
+    t_max: float = np.inf,
+) -> float:
+    """The exact first ``t > 0`` at which ``A + B t Delta (I - t D Delta)^-1 C`` leaves stability.
+
+    Along one direction ``Delta`` (the diagonal of the channels' values at ``t = 1``) the
+    loop is an LFT in the one real scalar ``t`` (``B Delta``, ``D Delta``), so
+    :func:`single_parameter_margin` finds the boundary without a scan (a scan of ``t`` can
+    step over a narrow window of instability).
+
+    Parameters
+    ----------
+    a, b, c, d : ndarray
+        The LFT, shapes (n, n), (n, m), (m, n), (m, m), dimensionless; ``a`` stable.
+    delta : ndarray, shape (m,)
+        The channels' perturbation at ``t = 1`` (real), dimensionless.
+    t_max : float
+        Search no farther, dimensionless.
+
+    Returns
+    -------
+    float
+        The first boundary (``inf`` when none below ``t_max``), dimensionless.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.array([[0.0, 1.0], [-1.0, -1.0]])
+    >>> b, c = np.array([[0.0], [1.0]]), np.array([[0.0, 1.0]])
+    >>> round(first_crossing(a, b, c, np.zeros((1, 1)), np.array([0.5])), 9)
+    2.0
+    """
+    dl = np.asarray(delta, dtype=float)
+    s = single_parameter_margin(a, np.asarray(b) * dl, c, np.asarray(d) * dl, t_max)
+    return float("inf") if s.stable_to_cap else float(s.positive)
