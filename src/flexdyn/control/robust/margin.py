@@ -84,7 +84,7 @@ class RobustMargin(Displayable):
     @property
     def certified(self) -> bool:
         """The lower bound holds between every frequency point and the upper is verified
-        (or the lower bound reaches the cap: :attr:`stable_to_cap`)."""
+        (or the lower bound reaches the cap: ``stable_to_cap``)."""
         return bool(self.search.guaranteed and (self.verified or self.stable_to_cap))
 
     def to_dict(self) -> dict[str, object]:
