@@ -35,6 +35,7 @@ from flexdyn.control.robust.delaycover import next_cover
 from flexdyn.control.robust.frequency import FrequencySearch, guaranteed_peak
 from flexdyn.control.robust.lft import LoopLFT, build_lft, direct_loop, direct_wind, lft_check
 from flexdyn.control.robust.mu import Block, mu_lower_bound
+from flexdyn.control.robust.scalar import scalar_margin
 from flexdyn.control.robust.uncertain import UncertainParameter, UncertainSpec, resolve
 from flexdyn.control.robust.worstcase import WorstCaseGain, worst_case_gain
 from flexdyn.display import Displayable
@@ -297,19 +298,16 @@ def robust_margin(
     # a destabilising point first (directions only): the bound to prove need only be
     # (1 + gap) / that point's scaling, which leaves room between frequency points
     cap0 = min(p.max_scale() for p in params)
-    start = _destabilise(lft, None, min(cap0 * 0.999, 12.0), seed)
-    floor = (1 + gap) / start[0] if gap > 0 and np.isfinite(start[0]) else 0.0
-    search = guaranteed_peak(
-        a,
-        b,
-        c,
-        d,
-        blocks,
-        tolerance=tolerance,
-        max_points=max_points,
-        penalty=penalty,
-        target=floor,
-    )
+    exact = scalar_margin(lft, cap0)  # one real scalar entering once: exact, no grid (.scalar)
+    if exact is not None:
+        search, start = exact.search, exact.start
+    else:
+        start = _destabilise(lft, None, min(cap0 * 0.999, 12.0), seed)
+        floor = (1 + gap) / start[0] if gap > 0 and np.isfinite(start[0]) else 0.0
+        search = guaranteed_peak(
+            a, b, c, d, blocks, tolerance=tolerance, max_points=max_points, penalty=penalty,
+            target=floor,
+        )  # fmt: skip
     cap = min(p.max_scale() for p in params)
     lower = min(1.0 / search.bound, cap) if search.bound > 0 else cap
     capped = bool(cap <= lower)
@@ -334,7 +332,7 @@ def robust_margin(
     # far enough past the certified lower bound that a loose bound does not hide the
     # crossing (the scan is cheap: eigenvalues of the LFT's closed loop)
     t_max = min(cap * 0.999, max(4.0 / max(search.bound, 1e-12), 8.0), 1e6)
-    best_t, best_u = _destabilise(lft, hint, t_max, seed, start)
+    best_t, best_u = start if exact is not None else _destabilise(lft, hint, t_max, seed, start)
     verification: dict[str, float] = {}
     verified = False
     destab: dict[str, float] = {}
