@@ -33,7 +33,10 @@ vertices), and the check is then made again, independently of the search.
 The bound proved is the target ``b``: ``(1 + tolerance)`` times the largest pointwise bound,
 or a larger ``target`` given by the caller (:mod:`.margin` gives ``(1 + gap) / k*``, ``k*`` a
 destabilising scaling found first: a weaker claim with more room). Each point's D-G bound is
-optimised until it is 0.85 of the target (or to its best, with other starts when it is not).
+optimised until it is 0.85 of the target; when it is not, and a destabilising ``Delta`` found
+at the point (:func:`~flexdyn.control.robust.mu.mu_lower_bound`, ``mu >= 1 / |Delta|``) is
+within 1e-6 of it, the bound is optimal and the search stops there; otherwise it is searched
+again from the cold start and other starts (a warm start that went astray).
 
 An interval that no test covers is bisected (its midpoint gets its own certificate) until
 every interval is covered; the
@@ -65,6 +68,7 @@ from flexdyn.control.robust.mu import (
     _layout,
     _scalings,
     certificate_value,
+    mu_lower_bound,
     mu_upper_bound,
 )
 from flexdyn.exceptions import InputError
@@ -74,6 +78,9 @@ __all__ = ["FrequencySearch", "guaranteed_peak"]
 #: A point's bound is optimised until it is this fraction of the target (room for the
 #: certificate to reach its neighbours), or to its best.
 _STOP = 0.85
+#: A point's bound within this (relative) of a destabilising ``Delta``'s ``1 / |Delta|`` is
+#: optimal: no other start of the scalings' search is tried.
+_OPTIMAL = 1e-6
 #: Largest hull (vertices) given its own scalings.
 _MAX_VERTICES = 120
 
@@ -155,6 +162,7 @@ def guaranteed_peak(
     n_log: int = 60,
     penalty: float = 1e-4,
     target: float = 0.0,
+    prove_optimal: bool = True,
 ) -> FrequencySearch:
     """``sup_w mu(M(jw))`` for ``M = C (sI - A)^-1 B + D``, guaranteed between the points.
 
@@ -174,6 +182,11 @@ def guaranteed_peak(
     target : float
         Prove at least this bound (0: the tolerance's target alone) (a weaker claim than the tightest, with more room
         between points): the bound proved is the larger of it and the tolerance's target.
+    prove_optimal : bool
+        A point whose bound stays above the goal (or is a new peak) is first compared with
+        a destabilising ``Delta`` (:func:`~flexdyn.control.robust.mu.mu_lower_bound`): within
+        1e-6 of ``1 / |Delta|`` the bound is optimal and no other start is tried (False: the
+        other starts always, for comparison).
 
     Returns
     -------
@@ -269,22 +282,11 @@ def guaranteed_peak(
         goal = _STOP * target if target > 0 else None
         bd = mu_upper_bound(mw, blocks, theta0=theta, penalty=penalty, target=goal)
         top = max((q.beta2 for q in pts.values()), default=0.0)
-        # a new peak, a warm start that went astray, or a bound near the target: cold too
-        if bd.value**2 > 1.2 * top or (goal is not None and bd.value > goal):
-            cold = mu_upper_bound(mw, blocks, penalty=penalty, maxiter=400, target=goal)
-            if cold.value < bd.value:
-                bd = cold
-        if goal is not None and bd.value > goal:  # still near the target: other starts
-            rng = np.random.default_rng(int(1e6 * w) % (2**32))
-            n_th = bd.theta.size
-            for th0, smooth in [(None, False)] + [(rng.normal(0, 1, n_th), False)] * 2:
-                alt = mu_upper_bound(
-                    mw, blocks, penalty=penalty, maxiter=600, target=goal, theta0=th0, smooth=smooth
-                )
-                if alt.value < bd.value:
-                    bd = alt
-                if bd.value <= goal:
-                    break
+        # a new peak, a warm start that went astray, or a bound above the goal: more starts,
+        # unless a destabilising Delta proves the bound optimal (no start can go lower)
+        more = bd.value**2 > 1.2 * top or (goal is not None and bd.value > goal)
+        if more and not _optimal(bd.value, mw):
+            bd = _more_starts(bd, mw, w, goal)
         certs = []
         d_opt, g_opt = bd.D, bd.G  # the certificate of mw itself (theta is normalised)
         sc = 1.0
@@ -298,6 +300,38 @@ def guaranteed_peak(
             if cert is not None:
                 certs.append(cert)
         return _Point(w, bd.value**2, certs, bd, mw, res, ok)
+
+    stats = {"convex": 0, "joint": 0, "proved": 0, "restarted": 0}
+
+    def _optimal(value: float, mw: ComplexArray) -> bool:
+        """A structured ``Delta`` with ``det(I - M Delta) = 0`` and ``1 / |Delta|`` within
+        ``_OPTIMAL`` of ``value``: ``mu >= 1 / |Delta|``, so no scalings can do better."""
+        if value <= 0 or not prove_optimal:
+            return False
+        lb, _ = mu_lower_bound(mw, blocks, starts=1)
+        ok = bool(lb > 0 and value <= lb * (1 + _OPTIMAL))
+        stats["proved"] += int(ok)
+        return ok
+
+    def _more_starts(bd: MuBound, mw: ComplexArray, w: float, goal: float | None) -> MuBound:
+        """The cold start (a warm start may have gone astray), then other starts."""
+        stats["restarted"] += 1
+        cold = mu_upper_bound(mw, blocks, penalty=penalty, maxiter=400, target=goal)
+        if cold.value < bd.value:
+            bd = cold
+        if goal is not None and bd.value > goal:  # still near the target: other starts
+            rng = np.random.default_rng(int(1e6 * w) % (2**32))
+            n_th = bd.theta.size
+            starts = [(None, False)] + [(rng.normal(0, 1, n_th), False) for _ in range(2)]
+            for th0, smooth in starts:
+                alt = mu_upper_bound(
+                    mw, blocks, penalty=penalty, maxiter=600, target=goal, theta0=th0, smooth=smooth
+                )
+                if alt.value < bd.value:
+                    bd = alt
+                if bd.value <= goal:
+                    break
+        return bd
 
     target = float(target)
     theta = None
@@ -428,7 +462,6 @@ def guaranteed_peak(
             lo_h, hi_h = (mid, hi_h) if growth(mid) <= e_max else (lo_h, mid)
         return max(lo_h, h_res)
 
-    stats = {"convex": 0, "joint": 0}
     guaranteed = True
     uncovered: list[tuple[float, float]] = []
     grid = sorted(pts)
@@ -485,7 +518,9 @@ def guaranteed_peak(
         f"{om.size} frequencies (0 to {om[-1]:.3g} rad/s): a D-G certificate at each; "
         f"{om.size - 1} intervals covered, {stats['convex']} by the convex hull of M near "
         f"the lightly damped poles ({stats['joint']} of them with the hull's own scalings), "
-        "the rest by the modal bound of M's change; the tail covered"
+        "the rest by the modal bound of M's change; the tail covered; "
+        f"{stats['proved']} points' bounds proved optimal by a destabilising Delta, "
+        f"{stats['restarted']} searched again from other starts"
         if guaranteed
         else f"{om.size} frequencies: NOT every interval covered (max_points or the modal "
         "expansion failed); the bound holds at the points only"

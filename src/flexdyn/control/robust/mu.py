@@ -377,6 +377,8 @@ def mu_upper_bound(
 def _delta(x: FloatArray, blocks: Sequence[Block]) -> ComplexArray:
     """``Delta`` from the search variables: a real per real block, (re, im) per complex
     scalar, (re u, im u, re v, im v) of a rank-one ``u v^H`` per full block."""
+    if all(b.size == 1 and b.kind != "full" for b in blocks):  # diagonal: the common case
+        return np.diag(_diagonal(x, blocks))
     parts, p = [], 0
     for b in blocks:
         if b.kind == "real":
@@ -394,6 +396,49 @@ def _delta(x: FloatArray, blocks: Sequence[Block]) -> ComplexArray:
     from scipy.linalg import block_diag
 
     return np.asarray(block_diag(*parts), dtype=complex)
+
+
+def _diagonal(x: FloatArray, blocks: Sequence[Block]) -> ComplexArray:
+    """The diagonal of ``Delta`` for scalar blocks of size 1."""
+    out, p = np.zeros(len(blocks), dtype=complex), 0
+    for i, b in enumerate(blocks):
+        if b.kind == "real":
+            out[i] = x[p]
+            p += 1
+        else:
+            out[i] = x[p] + 1j * x[p + 1]
+            p += 2
+    return out
+
+
+def _adjugate(a: ComplexArray) -> ComplexArray:
+    """``adj(A) = det(A) A^-1``, by the SVD (no inverse: finite at a singular ``A``)."""
+    u, sv, vh = np.linalg.svd(a)
+    n = sv.size
+    prod = np.array([np.prod(np.delete(sv, i)) for i in range(n)])
+    return complex(np.linalg.det(u) * np.linalg.det(vh)) * (vh.conj().T * prod) @ u.conj().T
+
+
+def _norm_grads(x: FloatArray, blocks: Sequence[Block]) -> list[FloatArray]:
+    """Per block ``q``: the gradient of ``|Delta_q|^2`` in the search variables."""
+    out, p = [], 0
+    for b in blocks:
+        g = np.zeros(x.size)
+        if b.kind == "real":
+            g[p] = 2 * x[p]
+            p += 1
+        elif b.kind == "complex":
+            g[p : p + 2] = 2 * x[p : p + 2]
+            p += 2
+        else:
+            r = b.size
+            uu = float(x[p : p + 2 * r] @ x[p : p + 2 * r])
+            vv = float(x[p + 2 * r : p + 4 * r] @ x[p + 2 * r : p + 4 * r])
+            g[p : p + 2 * r] = 2 * x[p : p + 2 * r] * vv
+            g[p + 2 * r : p + 4 * r] = 2 * x[p + 2 * r : p + 4 * r] * uu
+            p += 4 * r
+        out.append(g)
+    return out
 
 
 def _norms(x: FloatArray, blocks: Sequence[Block]) -> list[float]:
@@ -463,6 +508,7 @@ def mu_lower_bound(
     # starts: the eigenvectors' hints (real parts of 1/eig), then random
     ev = np.linalg.eigvals(m)
     big = ev[np.argmax(np.abs(ev))] if ev.size else 1.0
+    diagonal = all(b.size == 1 and b.kind != "full" for b in blocks)  # analytic jacobian
     for _k in range(starts):
         x0 = rng.normal(size=nv)
         x0 *= 1.0 / (abs(big) + 1e-300) / max(1e-12, np.max(_norms(x0, blocks)))
@@ -472,15 +518,38 @@ def mu_lower_bound(
             dt = np.linalg.det(eye - m @ _delta(z[:-1], blocks))
             return np.array([dt.real, dt.imag]) / scale
 
-        cons = [{"type": "eq", "fun": det_eq}]
+        def det_jac(z: FloatArray) -> FloatArray:
+            # d det(I - M Delta) = -tr(adj(I - M Delta) M dDelta), dDelta = e_i e_i^T (or j)
+            adm = np.diag(_adjugate(eye - m @ _delta(z[:-1], blocks)) @ m)
+            jac = np.zeros((2, z.size))
+            p = 0
+            for i, b in enumerate(blocks):
+                jac[0, p], jac[1, p] = -adm[i].real, -adm[i].imag
+                if b.kind == "complex":  # d/d(im) of -adm * (j)
+                    jac[0, p + 1], jac[1, p + 1] = adm[i].imag, -adm[i].real
+                p += 1 if b.kind == "real" else 2
+            return jac / scale
+
+        cons: list[dict[str, Any]] = [
+            {"type": "eq", "fun": det_eq, **({"jac": det_jac} if diagonal else {})}
+        ]
         for q in range(len(blocks)):
+
+            def ineq_jac(z: FloatArray, q: int = q) -> FloatArray:
+                return np.concatenate([-_norm_grads(z[:-1], blocks)[q], [2 * z[-1]]])
+
             cons.append(
-                {"type": "ineq", "fun": lambda z, q=q: z[-1] ** 2 - _norms(z[:-1], blocks)[q] ** 2}
+                {
+                    "type": "ineq",
+                    "fun": lambda z, q=q: z[-1] ** 2 - _norms(z[:-1], blocks)[q] ** 2,
+                    "jac": ineq_jac,
+                }
             )
         try:
             res = minimize(
                 lambda z: z[-1],
                 z0,
+                jac=lambda z: np.eye(z.size)[-1],
                 constraints=cons,
                 method="SLSQP",
                 options={"maxiter": 200, "ftol": 1e-12},
