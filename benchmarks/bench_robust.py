@@ -18,6 +18,11 @@ is the convex hull of ``control/robust/cover.py``).
   scaled by the certified lower bound, ``p = 0.2 %``: none unstable means 95 % confidence that
   the unstable fraction of that box is below ``p`` (the certificate says it is 0).
 
+Two more rows: one uncertain gain, the exact path (``control.robust.scalar``) against the D-G
+frequency search on the same LFT; and the frequency search at 60 s blended (gain and normal
+force) with its pointwise bounds proved optimal by a destabilising ``Delta`` against the same
+search trying the other starts always (the previous rule).
+
 Wall and CPU (``time.process_time``) times are printed; the row's ratio is of CPU times (the
 machine is shared). Goal: the certificate costs less than either peer (ratio >= 1).
 
@@ -58,7 +63,85 @@ def main(argv: list[str] | None = None) -> list[Row]:
     for name, (key, pct) in JOBS.items():
         print(f"  {name}:")
         rows += _job(name, [UncertainSpec("flight.attitude_gain", 30), UncertainSpec(key, pct)])
+    rows.append(_scalar())
+    rows.append(_pointwise())
     return rows
+
+
+def _scalar() -> Row:
+    """One uncertain gain at 80 s: the exact path (``control.robust.scalar``, the pencil of
+    ``M(s) - M(-s)``) against the D-G frequency search it replaces, on the same LFT."""
+    from flexdyn.control.robust.frequency import guaranteed_peak
+    from flexdyn.control.robust.lft import build_lft
+    from flexdyn.control.robust.margin import regularised
+    from flexdyn.control.robust.uncertain import resolve
+
+    v = load_vehicle(embedded_path("booster_flight")).launch
+    pt = frozen_points(v.schedule, [80.0])[0]
+    specs = [UncertainSpec("flight.attitude_gain", 30)]
+    v.loop(pt).closed_loop_poles()  # imports (python-control) outside the timing
+    m, wall_x, cpu_x = _timed(lambda: robust_margin(v, pt, specs, worst_case=False))
+    lft = build_lft(v, pt, resolve(v, pt, specs))
+    a, b, c, d, blocks = regularised(lft, 0.02)
+    s, wall_g, cpu_g = _timed(
+        lambda: guaranteed_peak(a, b, c, d, blocks, tolerance=0.01, max_points=300, penalty=0.0)
+    )
+    low_g = 1 / s.bound
+    print(
+        f"  one gain: exact [{m.lower:.5g}, {m.upper:.5g}] (verified {m.verified}) in "
+        f"{cpu_x:.2f} s CPU ({wall_x:.2f} s wall); the D-G search's certified lower bound "
+        f"{low_g:.5g} ({100 * (m.upper - low_g) / low_g:.1f} % below) in {cpu_g:.2f} s CPU "
+        f"({wall_g:.2f} s wall)"
+    )
+    return Row(
+        "robust margin, one gain at 80 s (CPU)",
+        "the D-G frequency search on the same LFT",
+        cpu_x,
+        cpu_g,
+        1.0,
+        f"exact [{m.lower:.5g}, {m.upper:.5g}]; the search's lower bound {low_g:.5g}",
+    )
+
+
+def _pointwise() -> Row:
+    """The frequency search at 60 s blended (gain 30 %, normal force 10 %), whose pointwise
+    D-G bounds sit above the goal over the rigid mode's band: a bound proved optimal by a
+    destabilising ``Delta`` skips the other starts (``prove_optimal``), against the same
+    search with the other starts always (the previous rule), same LFT and target."""
+    from flexdyn.control.robust.frequency import guaranteed_peak
+    from flexdyn.control.robust.lft import build_lft
+    from flexdyn.control.robust.margin import regularised
+    from flexdyn.control.robust.uncertain import resolve
+
+    v = load_vehicle(embedded_path("booster_flight")).launch
+    pt = frozen_points(v.schedule, [60.0])[0]
+    specs = [UncertainSpec("flight.attitude_gain", 30), UncertainSpec("flight.normal_force", 10)]
+    m = robust_margin(v, pt, specs, worst_case=False)
+    a, b, c, d, blocks = regularised(build_lft(v, pt, resolve(v, pt, specs)), 0.02)
+
+    def run(prove: bool):  # type: ignore[no-untyped-def]
+        return guaranteed_peak(
+            a, b, c, d, blocks, tolerance=0.01, max_points=300, penalty=0.0,
+            target=m.search.bound, prove_optimal=prove,
+        )  # fmt: skip
+
+    new, wall_n, cpu_n = _timed(lambda: run(True))
+    old, wall_o, cpu_o = _timed(lambda: run(False))
+    print(
+        f"  pointwise D-G at 60 s: proved {1 / new.bound:.6g} (certified {new.guaranteed}, "
+        f"{new.omega_rad_s.size} points) in {cpu_n:.2f} s CPU ({wall_n:.2f} s wall); every "
+        f"start {1 / old.bound:.6g} (certified {old.guaranteed}, {old.omega_rad_s.size} points) "
+        f"in {cpu_o:.2f} s CPU ({wall_o:.2f} s wall)"
+    )
+    return Row(
+        "frequency search, 60 s blended, gain and normal force (CPU)",
+        "the same search, other starts always",
+        cpu_n,
+        cpu_o,
+        1.0,
+        f"lower bounds {1 / new.bound:.6g} / {1 / old.bound:.6g}, "
+        f"{new.omega_rad_s.size} / {old.omega_rad_s.size} points",
+    )
 
 
 def _job(name: str, specs: list[UncertainSpec]) -> list[Row]:
