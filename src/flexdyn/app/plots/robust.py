@@ -14,14 +14,18 @@ __all__ = ["mu_plot"]
 
 
 def mu_plot(report: Any) -> Figure:
-    """One curve per frozen time: the pointwise D-G upper bound of mu (regularised), the
-    certified level ``1 / margin`` dashed, the destabilising frequency starred, the
+    """One curve per frozen time: the pointwise D-G upper bound of mu (regularised; for one
+    real scalar entering once, mu itself as stems where it is not 0), the certified level
+    ``1 / margin`` dashed, the destabilising frequency starred, the
     vehicle's flexible modes as vertical lines."""
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for m in report.margins:
         w, mu = m.search.omega_rad_s, m.search.mu_upper
         keep = w > 0
-        (line,) = ax.semilogx(w[keep], mu[keep], ".-", ms=2, lw=0.8, label=f"t = {m.time_s:g} s")
+        style = "o" if m.search.exact else ".-"  # exact: mu is 0 between the points
+        (line,) = ax.semilogx(w[keep], mu[keep], style, ms=2, lw=0.8, label=f"t = {m.time_s:g} s")
+        if m.search.exact:
+            ax.vlines(w[keep], 0, mu[keep], color=line.get_color(), lw=0.8)
         ax.axhline(1 / m.lower, color=line.get_color(), ls="--", lw=0.7)
         if m.verified:
             ax.plot(

@@ -105,6 +105,11 @@ class FrequencySearch:
         modal expansion did not reproduce ``M``).
     how : str
         A sentence on the guarantee, for reports.
+    uncovered : tuple of (float, float)
+        The intervals no certificate covered, rad/s.
+    exact : bool
+        ``mu_upper`` is mu itself at the points and mu is 0 between them (one real scalar
+        entering once, ``control.robust.scalar``): plot the points, not a curve through them.
     """
 
     bound: float
@@ -114,6 +119,7 @@ class FrequencySearch:
     guaranteed: bool
     how: str
     uncovered: tuple[tuple[float, float], ...] = ()
+    exact: bool = False
 
 
 @dataclass

@@ -280,6 +280,9 @@ def scalar_margin(lft: LoopLFT, cap: float = np.inf) -> ScalarMargin | None:
         if not lft.is_stable(np.array([t])):
             return None
     mu = np.abs(vals)
+    # the search's points: those that can matter (|M| within 1e-6 of the largest; past the
+    # poles M(jw) -> 0 and Im M's sign changes there are round-off; all count for the margin)
+    show = mu >= 1e-6 * float(np.max(mu, initial=0.0))
     top = int(np.argmax(mu)) if mu.size else 0
     how = (
         f"exact (one real scalar entering once): mu(M(jw)) = |M(jw)| at the {om.size} "
@@ -292,10 +295,11 @@ def scalar_margin(lft: LoopLFT, cap: float = np.inf) -> ScalarMargin | None:
     search = FrequencySearch(
         bound,
         float(om[top]) if om.size else 0.0,
-        om.astype(float),
-        mu.astype(float),
+        om[show].astype(float),
+        mu[show].astype(float),
         True,
         how,
+        exact=True,
     )
     if k > 0.999 * cap:  # beyond the box's range: a capped margin, no destabilising point
         search = replace(search, bound=0.0)

@@ -81,14 +81,20 @@ def render(r: Any) -> str:
             ]
         )
     keys = ", ".join(f"{s.key} ±{s.percent:g} %" for s in SPECS)
+    how = (
+        "exactly (one real parameter entering once: mu is |M(jw)| at every frequency where "
+        "M(jw) is real, all of them found, and 0 elsewhere)"
+        if r.margins and all(m.search.exact for m in r.margins)
+        else "by D-G mu scalings between every frequency point"
+    )
     b = r.binding
     parts = [
         unstable("a robust margin below 1: the loop is NOT robust over the box")
         if b.lower < 1
         else "",
         f"<p>The box: {keys}. The margin is the largest scaling of the box for which the "
-        f"loop stays stable; the lower bound is certified by D-G mu scalings between every "
-        f"frequency point, the upper is a destabilising perturbation verified by the "
+        f"loop stays stable; the lower bound is certified {how}, the upper is a "
+        f"destabilising perturbation verified by the "
         f"closed-loop eigenvalues at 0.99 and 1.01 of it. Smallest: <b>{b.lower:.4g}</b> at "
         f"t = {b.time_s:g} s.</p>",
         table(
@@ -108,7 +114,12 @@ def render(r: Any) -> str:
         ),
         figure(
             to_svg(mu_plot(r)),
-            "The D-G upper bound of mu against frequency at each time, the certified level "
+            (
+                "mu (exact, where it is not 0)"
+                if how.startswith("exactly")
+                else "The D-G upper bound of mu"
+            )
+            + " against frequency at each time, the certified level "
             "1 / margin dashed, the destabilising frequency starred, the modes as lines.",
         ),
         note(
