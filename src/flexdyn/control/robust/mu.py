@@ -121,6 +121,22 @@ def _scalings(theta: FloatArray, lay: list, n: int) -> tuple[ComplexArray, Compl
     return d, g, ls
 
 
+#: The last scalings built (key: theta's bytes, the layout, n): the hull's search
+#: (``control.robust.cover``) evaluates one theta at every vertex of a polytope in turn.
+_LAST: list[Any] = [None, None]
+
+
+def _scalings_cached(
+    theta: FloatArray, lay: list, n: int
+) -> tuple[ComplexArray, ComplexArray, list]:
+    """:func:`_scalings`, reused while ``theta`` is the same (the same arrays: read only)."""
+    key = (np.asarray(theta, dtype=float).tobytes(), tuple(lay), n)
+    if _LAST[0] != key:
+        _LAST[0], _LAST[1] = key, _scalings(theta, lay, n)
+    out: tuple[ComplexArray, ComplexArray, list] = _LAST[1]
+    return out
+
+
 def _value_grad(
     theta: FloatArray, m: ComplexArray, lay: list, tau: float = 0.0
 ) -> tuple[float, FloatArray, float]:
@@ -135,8 +151,9 @@ def _value_grad(
     n = m.shape[0]
     if not np.all(np.isfinite(theta)) or np.max(np.abs(theta), initial=0.0) > 3 * _GLIM:
         raise FloatingPointError("the scalings left their range")
-    d, g, ls = _scalings(theta, lay, n)
-    x = m.conj().T @ d @ m + 1j * (g @ m - m.conj().T @ g)
+    with np.errstate(over="ignore", invalid="ignore"):  # non-finite: refused just below
+        d, g, ls = _scalings_cached(theta, lay, n)
+        x = m.conj().T @ d @ m + 1j * (g @ m - m.conj().T @ g)
     x = 0.5 * (x + x.conj().T)
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(d))):
         raise FloatingPointError("the scalings overflowed")
