@@ -214,10 +214,10 @@ def _start_console_blocks() -> None:
     vehicle.write_text(text.replace('delay = "0.01 s"', 'delay = "0.01 s"\nblend = false'))
     table = embedded_path("booster_flight").parent / "booster_t80_modes.csv"
     (vehicle.parent / table.name).write_text(table.read_text())
-    # two frozen times, each blended and with the first gyro alone: 8-25 s of CPU each,
-    # about 50 s quiet in all (60 s blended alone took 91 s: its D-G optimisations run to
-    # their iteration limit; 80 s reads as 60 s does)
-    robust_flight = ["robust", "--blend", "both", "--times", "80", "100"]
+    # three frozen times, each blended and with the first gyro alone: 5-17 s of CPU each,
+    # 45 s in all under a load of 13 (60 s blended took 91 s before its pointwise D-G bounds
+    # were proved optimal by a destabilising Delta instead of searched from every start)
+    robust_flight = ["robust", "--blend", "both", "--times", "60", "80", "100"]
     robust_flight += ["--uncertain", "flight.attitude_gain=30%", "flight.normal_force=10%"]
     robust_flight += ["--max-points", "200", "--no-worst-case"]
     robust_hermes = ["robust", "hermes", "--inner-gain", "11.06"]
