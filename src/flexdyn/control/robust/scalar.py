@@ -275,7 +275,7 @@ def scalar_margin(lft: LoopLFT, cap: float = np.inf) -> ScalarMargin | None:
     lo = min(neg, default=(np.inf, np.nan))
     k = min(up[0], lo[0])
     # the closed loop stable inside, both sides (the pencil's claim, checked apart)
-    inside = min(k, 0.999 * cap) * 0.99
+    inside = min(k, 0.999 * cap, 1e6) * 0.99  # (no crossing and no cap: a wide check)
     for t in np.linspace(-inside, inside, 17):
         if not lft.is_stable(np.array([t])):
             return None
