@@ -86,9 +86,11 @@ def test_the_robust_section_in_one_part_per_frozen_time():
 
 
 def test_every_part_is_counted_longest_first():
-    """The costs order the work: every analysis has a cost, the robust margin the largest."""
+    """The costs order the work: every analysis has a cost, the spacecraft the largest (the
+    robust margin of the report's one real parameter is exact since issue 30's fourth pass:
+    0.74 s of CPU for its three times and figure, against 3.75 s on the D-G search)."""
     assert set(schedule.COST) == set(sections.SECTIONS)
-    assert max(schedule.COST, key=schedule.COST.__getitem__) == "robust"
+    assert max(schedule.COST, key=schedule.COST.__getitem__) == "spacecraft"
 
 
 def test_the_workers_fork_only_from_a_single_threaded_process():

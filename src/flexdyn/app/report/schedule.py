@@ -37,7 +37,6 @@ __all__ = ["COST", "failed", "run_sections"]
 #: on exact derivatives), to start the longest first: the largest last in line
 #: would leave a core idle at the end. A split section's parts share its cost equally.
 COST = {
-    "robust": 4.0,
     "spacecraft": 3.6,
     "modal_errors": 2.6,
     "fly": 2.3,
@@ -48,6 +47,7 @@ COST = {
     "flight": 1.1,
     "autopilot": 1.0,
     "blending": 0.9,
+    "robust": 0.8,
     "inertance": 0.7,
     "array_modes": 0.5,
     "beam_modes": 0.2,

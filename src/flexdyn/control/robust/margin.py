@@ -35,6 +35,7 @@ from flexdyn.control.robust.delaycover import next_cover
 from flexdyn.control.robust.frequency import FrequencySearch, guaranteed_peak
 from flexdyn.control.robust.lft import LoopLFT, build_lft, direct_loop, direct_wind, lft_check
 from flexdyn.control.robust.mu import Block, mu_lower_bound
+from flexdyn.control.robust.scalar import scalar_margin
 from flexdyn.control.robust.single import exact_search
 from flexdyn.control.robust.uncertain import UncertainParameter, UncertainSpec, resolve
 from flexdyn.control.robust.worstcase import WorstCaseGain, worst_case_gain
@@ -314,7 +315,11 @@ def robust_margin(
     mismatch = lft_check(lft, vehicle, point, samples=2, seed=seed)
     cap0 = min(p.max_scale() for p in params)
     start: tuple[float, FloatArray | None] = (float("inf"), None)
-    if len(params) == 1 and lft.blocks[0].kind == "real":  # exact, no frequency grid
+    # one real scalar entering once: exact, mu at every frequency where M(jw) is real (.scalar)
+    exact = scalar_margin(lft, cap0)
+    if exact is not None:
+        search, start = exact.search, exact.start
+    elif len(params) == 1 and lft.blocks[0].kind == "real":  # repeated: exact, no grid (.single)
         search, x_b = exact_search(lft.A, lft.B, lft.C, lft.D, cap0)
         if np.isfinite(x_b):  # the boundary itself: verified below like any other
             start = (abs(x_b), np.array([np.sign(x_b)]))
@@ -359,7 +364,7 @@ def robust_margin(
     # far enough past the certified lower bound that a loose bound does not hide the
     # crossing (the scan is cheap: eigenvalues of the LFT's closed loop)
     t_max = min(cap * 0.999, max(4.0 / max(search.bound, 1e-12), 8.0), 1e6)
-    best_t, best_u = _destabilise(lft, hint, t_max, seed, start)
+    best_t, best_u = start if exact is not None else _destabilise(lft, hint, t_max, seed, start)
     verification: dict[str, float] = {}
     verified = False
     destab: dict[str, float] = {}

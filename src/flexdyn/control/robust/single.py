@@ -208,7 +208,7 @@ def exact_search(
     )
     bound = 1.0 / s.margin if s.margin > 0 else np.inf
     om = np.array([w])
-    return FrequencySearch(float(bound), w, om, np.array([bound]), True, how), x
+    return FrequencySearch(float(bound), w, om, np.array([bound]), True, how, exact=True), x
 
 
 def first_crossing(

@@ -82,10 +82,10 @@ def render(r: Any) -> str:
         )
     keys = ", ".join(f"{s.key} ±{s.percent:g} %" for s in SPECS)
     b = r.binding
-    exact = all(m.search.how.startswith("one real parameter: exact") for m in r.margins)
+    exact = bool(r.margins) and all(m.search.exact for m in r.margins)
     how = (
-        "exact (one real parameter: the real eigenvalues of the loop's Kronecker sum, every "
-        "frequency at once)"
+        "exact (one real parameter: every frequency at once, no grid; mu is |M(jw)| where "
+        "M(jw) is real, all of them found, and 0 elsewhere)"
         if exact
         else "certified by D-G mu scalings between every frequency point"
     )
@@ -116,8 +116,9 @@ def render(r: Any) -> str:
         figure(
             to_svg(mu_plot(r)),
             (
-                "The exact level 1 / margin at each time dashed (one real parameter: no "
-                "frequency curve), the destabilising frequency starred, the modes as lines."
+                "mu at each time, exact, as stems at the frequencies where it is not 0 "
+                "(one real parameter: no curve between them), the level 1 / margin dashed, "
+                "the destabilising frequency starred, the modes as lines."
                 if exact
                 else "The D-G upper bound of mu against frequency at each time, the certified "
                 "level 1 / margin dashed, the destabilising frequency starred, the modes as lines."
