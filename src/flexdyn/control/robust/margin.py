@@ -31,7 +31,9 @@ from numpy.typing import NDArray
 
 from flexdyn.control.launch.flight import LaunchVehicle
 from flexdyn.control.launch.plant import FrozenPoint
+from flexdyn.control.robust.branch import BoxProof, prove_box
 from flexdyn.control.robust.delaycover import next_cover
+from flexdyn.control.robust.destabilise import destabilise
 from flexdyn.control.robust.frequency import FrequencySearch, guaranteed_peak
 from flexdyn.control.robust.lft import LoopLFT, build_lft, direct_loop, direct_wind, lft_check
 from flexdyn.control.robust.mu import Block, mu_lower_bound
@@ -63,6 +65,13 @@ class RobustMargin(Displayable):
     capped: bool
     worst_case: WorstCaseGain | None
     modes_rad_s: tuple[tuple[str, float], ...] = field(default=())
+    branch: BoxProof | None = None
+
+    @property
+    def lower_certified(self) -> bool:
+        """The lower bound holds between every frequency point (the search, or every leaf of
+        the branch and bound)."""
+        return bool(self.search.guaranteed or (self.branch is not None and self.branch.proved))
 
     @property
     def gap(self) -> float:
@@ -77,7 +86,7 @@ class RobustMargin(Displayable):
     @property
     def certified(self) -> bool:
         """The lower bound holds between every frequency point and the upper is verified."""
-        return bool(self.search.guaranteed and self.verified)
+        return bool(self.lower_certified and self.verified)
 
     def to_dict(self) -> dict[str, object]:
         units = {p.key: p.unit for p in self.params}
@@ -85,11 +94,11 @@ class RobustMargin(Displayable):
             "time_s": self.time_s,
             "stability_margin": {
                 "lower": self.lower,
-                "lower_certified": self.search.guaranteed,
+                "lower_certified": self.lower_certified,
                 "upper": self.upper if self.verified else None,
                 "gap": self.gap if self.verified else None,
                 "frequency_rad_s": self.frequency_rad_s,
-                "lower_guaranteed_between_frequencies": self.search.guaranteed,
+                "lower_guaranteed_between_frequencies": self.lower_certified,
                 "capped_by_parameter_range": self.capped,
             },
             "box_at_lower": {
@@ -102,6 +111,13 @@ class RobustMargin(Displayable):
             "repetitions": self.repetitions,
             "lft_check_max_relative_pole_error": self.lft_mismatch,
             "frequency_search": self.search.how,
+            "branch_and_bound": None
+            if self.branch is None
+            else {
+                "proved": self.branch.proved,
+                "leaves": len(self.branch.leaves),
+                "searches": self.branch.searches,
+            },
             "worst_case_gain": None if self.worst_case is None else self.worst_case.to_dict(),
             "consistent": self.consistent,
         }
@@ -169,69 +185,6 @@ def regularised(
     return lft.A, b, c, d, blocks + [Block("complex", x.size) for x in blocks]
 
 
-def _first_crossing(lft: LoopLFT, u: FloatArray, t_max: float) -> float:
-    """The smallest ``t`` in (0, t_max] with the loop at ``t u`` unstable (inf if none)."""
-
-    def unstable(t: float) -> bool:
-        try:
-            return not lft.is_stable(t * u)
-        except InputError:
-            return True
-
-    ts = np.linspace(0, t_max, 41)[1:]
-    prev = 0.0
-    for t in ts:
-        if unstable(float(t)):
-            lo, hi = prev, float(t)
-            for _ in range(40):
-                mid = 0.5 * (lo + hi)
-                lo, hi = (lo, mid) if unstable(mid) else (mid, hi)
-            return hi
-        prev = float(t)
-    return float("inf")
-
-
-def _directions(lft: LoopLFT, hint: FloatArray | None, seed: int) -> list[FloatArray]:
-    k = len(lft.params)
-    out = [] if hint is None else [hint, -hint]
-    if k <= 6:
-        import itertools
-
-        out += [np.array(v, dtype=float) for v in itertools.product((-1.0, 1.0), repeat=k)]
-    out += [s * np.eye(k)[i] for i in range(k) for s in (-1.0, 1.0)]
-    rng = np.random.default_rng(seed)
-    out += list(rng.uniform(-1, 1, (20, k)))
-    return [u / np.max(np.abs(u)) for u in out if np.max(np.abs(u)) > 0]
-
-
-def _destabilise(
-    lft: LoopLFT,
-    hint: FloatArray | None,
-    t_max: float,
-    seed: int,
-    start: tuple[float, FloatArray | None] = (float("inf"), None),
-) -> tuple[float, FloatArray | None]:
-    """The smallest first crossing found along directions, then Nelder-Mead on the direction."""
-    best_t, best_u = start
-    for u in _directions(lft, hint, seed):
-        t = _first_crossing(lft, u, min(t_max, best_t))
-        if t < best_t:
-            best_t, best_u = t, u
-    if best_u is not None and np.isfinite(best_t) and len(lft.params) > 1:
-        from scipy.optimize import minimize
-
-        top = best_t
-
-        def first(u: FloatArray) -> float:  # the first crossing along u, |u|_inf = 1
-            un = u / max(np.max(np.abs(u)), 1e-12)
-            return _first_crossing(lft, un, 1.2 * top)
-
-        res = minimize(first, best_u, method="Nelder-Mead", options={"maxfev": 80})
-        if res.fun < best_t:
-            best_t, best_u = float(res.fun), res.x / np.max(np.abs(res.x))
-    return best_t, best_u
-
-
 def robust_margin(
     vehicle: LaunchVehicle,
     point: FrozenPoint,
@@ -246,6 +199,7 @@ def robust_margin(
     gain_between: bool = False,
     gap: float = 0.04,
     penalty: float = 0.0,
+    branch_leaves: int = 0,
     _refits: int = 0,
 ) -> RobustMargin:
     """The robust stability margin at ``point`` over the box ``specs`` (module docstring).
@@ -280,6 +234,11 @@ def robust_margin(
         scaling found first (0: the tightest bound the search can prove).
     penalty : float
         Of the pointwise D-G bounds (:func:`~flexdyn.control.robust.mu.mu_upper_bound`).
+    branch_leaves : int
+        When the certified lower bound is more than ``gap`` under the verified upper (or not
+        certified), prove the box at ``upper / (1 + gap)`` by branch and bound over the
+        parameter box (``control.robust.branch``) with at most this many leaves, each a
+        frequency search of its own (0: no branch and bound).
     _refits : int
         Internal: how many times the delay's cover was rebuilt already.
 
@@ -297,7 +256,7 @@ def robust_margin(
     # a destabilising point first (directions only): the bound to prove need only be
     # (1 + gap) / that point's scaling, which leaves room between frequency points
     cap0 = min(p.max_scale() for p in params)
-    start = _destabilise(lft, None, min(cap0 * 0.999, 12.0), seed)
+    start = destabilise(lft, None, min(cap0 * 0.999, 12.0), seed)
     floor = (1 + gap) / start[0] if gap > 0 and np.isfinite(start[0]) else 0.0
     search = guaranteed_peak(
         a,
@@ -318,7 +277,8 @@ def robust_margin(
         again = robust_margin(
             vehicle, point, specs, regularization=regularization, tolerance=tolerance,
             max_points=max_points, worst_case=worst_case, seed=seed, cover_from=refit,
-            gain_between=gain_between, gap=gap, penalty=penalty, _refits=_refits + 1,
+            gain_between=gain_between, gap=gap, penalty=penalty, branch_leaves=branch_leaves,
+            _refits=_refits + 1,
         )  # fmt: skip
         if lower < cover_from or again.lower > lower:
             return again
@@ -334,7 +294,7 @@ def robust_margin(
     # far enough past the certified lower bound that a loose bound does not hide the
     # crossing (the scan is cheap: eigenvalues of the LFT's closed loop)
     t_max = min(cap * 0.999, max(4.0 / max(search.bound, 1e-12), 8.0), 1e6)
-    best_t, best_u = _destabilise(lft, hint, t_max, seed, start)
+    best_t, best_u = destabilise(lft, hint, t_max, seed, start)
     verification: dict[str, float] = {}
     verified = False
     destab: dict[str, float] = {}
@@ -354,6 +314,23 @@ def robust_margin(
         crossing = res[1.01][np.argmax(res[1.01].real)]
         freq = float(abs(crossing.imag))
         upper = float(np.max(np.abs(dstar)))
+    proof = None
+    goal = min(upper / (1 + gap), cap * 0.999)
+    if (
+        branch_leaves > 0
+        and verified
+        and lft.cover is None
+        and (not search.guaranteed or lower < goal)
+    ):  # the whole box's D-G bound is loose: split the box (module branch)
+        ones = np.ones(len(params))
+        proof = prove_box(
+            (lft.A, lft.B, lft.C, lft.D), lft.channel_param, _blocks(lft), -goal * ones,
+            goal * ones, regularization=regularization, max_leaves=branch_leaves,
+            split_at_rad_s=search.peak_frequency_rad_s, tolerance=tolerance,
+            max_points=max_points, penalty=penalty,
+        )  # fmt: skip
+        if proof.proved:
+            lower = goal
     wc = None
     if worst_case:
         w_n = vehicle.weights(point)
@@ -385,6 +362,7 @@ def robust_margin(
         capped=capped,
         worst_case=wc,
         modes_rad_s=modes,
+        branch=proof,
     )
 
 
