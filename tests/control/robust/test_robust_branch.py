@@ -138,3 +138,20 @@ def test_box_past_the_margin_is_never_proved(dynamic):
     proof = prove_box(sys, np.array([0, 1]), blocks, -k * one, k * one, regularization=0.0,
                       max_leaves=4, max_points=100)  # fmt: skip
     assert not proof.proved
+
+
+@pytest.mark.slow  # ~8 s of CPU: 40 directions scanned at 200 scalings
+def test_destabilising_search_is_not_beaten_by_brute_force():
+    """The search's point (directions and Nelder-Mead) against every vertex and edge point of
+    the box scanned finely (booster_flight 80 s, gain and normal force)."""
+    from flexdyn.control.robust.destabilise import brute_force, destabilise
+
+    v = load_vehicle(embedded_path("booster_flight")).launch
+    assert v is not None
+    pt = frozen_points(v.schedule, [80.0])[0]
+    specs = [UncertainSpec("flight.attitude_gain", 30), UncertainSpec("flight.normal_force", 10)]
+    lft = build_lft(v, pt, resolve(v, pt, specs))
+    t, u = destabilise(lft, None, 8.0, 0)
+    assert u is not None and not lft.is_stable(1.001 * t * u) and lft.is_stable(0.999 * t * u)
+    tb, _ = brute_force(lft, 1.05 * t, edge_points=9, scan=200)
+    assert t <= tb * (1 + 1e-3)  # the search finds the brute force's point or a smaller one

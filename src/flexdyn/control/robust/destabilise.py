@@ -25,13 +25,30 @@ from numpy.typing import NDArray
 from flexdyn.control.robust.lft import LoopLFT
 from flexdyn.exceptions import InputError
 
-__all__ = ["destabilise", "directions", "first_crossing"]
+__all__ = ["brute_force", "destabilise", "directions", "first_crossing"]
 
 FloatArray = NDArray[np.float64]
 
 
-def first_crossing(lft: LoopLFT, u: FloatArray, t_max: float) -> float:
-    """The smallest ``t`` in (0, t_max] with the loop at ``t u`` unstable (inf if none)."""
+def first_crossing(lft: LoopLFT, u: FloatArray, t_max: float, scan: int = 41) -> float:
+    """The smallest ``t`` in (0, t_max] with the loop at ``t u`` unstable (inf if none).
+
+    Parameters
+    ----------
+    lft : LoopLFT
+        The loop (its closed-loop eigenvalues at ``t u``).
+    u : ndarray, shape (k,)
+        The direction in the normalised parameters (dimensionless).
+    t_max : float
+        The largest scaling scanned (dimensionless).
+    scan : int
+        Points of the scan of ``(0, t_max]`` before the bisection (40 halvings).
+
+    Returns
+    -------
+    float
+        The first crossing found (a window narrower than ``t_max / scan`` can be missed).
+    """
 
     def unstable(t: float) -> bool:
         try:
@@ -39,7 +56,7 @@ def first_crossing(lft: LoopLFT, u: FloatArray, t_max: float) -> float:
         except InputError:
             return True
 
-    ts = np.linspace(0, t_max, 41)[1:]
+    ts = np.linspace(0, t_max, scan)[1:]
     prev = 0.0
     for t in ts:
         if unstable(float(t)):
@@ -53,6 +70,22 @@ def first_crossing(lft: LoopLFT, u: FloatArray, t_max: float) -> float:
 
 
 def directions(lft: LoopLFT, hint: FloatArray | None, seed: int) -> list[FloatArray]:
+    """The hint and its negative, the vertices (up to six parameters), the axes, 20 random.
+
+    Parameters
+    ----------
+    lft : LoopLFT
+        The loop (its number of parameters).
+    hint : ndarray or None
+        A direction from the frequency-domain lower bound.
+    seed : int
+        Of the random directions.
+
+    Returns
+    -------
+    list of ndarray
+        Directions with ``|u|_inf = 1``.
+    """
     k = len(lft.params)
     out = [] if hint is None else [hint, -hint]
     if k <= 6:
@@ -70,7 +103,26 @@ def destabilise(
     seed: int,
     start: tuple[float, FloatArray | None] = (float("inf"), None),
 ) -> tuple[float, FloatArray | None]:
-    """The smallest first crossing found along directions, then Nelder-Mead on the direction."""
+    """The smallest first crossing found along directions, then Nelder-Mead on the direction.
+
+    Parameters
+    ----------
+    lft : LoopLFT
+        The loop.
+    hint : ndarray or None
+        A direction to try first.
+    t_max : float
+        The largest scaling searched (dimensionless).
+    seed : int
+        Of the random directions.
+    start : tuple
+        A crossing known already ``(t, u)``.
+
+    Returns
+    -------
+    tuple
+        ``(t, u)``: the smallest crossing found and its direction (``(inf, None)`` if none).
+    """
     best_t, best_u = start
     for u in directions(lft, hint, seed):
         t = first_crossing(lft, u, min(t_max, best_t))
@@ -88,4 +140,40 @@ def destabilise(
         res = minimize(first, best_u, method="Nelder-Mead", options={"maxfev": 80})
         if res.fun < best_t:
             best_t, best_u = float(res.fun), res.x / np.max(np.abs(res.x))
+    return best_t, best_u
+
+
+def brute_force(
+    lft: LoopLFT, t_max: float, *, edge_points: int = 19, scan: int = 400
+) -> tuple[float, FloatArray | None]:
+    """The independent check of :func:`destabilise`: every vertex of the box and
+    ``edge_points`` points along every edge, each scanned finely (``scan`` points).
+
+    Parameters
+    ----------
+    lft : LoopLFT
+        The loop.
+    t_max : float
+        The largest scaling scanned (dimensionless).
+    edge_points : int
+        Interior points per edge.
+    scan : int
+        Points of each direction's scan.
+
+    Returns
+    -------
+    tuple
+        ``(t, u)``: the smallest crossing found and its direction (``(inf, None)`` if none).
+    """
+    k = len(lft.params)
+    dirs = [np.array(v, dtype=float) for v in itertools.product((-1.0, 1.0), repeat=k)]
+    inner = np.linspace(-1, 1, edge_points + 2)[1:-1]
+    for i in range(k):
+        for v in itertools.product((-1.0, 1.0), repeat=k - 1):
+            dirs += [np.insert(np.array(v), i, x) for x in inner]
+    best_t, best_u = float("inf"), None
+    for u in dirs:
+        t = first_crossing(lft, u, min(t_max, best_t), scan)
+        if t < best_t:
+            best_t, best_u = t, u
     return best_t, best_u
