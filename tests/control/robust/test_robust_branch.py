@@ -176,3 +176,20 @@ def test_margin_branch_and_bound_never_proves_past_the_destabilising_point():
     # the destabilising point (at one end of the box) is in a leaf left open
     ends = (-m.upper, m.upper)
     assert any(lo[0] <= e <= hi[0] for lo, hi, _ in m.branch.open_leaves for e in ends)
+
+
+@pytest.mark.slow  # ~15 s of CPU: three frequency searches
+def test_several_regularisations_keep_the_best_guaranteed_bound():
+    """``regularization=(0.002, 0.02)``: a search per value, the guaranteed and lower bound
+    kept; never worse than the default's alone, and still below the verified point."""
+    from flexdyn.control.robust import robust_margin
+
+    v = load_vehicle(embedded_path("booster_flight")).launch
+    assert v is not None
+    pt = frozen_points(v.schedule, [80.0])[0]
+    specs = [UncertainSpec("flight.attitude_gain", 20), UncertainSpec("flight.normal_force", 10)]
+    one = robust_margin(v, pt, specs, worst_case=False, gap=0.0)
+    both = robust_margin(v, pt, specs, worst_case=False, gap=0.0, regularization=(0.002, 0.02))
+    assert both.certified and one.certified
+    assert both.lower >= one.lower * (1 - 1e-12)
+    assert both.lower <= both.upper

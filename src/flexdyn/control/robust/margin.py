@@ -190,7 +190,7 @@ def robust_margin(
     point: FrozenPoint,
     specs: Sequence[UncertainSpec],
     *,
-    regularization: float = 0.02,
+    regularization: float | Sequence[float] = 0.02,
     tolerance: float = 0.01,
     max_points: int = 300,
     worst_case: bool = True,
@@ -213,8 +213,11 @@ def robust_margin(
     specs : sequence of UncertainSpec
         The uncertain parameters by vehicle-file name and their bounds (the box whose
         scaling is the margin).
-    regularization : float
-        The complex part ``eps`` given each real parameter for the certified bound.
+    regularization : float or sequence of float
+        The complex part ``eps`` given each real parameter for the certified bound; with
+        several, a search per value in turn (stopping once the floor ``(1 + gap) / k*`` is
+        proved) and the guaranteed, then lowest, bound kept (small values are tighter next to
+        a lightly damped pole, larger ones easier to cover between frequency points).
     tolerance : float
         Of the frequency search's target (relative).
     max_points : int
@@ -252,23 +255,28 @@ def robust_margin(
         raise InputError(f"t = {point.time_s:g} s: the nominal loop is unstable; no margin")
     lft = build_lft(vehicle, point, params, cover_from=cover_from)
     mismatch = lft_check(lft, vehicle, point, samples=2, seed=seed)
-    a, b, c, d, blocks = regularised(lft, regularization)
     # a destabilising point first (directions only): the bound to prove need only be
     # (1 + gap) / that point's scaling, which leaves room between frequency points
     cap0 = min(p.max_scale() for p in params)
     start = destabilise(lft, None, min(cap0 * 0.999, 12.0), seed)
     floor = (1 + gap) / start[0] if gap > 0 and np.isfinite(start[0]) else 0.0
-    search = guaranteed_peak(
-        a,
-        b,
-        c,
-        d,
-        blocks,
-        tolerance=tolerance,
-        max_points=max_points,
-        penalty=penalty,
-        target=floor,
+    eps_all: tuple[float, ...] = (
+        (float(regularization),)
+        if isinstance(regularization, (int, float))
+        else tuple(float(x) for x in regularization)
     )
+    search = None
+    for eps in eps_all:  # each a valid bound: the best guaranteed (then lowest) one kept
+        a, b, c, d, blocks = regularised(lft, eps)
+        s_eps = guaranteed_peak(
+            a, b, c, d, blocks, tolerance=tolerance, max_points=max_points, penalty=penalty,
+            target=floor,
+        )  # fmt: skip
+        if search is None or (s_eps.guaranteed, -s_eps.bound) > (search.guaranteed, -search.bound):
+            search, eps_used = s_eps, eps
+        if search.guaranteed and search.bound <= floor * (1 + 1e-9):
+            break  # the floor itself proved: no smaller bound is asked for
+    assert search is not None
     cap = min(p.max_scale() for p in params)
     lower = min(1.0 / search.bound, cap) if search.bound > 0 else cap
     capped = bool(cap <= lower)
@@ -325,7 +333,7 @@ def robust_margin(
         ones = np.ones(len(params))
         proof = prove_box(
             (lft.A, lft.B, lft.C, lft.D), lft.channel_param, _blocks(lft), -goal * ones,
-            goal * ones, regularization=regularization, max_leaves=branch_leaves,
+            goal * ones, regularization=eps_used, max_leaves=branch_leaves,
             split_at_rad_s=search.peak_frequency_rad_s, tolerance=tolerance,
             max_points=max_points, penalty=penalty,
         )  # fmt: skip
