@@ -323,7 +323,8 @@ def mu_upper_bound(
         calls[0] += 1
         if calls[0] > 6 * maxiter:  # a line search that does not end: keep the best so far
             raise _Negative
-        v, gr, exact = _value_grad(t, m, lay, tau[0])
+        with np.errstate(over="ignore", invalid="ignore"):  # a line search's probe past
+            v, gr, exact = _value_grad(t, m, lay, tau[0])  # the wall: the guard below ends it
         # a small penalty on the scalings' size: an optimum a hair above the infimum whose
         # scalings stay moderate is a certificate that holds over a wider frequency band
         v = v + penalty * ref * float(t @ t)
