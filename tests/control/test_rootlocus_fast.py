@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linear_sum_assignment
 
+from _locus_cases import check_breakaway
 from flexdyn import PitchLoop, load_vehicle
 from flexdyn.control.rootlocus import root_locus
 from flexdyn.exceptions import InputError
@@ -77,14 +78,7 @@ def test_breakaway_and_roots_to_infinity_are_analytic():
     a, b, c = companion([1.0], [1.0, 2.0, 0.0])
     rl = root_locus(a, b, c, gains=np.linspace(0.0, 400.0, 301), engine="numba")
     took_the_compiled_pass(a, b, c, np.linspace(0.0, 400.0, 301))
-    exact = -1.0 + np.sqrt((1.0 - rl.gains).astype(complex))
-    lo = np.sort_complex(np.stack([exact, -2.0 - exact], axis=1))
-    got = np.sort_complex(rl.roots)
-    # a double root is sqrt(eps)-conditioned: compare near x = 1 to 1e-7
-    tol = np.where(np.abs(rl.gains - 1.0) < 1e-3, 1e-6, 1e-12)
-    assert np.all(np.abs(got - lo).max(axis=1) <= tol * np.maximum(1.0, np.abs(lo).max(axis=1)))
-    assert np.abs(rl.roots[-1]).max() > 19.0  # gone towards infinity (|s| = sqrt(x))
-    assert rl.crossings == ()
+    check_breakaway(rl)
 
 
 def test_double_pole_crossing_at_the_routh_gain():

@@ -12,6 +12,8 @@ meant near the imaginary axis (damped modes), as
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -27,6 +29,21 @@ __all__ = [
 ]
 
 ComplexArray = NDArray[np.complex128]
+
+
+def _end_pieces(array: MembraneArray, k: float, sv: ComplexArray) -> tuple[Any, ...]:
+    """The tip's and the root's spring-damper ``g = c s + k`` and impedance ``z = m s^2 + g``
+    with their s-derivatives, the root's flag ``eps`` (0 for a rigid root) and mass, kg."""
+    mt, kt, ct = array.tip_mass_kg * 1.0, k * array.tip_spring_nm_rad, k * array.tip_damper_nms_rad
+    g_t, dg_t = ct * sv + kt, ct
+    z_t, dz_t = mt * sv**2 + g_t, 2 * mt * sv + ct
+    if array.rigid_root:
+        one = np.ones_like(sv)
+        return 0.0, 0.0, g_t, dg_t, z_t, dz_t, one, 0.0, one, 0.0
+    kr, cr, m_r = k * array.root_spring_nm_rad, k * array.root_damper_nms_rad, array.root_mass_kg
+    g_r, dg_r = cr * sv + kr, cr
+    z_r, dz_r = m_r * sv**2 + g_r, 2 * m_r * sv + cr
+    return 1.0, m_r, g_t, dg_t, z_t, dz_t, g_r, dg_r, z_r, dz_r
 
 
 def _factor(scale: str) -> float:
@@ -84,22 +101,7 @@ def numerator_denominator_derivative(
         al * (sh - f * cm1),
         -f * al * inv_f,
     )
-    mt, kt, ct = array.tip_mass_kg * 1.0, k * array.tip_spring_nm_rad, k * array.tip_damper_nms_rad
-    g_t, dg_t = ct * sv + kt, ct
-    z_t, dz_t = mt * sv**2 + g_t, 2 * mt * sv + ct
-    if array.rigid_root:
-        eps, m_r = 0.0, 0.0
-        g_r, dg_r = np.ones_like(sv), 0.0
-        z_r, dz_r = np.ones_like(sv), 0.0
-    else:
-        kr, cr, m_r = (
-            k * array.root_spring_nm_rad,
-            k * array.root_damper_nms_rad,
-            array.root_mass_kg,
-        )
-        eps = 1.0
-        g_r, dg_r = cr * sv + kr, cr
-        z_r, dz_r = m_r * sv**2 + g_r, 2 * m_r * sv + cr
+    eps, m_r, g_t, dg_t, z_t, dz_t, g_r, dg_r, z_r, dz_r = _end_pieces(array, k, sv)
     qp, dqp = a * p * sv, a * p
     # Delta = -(qP (eps z_t + z_r) C + (eps (qP)^2 + z_r z_t) S)
     u, du = qp * (eps * z_t + z_r), dqp * (eps * z_t + z_r) + qp * (eps * dz_t + dz_r)
@@ -230,22 +232,7 @@ def rotation_numerator_derivative(
     sv = np.asarray(s, dtype=complex)
     a, p, lgt = array.a_s_m, array.tension_n, array.length_m
     k = 12.0 / array.width_m**2
-    mt, kt, ct = array.tip_mass_kg * 1.0, k * array.tip_spring_nm_rad, k * array.tip_damper_nms_rad
-    g_t, dg_t = ct * sv + kt, ct
-    z_t, dz_t = mt * sv**2 + g_t, 2 * mt * sv + ct
-    if array.rigid_root:
-        eps = 0.0
-        g_r, dg_r = np.ones_like(sv), 0.0
-        z_r, dz_r = np.ones_like(sv), 0.0
-    else:
-        kr, cr, m_r = (
-            k * array.root_spring_nm_rad,
-            k * array.root_damper_nms_rad,
-            array.root_mass_kg,
-        )
-        eps = 1.0
-        g_r, dg_r = cr * sv + kr, cr
-        z_r, dz_r = m_r * sv**2 + g_r, 2 * m_r * sv + cr
+    eps, _m_r, g_t, dg_t, z_t, dz_t, g_r, dg_r, z_r, dz_r = _end_pieces(array, k, sv)
     qp, dqp = a * p * sv, a * p
     # exponents of e^{lam_y - lam}, e^{lam_y}, e^{lam - lam_y}, e^{-lam_y}, all / F
     rates = [a * (y_m - lgt), a * y_m, a * (lgt - y_m), -a * y_m]

@@ -32,6 +32,7 @@ One eigen-solve per gain (about 10 us at 8 states, most of it LAPACK's fixed cos
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -352,11 +353,12 @@ def _predicted(
     return guess, upper, partner
 
 
-def _product2(
-    z: ComplexArray, roots: ComplexArray
-) -> tuple[ComplexArray, ComplexArray, ComplexArray]:
-    """``prod(z - r)`` and its first two derivatives, factor by factor."""
-    pv, dpv, d2pv = np.ones_like(z), np.zeros_like(z), np.zeros_like(z)
+def _product2(z: Any, roots: Any) -> tuple[Any, Any, Any]:
+    """``prod(z - r)`` and its first two derivatives, factor by factor: of an array ``z``
+    (numpy) or of one complex ``z`` (Python scalars, which cost less than numpy calls on a
+    handful of points)."""
+    zero = z * 0.0
+    pv, dpv, d2pv = zero + 1.0, zero, zero
     for v in roots:
         t = z - v
         d2pv = d2pv * t + 2.0 * dpv
@@ -402,18 +404,6 @@ def branch_roots(
     return z[:, 0] * form.scale, ok
 
 
-def _scalar_product(z: complex, roots: list[complex]) -> tuple[complex, complex, complex]:
-    """``prod(z - r)`` and its first two derivatives at one point, in Python scalars (a
-    handful of points cost less so than as numpy calls)."""
-    pv, dpv, d2pv = 1.0 + 0.0j, 0.0j, 0.0j
-    for v in roots:
-        t = z - v
-        d2pv = d2pv * t + 2.0 * dpv
-        dpv = dpv * t + pv
-        pv = pv * t
-    return pv, dpv, d2pv
-
-
 def meetings(form: ProductForm, x: FloatArray, s: FloatArray) -> FloatArray:
     """The gains where a pair of roots meets on the real axis: Newton on ``p = p' = 0`` for the
     real pair ``(x, s)`` from the estimates ``x`` (gains) and ``s`` (rad/s); NaN where it does
@@ -423,8 +413,8 @@ def meetings(form: ProductForm, x: FloatArray, s: FloatArray) -> FloatArray:
     for i, (xv, sv) in enumerate(zip(np.asarray(x, float), np.asarray(s, float), strict=True)):
         u = complex(sv / form.scale)
         for _ in range(12):
-            pv, dpv, d2pv = _scalar_product(u, poles)
-            qv, dqv, d2qv = _scalar_product(u, zeros)
+            pv, dpv, d2pv = _product2(u, poles)
+            qv, dqv, d2qv = _product2(u, zeros)
             xk = xv * kk
             f1, f2 = (pv + xk * qv).real, (dpv + xk * dqv).real
             # the Jacobian of (p, p') in (s, x)
@@ -473,8 +463,8 @@ def axis_crossings(
         t = (x - lo[i]) / (hi[i] - lo[i])
         w = float(z_lo[i].imag + t * (z_hi[i].imag - z_lo[i].imag)) / scale
         for _ in range(12):
-            pv, dpv, _ = _scalar_product(1j * w, poles)
-            qv, dqv, _ = _scalar_product(1j * w, zeros)
+            pv, dpv, _ = _product2(1j * w, poles)
+            qv, dqv, _ = _product2(1j * w, zeros)
             p, dp = pv + x * kk * qv, dpv + x * kk * dqv
             if abs(p) <= bound * (abs(pv) + abs(x * kk * qv)):
                 xs[i], ws[i] = x, w
