@@ -219,7 +219,7 @@ def root_locus(
         finds the roots at the others by batched Newton on the loop's product form from
         second-order Taylor starts, keeping a gain's set only when it is complete (converged,
         distinct, summing to the trace, closed under conjugation) and eigen-solving the rest
-        (:mod:`flexdyn.control.locus.batched`; at most 40 states, else as ``"eigvals"``);
+        (``flexdyn.control.locus.batched``; at most 40 states, else as ``"eigvals"``);
         ``"eigvals"`` solves a batched eigenvalue problem at every gain (the reference the
         tests compare against; the same refined grid); ``"numba"`` runs the compiled pass of
         ``flexdyn.control.locus.fast`` (needs numba, ``pip install 'flexdyn[fast]'``; at
@@ -303,7 +303,7 @@ def _assembled(
 @dataclass(frozen=True)
 class _Solver:
     """How the roots at further gains are found: Newton on the closed-form loop, or on the
-    product form (:mod:`flexdyn.control.locus.batched`), each result checked; eigenvalues
+    product form (``flexdyn.control.locus.batched``), each result checked; eigenvalues
     for the rest, and for everything when neither is at hand."""
 
     a: FloatArray
