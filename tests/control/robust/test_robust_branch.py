@@ -157,25 +157,24 @@ def test_destabilising_search_is_not_beaten_by_brute_force():
     assert t <= tb * (1 + 1e-3)  # the search finds the brute force's point or a smaller one
 
 
-@pytest.mark.slow  # ~16 s of CPU: three frequency searches
+@pytest.mark.slow  # ~20 s of CPU: three frequency searches
 def test_margin_branch_and_bound_never_proves_past_the_destabilising_point():
-    """``gap = 0``: the box to prove is the verified destabilising scaling itself (the gain's
-    classical gain margin at 80 s): the leaf holding it stays open, the lower bound and
-    ``certified`` stay the whole box's search's."""
+    """``gap = 0``: the box to prove is the verified destabilising scaling itself (gain and
+    normal force at 80 s; one parameter alone is exact and never branches): a leaf stays
+    open, the lower bound and ``certified`` stay the whole box's search's."""
     from flexdyn.control.robust import robust_margin
 
     v = load_vehicle(embedded_path("booster_flight")).launch
     assert v is not None
     pt = frozen_points(v.schedule, [80.0])[0]
-    specs = [UncertainSpec("flight.attitude_gain", 20)]
+    specs = [UncertainSpec("flight.attitude_gain", 30), UncertainSpec("flight.normal_force", 10)]
     m = robust_margin(v, pt, specs, worst_case=False, gap=0.0, branch_leaves=2)
     assert m.verified and m.branch is not None
     assert not m.branch.proved and m.branch.open_leaves
     assert m.lower < m.upper  # the search's own bound, not the branch and bound's goal
     assert m.certified == m.search.guaranteed
-    # the destabilising point (at one end of the box) is in a leaf left open
-    ends = (-m.upper, m.upper)
-    assert any(lo[0] <= e <= hi[0] for lo, hi, _ in m.branch.open_leaves for e in ends)
+    one = robust_margin(v, pt, specs[:1], worst_case=False, gap=0.0, branch_leaves=2)
+    assert one.branch is None and one.lower == pytest.approx(one.upper, rel=1e-6)
 
 
 @pytest.mark.slow  # ~15 s of CPU: three frequency searches

@@ -210,7 +210,7 @@ def robust_margin(
     point: FrozenPoint,
     specs: Sequence[UncertainSpec],
     *,
-    regularization: float | Sequence[float] = 0.02,
+    regularization: float | Sequence[float] = (0.02, 0.005),
     tolerance: float = 0.01,
     max_points: int = 300,
     worst_case: bool = True,
@@ -237,7 +237,10 @@ def robust_margin(
         The complex part ``eps`` given each real parameter for the certified bound; with
         several, a search per value in turn (stopping once the floor ``(1 + gap) / k*`` is
         proved) and the guaranteed, then lowest, bound kept (small values are tighter next to
-        a lightly damped pole, larger ones easier to cover between frequency points).
+        a lightly damped pole, larger ones easier to cover between frequency points). The
+        default tries 0.02 and, only when that leaves the floor unproved, 0.005: at 100 s
+        with the first gyro alone (gain 30 %, normal force 10 %) 0.02 alone proves a gap of
+        12.5 % and the pair 4.0 %.
     tolerance : float
         Of the frequency search's target (relative).
     max_points : int
