@@ -6,27 +6,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.optimize import linear_sum_assignment
 
-from _locus_cases import check_breakaway
+from _locus_cases import breakaway_error, companion, worst_against_eigenvalues
 from flexdyn import PitchLoop, load_vehicle
 from flexdyn.control.rootlocus import root_locus
 from flexdyn.exceptions import InputError
 
 pytest.importorskip("numba")
-
-
-def companion(num: list[float], den: list[float]) -> tuple[np.ndarray, ...]:
-    """Controllable canonical form of num/den (den monic), written apart from flexdyn."""
-    n = len(den) - 1
-    a = np.zeros((n, n))
-    a[:-1, 1:] = np.eye(n - 1)
-    a[-1] = -np.asarray(den[::-1][:-1], float)
-    b = np.zeros(n)
-    b[-1] = 1.0
-    c = np.zeros(n)
-    c[: len(num)] = np.asarray(num[::-1], float)
-    return a, b, c
 
 
 def took_the_compiled_pass(a, b, c, gains) -> None:
@@ -37,18 +23,6 @@ def took_the_compiled_pass(a, b, c, gains) -> None:
     ev = np.linalg.eigvals(a)
     row0 = ev[np.lexsort((ev.imag, ev.real))]
     assert fast_root_locus(a, b, c, g, row0, 0.3, max(1.0, np.abs(ev).max()), 20000) is not None
-
-
-def worst_against_eigenvalues(a, b, c, gains, roots) -> float:
-    """Largest distance (relative to max(1, |z|)) between each gain's roots and
-    ``np.linalg.eigvals(A - x b c^T)``, one to one (optimal assignment)."""
-    worst = 0.0
-    for x, z in zip(gains, roots, strict=True):
-        ev = np.linalg.eigvals(a - x * np.outer(b, c))
-        cost = np.abs(z[:, None] - ev[None, :])
-        r, k = linear_sum_assignment(cost)
-        worst = max(worst, float(np.max(cost[r, k] / np.maximum(1.0, np.abs(z[r])))))
-    return worst
 
 
 def test_booster_locus_is_the_eigenvalues_and_the_numpy_locus():
@@ -78,7 +52,9 @@ def test_breakaway_and_roots_to_infinity_are_analytic():
     a, b, c = companion([1.0], [1.0, 2.0, 0.0])
     rl = root_locus(a, b, c, gains=np.linspace(0.0, 400.0, 301), engine="numba")
     took_the_compiled_pass(a, b, c, np.linspace(0.0, 400.0, 301))
-    check_breakaway(rl)
+    assert breakaway_error(rl) <= 1.0
+    assert np.abs(rl.roots[-1]).max() > 19.0  # gone towards infinity (|s| = sqrt(x))
+    assert rl.crossings == ()
 
 
 def test_double_pole_crossing_at_the_routh_gain():
