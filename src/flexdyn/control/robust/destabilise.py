@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from flexdyn.control.robust.lft import LoopLFT
 from flexdyn.exceptions import InputError
+from flexdyn.numerics.scan import first_true
 
 __all__ = ["brute_force", "destabilise", "directions", "first_crossing"]
 
@@ -56,17 +57,7 @@ def first_crossing(lft: LoopLFT, u: FloatArray, t_max: float, scan: int = 41) ->
         except InputError:
             return True
 
-    ts = np.linspace(0, t_max, scan)[1:]
-    prev = 0.0
-    for t in ts:
-        if unstable(float(t)):
-            lo, hi = prev, float(t)
-            for _ in range(40):
-                mid = 0.5 * (lo + hi)
-                lo, hi = (lo, mid) if unstable(mid) else (mid, hi)
-            return hi
-        prev = float(t)
-    return float("inf")
+    return first_true(unstable, np.linspace(0, t_max, scan)[1:], 40)
 
 
 def directions(lft: LoopLFT, hint: FloatArray | None, seed: int) -> list[FloatArray]:

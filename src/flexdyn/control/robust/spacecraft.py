@@ -63,6 +63,7 @@ from flexdyn.control.spacecraft.attitude import AttitudeLoop, AttitudeParameters
 from flexdyn.control.spacecraft.feedback import Accelerometer, FeedbackLaw, ModifiedSpacecraft
 from flexdyn.display import Displayable
 from flexdyn.exceptions import ConvergenceError, InputError
+from flexdyn.numerics.scan import first_true
 from flexdyn.structures.description import SpacecraftDescription
 from flexdyn.structures.spacecraft import Spacecraft
 
@@ -568,22 +569,12 @@ def _first_crossing(prob: _Problem, u: FloatArray, start: float, t_max: float) -
 
     if not np.isfinite(t_max) or t_max <= start:
         return float("inf")
-    prev = 0.0
-    for t in np.unique(
+    ts = np.unique(
         np.concatenate(
             [
                 start * np.array([1.0, 1.02, 1.06, 1.15, 1.3, 1.6, 2.0]),
                 np.geomspace(start * 2.5, t_max, 6),
             ]
         )
-    ):
-        if t > t_max:
-            break
-        if unstable(float(t)):
-            lo, hi = prev, float(t)
-            for _ in range(12):
-                mid = 0.5 * (lo + hi)
-                lo, hi = (lo, mid) if unstable(mid) else (mid, hi)
-            return hi
-        prev = float(t)
-    return float("inf")
+    )
+    return first_true(unstable, ts[ts <= t_max], 12)
